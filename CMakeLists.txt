@@ -1,0 +1,56 @@
+cmake_minimum_required(VERSION 3.18)
+project(hookswim VERSION 0.1.0 LANGUAGES C)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(HS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(HS_WERROR "Treat warnings as errors" OFF)
+
+set(HS_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes -Wwrite-strings
+    -Wcast-qual -Wmissing-prototypes -Wformat=2 -Wundef -Wvla)
+if(HS_WERROR)
+  list(APPEND HS_WARNINGS -Werror)
+endif()
+add_compile_options(${HS_WARNINGS})
+add_compile_definitions(_POSIX_C_SOURCE=200809L _DEFAULT_SOURCE)
+if(HS_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
+pkg_check_modules(OPENBLAS REQUIRED IMPORTED_TARGET openblas)
+pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
+pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
+
+# Physics core: geometry, kernels, quadrature, BEM, swimmer.  No GL, no FFmpeg, no I/O.
+add_library(hookswim_core STATIC
+  src/core/error.c
+  src/core/quadrature.c
+  src/core/mesh.c
+  src/core/layer.c
+  src/core/bem.c
+  src/core/helix.c
+  src/core/swimmer.c)
+target_include_directories(hookswim_core PUBLIC include)
+target_link_libraries(hookswim_core PUBLIC PkgConfig::LAPACKE PkgConfig::OPENBLAS m)
+
+# Scene files: INI keys, presets, validation, the resolved scene.
+add_library(hookswim_scene STATIC src/scene/scene.c)
+target_link_libraries(hookswim_scene PUBLIC hookswim_core PkgConfig::INIH)
+
+add_executable(hookswim src/cli/main.c)
+target_link_libraries(hookswim PRIVATE hookswim_scene hookswim_core PkgConfig::CJSON ${CMAKE_DL_LIBS})
+target_compile_definitions(hookswim PRIVATE HS_VERSION="${PROJECT_VERSION}")
+
+add_executable(bench_bem tests/bench/bench_bem.c)
+target_link_libraries(bench_bem PRIVATE hookswim_core ${CMAKE_DL_LIBS})
+
+enable_testing()
+add_subdirectory(tests)

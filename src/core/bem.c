@@ -1,0 +1,143 @@
+/* bem.c - assembly and solution of the single-layer boundary-element system. */
+#include "hookswim/bem.h"
+
+#include "hookswim/vec3.h"
+
+#include <lapacke.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+hs_bem_opts hs_bem_opts_default(void)
+{
+    return (hs_bem_opts){.wall = 0, .no_deflation = 0, .layer = hs_layer_opts_default()};
+}
+
+static int local_index(const int *el, int i)
+{
+    for (int k = 0; k < 6; k++)
+        if (el[k] == i) return k;
+    return -1;
+}
+
+hs_status hs_bem_assemble(const hs_mesh *m, const hs_bem_opts *o, double *A, int lda,
+                          hs_error *err)
+{
+    const int N = m->n_nodes;
+    const double c = 1.0 / (8.0 * M_PI);
+    if (lda < 3 * N) return hs_error_set(err, HS_EFAIL, "bem: leading dimension too small");
+    if (o->wall)
+        for (int i = 0; i < N; i++)
+            if (!(m->x[3 * i + 2] > 0))
+                return hs_error_set(err, HS_EINPUT,
+                                    "bem: node %d is at z = %g, on or below the wall z = 0", i,
+                                    m->x[3 * i + 2]);
+    for (int col = 0; col < 3 * N; col++) memset(A + (size_t)col * lda, 0, sizeof(double) * 3 * N);
+    for (int e = 0; e < m->n_elems; e++) {
+        const int *el = m->elem + 6 * e;
+        hs_elem_geom g;
+        hs_layer_elem E;
+        hs_mesh_elem_geom(m, e, &g);
+        hs_layer_elem_init(&E, &g);
+        for (int i = 0; i < N; i++) {
+            double B[54] = {0};
+            const double *x0 = m->x + 3 * i;
+            hs_layer_integrate(&E, x0, local_index(el, i), HS_KERNEL_FREE, &o->layer, B);
+            if (o->wall) hs_layer_integrate(&E, x0, -1, HS_KERNEL_IMAGE, &o->layer, B);
+            for (int k = 0; k < 6; k++) {
+                int j = el[k];
+                for (int b = 0; b < 3; b++) {
+                    double *colp = A + (size_t)(3 * j + b) * lda + 3 * i;
+                    for (int a = 0; a < 3; a++) colp[a] += c * B[9 * k + 3 * a + b];
+                }
+            }
+        }
+    }
+    if (o->no_deflation) return HS_OK;
+    double *n = malloc(sizeof(double) * 3 * N), *nw = malloc(sizeof(double) * 3 * N),
+           *w = malloc(sizeof(double) * N);
+    if (!n || !nw || !w) {
+        free(n); free(nw); free(w);
+        return hs_error_set(err, HS_ENOMEM, "bem: out of memory");
+    }
+    hs_mesh_node_normals(m, n);
+    hs_mesh_node_weights(m, w, NULL, nw);
+    int n_parts = 0;
+    for (int i = 0; i < N; i++)
+        if (m->node_part[i] + 1 > n_parts) n_parts = m->node_part[i] + 1;
+    for (int p = 0; p < n_parts; p++) {
+        double S = hs_mesh_area(m, p);
+        if (!(S > 0)) continue;
+        double alpha = sqrt(S / (4 * M_PI)) / S;
+        for (int j = 0; j < N; j++) {
+            if (m->node_part[j] != p) continue;
+            for (int i = 0; i < N; i++) {
+                if (m->node_part[i] != p) continue;
+                for (int b = 0; b < 3; b++) {
+                    double *colp = A + (size_t)(3 * j + b) * lda + 3 * i;
+                    for (int a = 0; a < 3; a++) colp[a] += alpha * n[3 * i + a] * nw[3 * j + b];
+                }
+            }
+        }
+    }
+    free(n); free(nw); free(w);
+    return HS_OK;
+}
+
+hs_status hs_bem_solve(int n, int nrhs, double *A, int lda, double *B, int ldb, hs_error *err)
+{
+    lapack_int *ipiv = malloc(sizeof(lapack_int) * (size_t)n);
+    if (!ipiv) return hs_error_set(err, HS_ENOMEM, "bem: out of memory for pivots");
+    lapack_int info = LAPACKE_dgesv(LAPACK_COL_MAJOR, n, nrhs, A, lda, ipiv, B, ldb);
+    free(ipiv);
+    if (info > 0)
+        return hs_error_set(err, HS_ESING, "bem: the system matrix is singular (pivot %d)", (int)info);
+    if (info < 0) return hs_error_set(err, HS_EFAIL, "bem: dgesv argument %d invalid", (int)-info);
+    return HS_OK;
+}
+
+hs_status hs_bem_resistance(const hs_mesh *m, const hs_bem_opts *o, const double centre[3],
+                            double R[36], hs_error *err)
+{
+    const int N = m->n_nodes, n = 3 * N;
+    double *A = malloc(sizeof(double) * (size_t)n * n), *B = malloc(sizeof(double) * (size_t)n * 6);
+    double *w = malloc(sizeof(double) * N), *mom = malloc(sizeof(double) * 3 * N);
+    hs_status st = HS_OK;
+    if (!A || !B || !w || !mom) {
+        st = hs_error_set(err, HS_ENOMEM, "bem: out of memory for %d nodes", N);
+        goto end;
+    }
+    if ((st = hs_bem_assemble(m, o, A, n, err))) goto end;
+    for (int k = 0; k < 6; k++)
+        for (int i = 0; i < N; i++) {
+            double r[3], u[3] = {0, 0, 0};
+            hs_v3_sub(r, m->x + 3 * i, centre);
+            if (k < 3) u[k] = 1;
+            else {
+                double om[3] = {0, 0, 0};
+                om[k - 3] = 1;
+                hs_v3_cross(u, om, r);
+            }
+            for (int a = 0; a < 3; a++) B[(size_t)k * n + 3 * i + a] = u[a];
+        }
+    if ((st = hs_bem_solve(n, 6, A, n, B, n, err))) goto end;
+    hs_mesh_node_weights(m, w, mom, NULL);
+    for (int k = 0; k < 6; k++) {
+        double F[3] = {0, 0, 0}, T[3] = {0, 0, 0};
+        for (int j = 0; j < N; j++) {
+            const double *q = B + (size_t)k * n + 3 * j;
+            double mj[3], t[3];
+            hs_v3_axpy(F, w[j], q);
+            for (int a = 0; a < 3; a++) mj[a] = mom[3 * j + a] - centre[a] * w[j];
+            hs_v3_cross(t, mj, q);
+            hs_v3_add(T, T, t);
+        }
+        for (int a = 0; a < 3; a++) {
+            R[6 * a + k] = F[a];
+            R[6 * (a + 3) + k] = T[a];
+        }
+    }
+end:
+    free(A); free(B); free(w); free(mom);
+    return st;
+}

@@ -1,0 +1,236 @@
+/* layer.c - singular, near-singular and regular single-layer element integrals. */
+#include "hookswim/layer.h"
+
+#include "hookswim/greens.h"
+#include "hookswim/mesh.h"
+#include "hookswim/quadrature.h"
+#include "hookswim/vec3.h"
+
+#include <math.h>
+#include <string.h>
+
+hs_layer_opts hs_layer_opts_default(void)
+{
+    return (hs_layer_opts){
+        .eta_far = 3.0, .eta_near = 1.0, .max_aspect = 2.0, .max_depth = 10, .n_duffy = 8};
+}
+
+/* Shape functions at the points of the two cached rules (the same for every element). */
+static double N7[7][6], N16[16][6];
+static int shapes_ready;
+
+static void init_shapes(void)
+{
+    if (shapes_ready) return;
+    const hs_tri_rule *r7 = hs_tri_rule7(), *r16 = hs_tri_rule16();
+    for (int p = 0; p < 7; p++) hs_shape6(r7->p[3 * p], r7->p[3 * p + 1], N7[p]);
+    for (int p = 0; p < 16; p++) hs_shape6(r16->p[3 * p], r16->p[3 * p + 1], N16[p]);
+    shapes_ready = 1;
+}
+
+void hs_layer_elem_init(hs_layer_elem *E, const hs_elem_geom *g)
+{
+    init_shapes();
+    E->g = *g;
+    const double *X = g->X;
+    hs_elem_map(g, 1.0 / 3, 1.0 / 3, E->centroid, NULL, NULL);
+    double r = 0;
+    for (int k = 0; k < 6; k++) {
+        double d = hs_v3_dist(E->centroid, X + 3 * k);
+        if (d > r) r = d;
+    }
+    E->size = 2 * r;
+    const hs_tri_rule *r7 = hs_tri_rule7(), *r16 = hs_tri_rule16();
+    for (int p = 0; p < 7; p++) {
+        double J = hs_elem_map(g, r7->p[3 * p], r7->p[3 * p + 1], E->q7[p], NULL, NULL);
+        E->q7[p][3] = r7->p[3 * p + 2] * J;
+    }
+    for (int p = 0; p < 16; p++) {
+        double J = hs_elem_map(g, r16->p[3 * p], r16->p[3 * p + 1], E->q16[p], NULL, NULL);
+        E->q16[p][3] = r16->p[3 * p + 2] * J;
+    }
+}
+
+static inline void kernel_eval(hs_kernel kernel, const double x0[3], const double x[3], double G[9])
+{
+    if (kernel == HS_KERNEL_FREE) {
+        double v[3] = {x0[0] - x[0], x0[1] - x[1], x0[2] - x[2]};
+        hs_stokeslet(v, G);
+    } else {
+        hs_blake_image(x0, x, G);
+    }
+}
+
+/* B_k += w N_k G */
+static inline void accumulate(double B[54], const double N[6], double w, const double G[9])
+{
+    for (int k = 0; k < 6; k++) {
+        double c = w * N[k];
+        double *b = B + 9 * k;
+        for (int m = 0; m < 9; m++) b[m] += c * G[m];
+    }
+}
+
+static void cached_rule(const double (*q)[4], const double (*N)[6], int n, hs_kernel kernel,
+                        const double x0[3], double B[54])
+{
+    for (int p = 0; p < n; p++) {
+        double G[9];
+        kernel_eval(kernel, x0, q[p], G);
+        accumulate(B, N[p], q[p][3], G);
+    }
+}
+
+/* A rule on the parametric sub-triangle P (3 points of 2). */
+static void sub_rule(const hs_layer_elem *E, const double P[3][2], const hs_tri_rule *r,
+                     hs_kernel kernel, const double x0[3], double B[54])
+{
+    double a[2] = {P[1][0] - P[0][0], P[1][1] - P[0][1]};
+    double b[2] = {P[2][0] - P[0][0], P[2][1] - P[0][1]};
+    double det = fabs(a[0] * b[1] - a[1] * b[0]);
+    for (int p = 0; p < r->n; p++) {
+        double u = r->p[3 * p], v = r->p[3 * p + 1];
+        double xi = P[0][0] + u * a[0] + v * b[0], eta = P[0][1] + u * a[1] + v * b[1];
+        double x[3], N[6], G[9];
+        double J = hs_elem_map(&E->g, xi, eta, x, NULL, NULL);
+        hs_shape6(xi, eta, N);
+        kernel_eval(kernel, x0, x, G);
+        accumulate(B, N, r->p[3 * p + 2] * det * J, G);
+    }
+}
+
+static void mid2(double m[2], const double a[2], const double b[2])
+{
+    m[0] = 0.5 * (a[0] + b[0]);
+    m[1] = 0.5 * (a[1] + b[1]);
+}
+
+/* Adaptive integration of a sub-triangle not containing the singular point; t is the
+ * point the kernel is near-singular at (x0, or its mirror image). */
+static void near_rec(const hs_layer_elem *E, const double P[3][2], const double t[3],
+                     hs_kernel kernel, const double x0[3], const hs_layer_opts *o, int depth,
+                     double B[54])
+{
+    double xs[7][3];
+    for (int i = 0; i < 3; i++) hs_elem_map(&E->g, P[i][0], P[i][1], xs[i], NULL, NULL);
+    for (int i = 0; i < 3; i++) {
+        double m[2];
+        mid2(m, P[i], P[(i + 1) % 3]);
+        hs_elem_map(&E->g, m[0], m[1], xs[3 + i], NULL, NULL);
+    }
+    hs_elem_map(&E->g, (P[0][0] + P[1][0] + P[2][0]) / 3, (P[0][1] + P[1][1] + P[2][1]) / 3,
+                xs[6], NULL, NULL);
+    double h = 0, rho = INFINITY;
+    for (int i = 0; i < 3; i++) {
+        double d = hs_v3_dist(xs[i], xs[(i + 1) % 3]);
+        if (d > h) h = d;
+    }
+    for (int i = 0; i < 7; i++) {
+        double d = hs_v3_dist(xs[i], t);
+        if (d < rho) rho = d;
+    }
+    if (rho >= o->eta_near * h || depth >= o->max_depth) {
+        sub_rule(E, P, rho >= o->eta_far * h ? hs_tri_rule7() : hs_tri_rule16(), kernel, x0, B);
+        return;
+    }
+    double m01[2], m12[2], m20[2];
+    mid2(m01, P[0], P[1]);
+    mid2(m12, P[1], P[2]);
+    mid2(m20, P[2], P[0]);
+    const double C[4][3][2] = {{{P[0][0], P[0][1]}, {m01[0], m01[1]}, {m20[0], m20[1]}},
+                               {{m01[0], m01[1]}, {P[1][0], P[1][1]}, {m12[0], m12[1]}},
+                               {{m20[0], m20[1]}, {m12[0], m12[1]}, {P[2][0], P[2][1]}},
+                               {{m01[0], m01[1]}, {m12[0], m12[1]}, {m20[0], m20[1]}}};
+    for (int c = 0; c < 4; c++) near_rec(E, C[c], t, kernel, x0, o, depth + 1, B);
+}
+
+/* Duffy's collapsed coordinates on a sub-triangle whose corner P[0] is x0. */
+static void duffy(const hs_layer_elem *E, const double P[3][2], const double x0[3],
+                  const hs_layer_opts *o, double B[54])
+{
+    double gx[64], gw[64];
+    int n = o->n_duffy;
+    hs_gauss_legendre(n, gx, gw);
+    double a[2] = {P[1][0] - P[0][0], P[1][1] - P[0][1]};
+    double c[2] = {P[2][0] - P[1][0], P[2][1] - P[1][1]};
+    double det = fabs(a[0] * c[1] - a[1] * c[0]);
+    for (int i = 0; i < n; i++) {
+        double u = gx[i];
+        for (int j = 0; j < n; j++) {
+            double v = gx[j];
+            double xi = P[0][0] + u * (a[0] + v * c[0]), eta = P[0][1] + u * (a[1] + v * c[1]);
+            double x[3], N[6], G[9];
+            double J = hs_elem_map(&E->g, xi, eta, x, NULL, NULL);
+            hs_shape6(xi, eta, N);
+            kernel_eval(HS_KERNEL_FREE, x0, x, G);
+            accumulate(B, N, gw[i] * gw[j] * u * det * J, G);
+        }
+    }
+}
+
+static void sing_rec(const hs_layer_elem *E, const double P[3][2], const double x0[3],
+                     const hs_layer_opts *o, int depth, double B[54])
+{
+    double xv[3][3];
+    for (int i = 0; i < 3; i++) hs_elem_map(&E->g, P[i][0], P[i][1], xv[i], NULL, NULL);
+    double e01 = hs_v3_dist(xv[0], xv[1]), e12 = hs_v3_dist(xv[1], xv[2]),
+           e20 = hs_v3_dist(xv[2], xv[0]);
+    double lo = fmin(e01, fmin(e12, e20)), hi = fmax(e01, fmax(e12, e20));
+    if (hi <= o->max_aspect * lo || depth >= o->max_depth) {
+        duffy(E, P, x0, o, B);
+        return;
+    }
+    double m[2];
+    if (hi == e12) { /* split the side opposite x0: both halves keep x0 as a corner */
+        mid2(m, P[1], P[2]);
+        const double A[3][2] = {{P[0][0], P[0][1]}, {P[1][0], P[1][1]}, {m[0], m[1]}};
+        const double C[3][2] = {{P[0][0], P[0][1]}, {m[0], m[1]}, {P[2][0], P[2][1]}};
+        sing_rec(E, A, x0, o, depth + 1, B);
+        sing_rec(E, C, x0, o, depth + 1, B);
+    } else {
+        int k = (hi == e01) ? 1 : 2; /* the far end of the long side through x0 */
+        int l = 3 - k;
+        mid2(m, P[0], P[k]);
+        const double A[3][2] = {{P[0][0], P[0][1]}, {m[0], m[1]}, {P[l][0], P[l][1]}};
+        const double C[3][2] = {{m[0], m[1]}, {P[k][0], P[k][1]}, {P[l][0], P[l][1]}};
+        sing_rec(E, A, x0, o, depth + 1, B);
+        near_rec(E, C, x0, HS_KERNEL_FREE, x0, o, depth + 1, B);
+    }
+}
+
+static const double node_xi[6][2] = {{0, 0}, {1, 0}, {0, 1}, {0.5, 0}, {0.5, 0.5}, {0, 0.5}};
+
+void hs_layer_integrate(const hs_layer_elem *E, const double x0[3], int singular_node,
+                        hs_kernel kernel, const hs_layer_opts *o, double B[54])
+{
+    if (kernel == HS_KERNEL_FREE && singular_node >= 0) {
+        static const double corner[3][2] = {{0, 0}, {1, 0}, {0, 1}};
+        const double *s = node_xi[singular_node];
+        if (singular_node < 3) {
+            int a = (singular_node + 1) % 3, b = (singular_node + 2) % 3;
+            const double P[3][2] = {{s[0], s[1]}, {corner[a][0], corner[a][1]},
+                                    {corner[b][0], corner[b][1]}};
+            sing_rec(E, P, x0, o, 0, B);
+        } else {
+            /* midpoint of side (a, b): two pieces meeting at the opposite corner c */
+            int a = singular_node - 3, b = (a + 1) % 3, c = (a + 2) % 3;
+            const double P1[3][2] = {{s[0], s[1]}, {corner[b][0], corner[b][1]},
+                                     {corner[c][0], corner[c][1]}};
+            const double P2[3][2] = {{s[0], s[1]}, {corner[c][0], corner[c][1]},
+                                     {corner[a][0], corner[a][1]}};
+            sing_rec(E, P1, x0, o, 0, B);
+            sing_rec(E, P2, x0, o, 0, B);
+        }
+        return;
+    }
+    double t[3] = {x0[0], x0[1], kernel == HS_KERNEL_IMAGE ? -x0[2] : x0[2]};
+    double d = hs_v3_dist(t, E->centroid);
+    if (d >= o->eta_far * E->size) {
+        cached_rule((const double (*)[4])E->q7, (const double (*)[6])N7, 7, kernel, x0, B);
+    } else if (d >= o->eta_near * E->size) {
+        cached_rule((const double (*)[4])E->q16, (const double (*)[6])N16, 16, kernel, x0, B);
+    } else {
+        static const double P[3][2] = {{0, 0}, {1, 0}, {0, 1}};
+        near_rec(E, P, t, kernel, x0, o, 0, B);
+    }
+}
