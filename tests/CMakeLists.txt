@@ -6,3 +6,5 @@ function(hs_test name label)
 endfunction()
 
 hs_test(test_bem_sphere physics hookswim_core)
+hs_test(test_greens unit hookswim_core)
+hs_test(test_wall_sphere physics hookswim_core)

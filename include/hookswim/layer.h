@@ -8,10 +8,12 @@
  * How it integrates:
  *   - far from the element: the cached 7-point or 16-point rule;
  *   - near (the thin flagellum tube, small wall gaps): the parametric triangle is cut in
- *     four, recursively, where a piece is closer to the near-singular point (x0, or its
- *     mirror image x0* for the image kernel) than eta_near times its size;
+ *     two across its longest side, recursively, where a piece is closer to the
+ *     near-singular point (x0, or its mirror image x0* for the image kernel) than
+ *     eta_near times its longest side;
  *   - x0 a node of the element (the 1/r singularity): pieces with x0 at a corner,
- *     bisected along their longest side until no more than `max_aspect` elongated, each
+ *     bisected along their longest side until their elongation (longest side over the
+ *     height on it: 2/sqrt(3) for an equilateral triangle) is at most max_aspect, each
  *     integrated in Duffy's collapsed coordinates (the Jacobian cancels 1/r) with
  *     n_duffy^2 Gauss-Legendre points.
  */

@@ -32,8 +32,16 @@ typedef struct hs_mesh {
 typedef struct hs_elem_geom {
     double X[18]; /* node positions */
     double C[18]; /* their centres */
+    double r[6];  /* |X_k - C_k| */
     int radial;
+    double poly[7][6]; /* monomial coefficients (1, xi, eta, xi^2, xi eta, eta^2) of the
+                        * interpolated fields: C (or X) in 0..2, X - C in 3..5, rho in 6;
+                        * filled by hs_elem_geom_init */
 } hs_elem_geom;
+
+/* Fills g->r and g->poly from g->X, g->C and g->radial. */
+void hs_elem_geom_init(hs_elem_geom *g);
+
 
 /* Frees what m holds and zeroes it (NULL-safe). */
 void hs_mesh_clear(hs_mesh *m);

@@ -22,6 +22,12 @@
 #include "hookswim/helix.h"
 #include "hookswim/mesh.h"
 
+#include <math.h>
+
+/* The time unit tau = 16 pi^2 abar^3 mu / tau^M in the solver's natural unit
+ * abar^3 mu / tau^M: the period of a sphere of radius abar turned by torque tau^M. */
+#define HS_TAU_BAR (16.0 * M_PI * M_PI)
+
 typedef enum hs_hook_model { HS_HOOK_KIRCHHOFF = 0, HS_HOOK_RIGID } hs_hook_model;
 typedef enum hs_length_measure { HS_LENGTH_AXIAL = 0, HS_LENGTH_CONTOUR } hs_length_measure;
 
@@ -82,14 +88,26 @@ void hs_swimmer_free(hs_swimmer *s);
  * part 1 flagellum). */
 hs_status hs_swimmer_rigid_mesh(const hs_swimmer *s, hs_mesh *m, hs_error *err);
 
-/* Velocities of the free rigid-hook swimmer in unbounded fluid, body frame. */
+/* Velocities of the free rigid-hook swimmer in unbounded fluid, body frame, in scene
+ * units (abar per tau-bar, radians per tau-bar). */
 typedef struct hs_rigid_state {
     double U[3];     /* U^B, velocity of x^B */
     double Omega[3]; /* Omega^B, body angular velocity */
     double omega_M;  /* motor rate: flagellum angular velocity relative to body, along e^B */
-    double U_star;   /* Eq. (17): mean speed along the axis of the helical path */
+    double U_star;   /* Eq. (17): mean velocity along the axis of the helical path; < 0
+                      * when the swimmer moves body first (against e^B) */
     int nodes;
 } hs_rigid_state;
+
+/* The linear system of the rigid-hook swimmer on mesh m (from hs_swimmer_rigid_mesh):
+ * n = 3N + 7 unknowns (tractions q, U^B, Omega^B, omega_M) in A (column-major, n x n)
+ * and the right-hand side rhs[n].  Rows: collocation (3N), force (3), torque about x^B
+ * (3), motor torque on the flagellum along e^B = tau^M (1). */
+hs_status hs_swimmer_rigid_assemble(const hs_swimmer *s, const hs_bem_opts *o, const hs_mesh *m,
+                                    double *A, double *rhs, hs_error *err);
+
+/* Reads the velocities out of the solution x of that system. */
+void hs_swimmer_rigid_unpack(const double *x, int n_nodes, hs_rigid_state *out);
 
 hs_status hs_swimmer_rigid_solve(const hs_swimmer *s, const hs_bem_opts *o, hs_rigid_state *out,
                                  hs_error *err);

@@ -12,7 +12,7 @@
 hs_layer_opts hs_layer_opts_default(void)
 {
     return (hs_layer_opts){
-        .eta_far = 3.0, .eta_near = 1.0, .max_aspect = 2.0, .max_depth = 10, .n_duffy = 8};
+        .eta_far = 3.0, .eta_near = 1.0, .max_aspect = 2.5, .max_depth = 24, .n_duffy = 8};
 }
 
 /* Shape functions at the points of the two cached rules (the same for every element). */
@@ -105,52 +105,61 @@ static void mid2(double m[2], const double a[2], const double b[2])
     m[1] = 0.5 * (a[1] + b[1]);
 }
 
-/* Adaptive integration of a sub-triangle not containing the singular point; t is the
- * point the kernel is near-singular at (x0, or its mirror image). */
-static void near_rec(const hs_layer_elem *E, const double P[3][2], const double t[3],
-                     hs_kernel kernel, const double x0[3], const hs_layer_opts *o, int depth,
-                     double B[54])
+/* Adaptive integration of a sub-triangle P not containing the singular point, its
+ * corners mapped to xv; t is the point the kernel is near-singular at (x0, or its
+ * mirror image).  Pieces closer to t than eta_near times their longest side are cut
+ * in two across that side, which also undoes the elongation of the tube's elements. */
+static void near_rec(const hs_layer_elem *E, const double P[3][2], const double xv[3][3],
+                     const double t[3], hs_kernel kernel, const double x0[3],
+                     const hs_layer_opts *o, int depth, double B[54])
 {
-    double xs[7][3];
-    for (int i = 0; i < 3; i++) hs_elem_map(&E->g, P[i][0], P[i][1], xs[i], NULL, NULL);
+    double e[3], h = 0, c[3];
+    int L = 0;
     for (int i = 0; i < 3; i++) {
-        double m[2];
-        mid2(m, P[i], P[(i + 1) % 3]);
-        hs_elem_map(&E->g, m[0], m[1], xs[3 + i], NULL, NULL);
+        e[i] = hs_v3_dist(xv[i], xv[(i + 1) % 3]); /* side i joins corners i and i+1 */
+        if (e[i] > h) { h = e[i]; L = i; }
     }
-    hs_elem_map(&E->g, (P[0][0] + P[1][0] + P[2][0]) / 3, (P[0][1] + P[1][1] + P[2][1]) / 3,
-                xs[6], NULL, NULL);
-    double h = 0, rho = INFINITY;
-    for (int i = 0; i < 3; i++) {
-        double d = hs_v3_dist(xs[i], xs[(i + 1) % 3]);
-        if (d > h) h = d;
-    }
-    for (int i = 0; i < 7; i++) {
-        double d = hs_v3_dist(xs[i], t);
-        if (d < rho) rho = d;
-    }
+    for (int k = 0; k < 3; k++) c[k] = (xv[0][k] + xv[1][k] + xv[2][k]) / 3;
+    double rho = hs_v3_dist(c, t);
     if (rho >= o->eta_near * h || depth >= o->max_depth) {
         sub_rule(E, P, rho >= o->eta_far * h ? hs_tri_rule7() : hs_tri_rule16(), kernel, x0, B);
         return;
     }
-    double m01[2], m12[2], m20[2];
-    mid2(m01, P[0], P[1]);
-    mid2(m12, P[1], P[2]);
-    mid2(m20, P[2], P[0]);
-    const double C[4][3][2] = {{{P[0][0], P[0][1]}, {m01[0], m01[1]}, {m20[0], m20[1]}},
-                               {{m01[0], m01[1]}, {P[1][0], P[1][1]}, {m12[0], m12[1]}},
-                               {{m20[0], m20[1]}, {m12[0], m12[1]}, {P[2][0], P[2][1]}},
-                               {{m01[0], m01[1]}, {m12[0], m12[1]}, {m20[0], m20[1]}}};
-    for (int c = 0; c < 4; c++) near_rec(E, C[c], t, kernel, x0, o, depth + 1, B);
+    int a = L, b = (L + 1) % 3, d = (L + 2) % 3;
+    double m[2], xm[3];
+    mid2(m, P[a], P[b]);
+    hs_elem_map(&E->g, m[0], m[1], xm, NULL, NULL);
+    const double P1[3][2] = {{P[a][0], P[a][1]}, {m[0], m[1]}, {P[d][0], P[d][1]}};
+    const double P2[3][2] = {{m[0], m[1]}, {P[b][0], P[b][1]}, {P[d][0], P[d][1]}};
+    const double X1[3][3] = {{xv[a][0], xv[a][1], xv[a][2]}, {xm[0], xm[1], xm[2]},
+                             {xv[d][0], xv[d][1], xv[d][2]}};
+    const double X2[3][3] = {{xm[0], xm[1], xm[2]}, {xv[b][0], xv[b][1], xv[b][2]},
+                             {xv[d][0], xv[d][1], xv[d][2]}};
+    near_rec(E, P1, X1, t, kernel, x0, o, depth + 1, B);
+    near_rec(E, P2, X2, t, kernel, x0, o, depth + 1, B);
+}
+
+/* near_rec on P, mapping its corners first. */
+static void near_start(const hs_layer_elem *E, const double P[3][2], const double t[3],
+                       hs_kernel kernel, const double x0[3], const hs_layer_opts *o, int depth,
+                       double B[54])
+{
+    double xv[3][3];
+    for (int i = 0; i < 3; i++) hs_elem_map(&E->g, P[i][0], P[i][1], xv[i], NULL, NULL);
+    near_rec(E, P, (const double (*)[3])xv, t, kernel, x0, o, depth, B);
 }
 
 /* Duffy's collapsed coordinates on a sub-triangle whose corner P[0] is x0. */
 static void duffy(const hs_layer_elem *E, const double P[3][2], const double x0[3],
                   const hs_layer_opts *o, double B[54])
 {
-    double gx[64], gw[64];
+    static _Thread_local double gx[64], gw[64];
+    static _Thread_local int gn;
     int n = o->n_duffy;
-    hs_gauss_legendre(n, gx, gw);
+    if (gn != n) {
+        hs_gauss_legendre(n, gx, gw);
+        gn = n;
+    }
     double a[2] = {P[1][0] - P[0][0], P[1][1] - P[0][1]};
     double c[2] = {P[2][0] - P[1][0], P[2][1] - P[1][1]};
     double det = fabs(a[0] * c[1] - a[1] * c[0]);
@@ -175,8 +184,13 @@ static void sing_rec(const hs_layer_elem *E, const double P[3][2], const double 
     for (int i = 0; i < 3; i++) hs_elem_map(&E->g, P[i][0], P[i][1], xv[i], NULL, NULL);
     double e01 = hs_v3_dist(xv[0], xv[1]), e12 = hs_v3_dist(xv[1], xv[2]),
            e20 = hs_v3_dist(xv[2], xv[0]);
-    double lo = fmin(e01, fmin(e12, e20)), hi = fmax(e01, fmax(e12, e20));
-    if (hi <= o->max_aspect * lo || depth >= o->max_depth) {
+    /* elongation: longest side over the height on it (2/sqrt 3 when equilateral) */
+    double hi = fmax(e01, fmax(e12, e20)), d1[3], d2[3], cr[3];
+    hs_v3_sub(d1, xv[1], xv[0]);
+    hs_v3_sub(d2, xv[2], xv[0]);
+    hs_v3_cross(cr, d1, d2);
+    double twice_area = hs_v3_norm(cr);
+    if (hi * hi <= o->max_aspect * twice_area || depth >= o->max_depth) {
         duffy(E, P, x0, o, B);
         return;
     }
@@ -194,7 +208,7 @@ static void sing_rec(const hs_layer_elem *E, const double P[3][2], const double 
         const double A[3][2] = {{P[0][0], P[0][1]}, {m[0], m[1]}, {P[l][0], P[l][1]}};
         const double C[3][2] = {{m[0], m[1]}, {P[k][0], P[k][1]}, {P[l][0], P[l][1]}};
         sing_rec(E, A, x0, o, depth + 1, B);
-        near_rec(E, C, x0, HS_KERNEL_FREE, x0, o, depth + 1, B);
+        near_start(E, C, x0, HS_KERNEL_FREE, x0, o, depth + 1, B);
     }
 }
 
@@ -231,6 +245,9 @@ void hs_layer_integrate(const hs_layer_elem *E, const double x0[3], int singular
         cached_rule((const double (*)[4])E->q16, (const double (*)[6])N16, 16, kernel, x0, B);
     } else {
         static const double P[3][2] = {{0, 0}, {1, 0}, {0, 1}};
-        near_rec(E, P, t, kernel, x0, o, 0, B);
+        const double xv[3][3] = {{E->g.X[0], E->g.X[1], E->g.X[2]},
+                                 {E->g.X[3], E->g.X[4], E->g.X[5]},
+                                 {E->g.X[6], E->g.X[7], E->g.X[8]}};
+        near_rec(E, P, xv, t, kernel, x0, o, 0, B);
     }
 }

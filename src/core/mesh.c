@@ -258,54 +258,57 @@ void hs_shape6(double xi, double eta, double N[6])
     N[5] = 4 * l2 * l0;
 }
 
+/* Monomial coefficients of the quadratic interpolant of nodal values v[6]. */
+static void poly6(const double v[6], double a[6])
+{
+    a[0] = v[0];
+    a[1] = -3 * v[0] - v[1] + 4 * v[3];
+    a[2] = -3 * v[0] - v[2] + 4 * v[5];
+    a[3] = 2 * v[0] + 2 * v[1] - 4 * v[3];
+    a[4] = 4 * (v[0] - v[3] + v[4] - v[5]);
+    a[5] = 2 * v[0] + 2 * v[2] - 4 * v[5];
+}
+
+void hs_elem_geom_init(hs_elem_geom *g)
+{
+    for (int k = 0; k < 6; k++) g->r[k] = hs_v3_dist(g->X + 3 * k, g->C + 3 * k);
+    for (int d = 0; d < 3; d++) {
+        double base[6], diff[6];
+        for (int k = 0; k < 6; k++) {
+            base[k] = g->radial ? g->C[3 * k + d] : g->X[3 * k + d];
+            diff[k] = g->X[3 * k + d] - g->C[3 * k + d];
+        }
+        poly6(base, g->poly[d]);
+        poly6(diff, g->poly[3 + d]);
+    }
+    poly6(g->r, g->poly[6]);
+}
+
+/* value and the two derivatives of a quadratic in monomial form */
+static inline void peval(const double a[6], double xi, double eta, double *f, double *fa, double *fb)
+{
+    *f = a[0] + xi * (a[1] + a[3] * xi + a[4] * eta) + eta * (a[2] + a[5] * eta);
+    *fa = a[1] + 2 * a[3] * xi + a[4] * eta;
+    *fb = a[2] + a[4] * xi + 2 * a[5] * eta;
+}
+
 double hs_elem_map(const hs_elem_geom *g, double xi, double eta, double x[3], double t1[3],
                    double t2[3])
 {
-    double l0 = 1.0 - xi - eta, l1 = xi, l2 = eta;
-    double N[6], dxi[6], deta[6];
-    hs_shape6(xi, eta, N);
-    /* dN/dxi and dN/deta, with dl0 = -dxi - deta */
-    dxi[0] = -(4 * l0 - 1); deta[0] = -(4 * l0 - 1);
-    dxi[1] = 4 * l1 - 1;    deta[1] = 0;
-    dxi[2] = 0;             deta[2] = 4 * l2 - 1;
-    dxi[3] = 4 * (l0 - l1); deta[3] = -4 * l1;
-    dxi[4] = 4 * l2;        deta[4] = 4 * l1;
-    dxi[5] = -4 * l2;       deta[5] = 4 * (l0 - l2);
-    const double *X = g->X;
-    double p[3] = {0, 0, 0}, a[3] = {0, 0, 0}, b[3] = {0, 0, 0};
-    for (int k = 0; k < 6; k++)
-        for (int d = 0; d < 3; d++) {
-            p[d] += N[k] * X[3 * k + d];
-            a[d] += dxi[k] * X[3 * k + d];
-            b[d] += deta[k] * X[3 * k + d];
-        }
+    double p[3], a[3], b[3];
+    for (int d = 0; d < 3; d++) peval(g->poly[d], xi, eta, &p[d], &a[d], &b[d]);
     if (g->radial) {
-        /* x = C + rho u, u = (X - C)/|X - C|: d x = dC + drho u + rho (dd - u (u.dd))/|d| */
-        const double *C = g->C;
-        double c[3] = {0, 0, 0}, ca[3] = {0, 0, 0}, cb[3] = {0, 0, 0};
-        double rho = 0, ra = 0, rb = 0;
-        for (int k = 0; k < 6; k++) {
-            double rk = hs_v3_dist(X + 3 * k, C + 3 * k);
-            rho += N[k] * rk;
-            ra += dxi[k] * rk;
-            rb += deta[k] * rk;
-            for (int d = 0; d < 3; d++) {
-                c[d] += N[k] * C[3 * k + d];
-                ca[d] += dxi[k] * C[3 * k + d];
-                cb[d] += deta[k] * C[3 * k + d];
-            }
-        }
-        double dv[3], da[3], db[3];
-        hs_v3_sub(dv, p, c);
-        hs_v3_sub(da, a, ca);
-        hs_v3_sub(db, b, cb);
-        double len = hs_v3_norm(dv), u[3];
-        hs_v3_scale(u, 1.0 / len, dv);
-        double ua = hs_v3_dot(u, da), ub = hs_v3_dot(u, db), f = rho / len;
+        /* x = C + rho u, u = D/|D|, D = X - C: dx = dC + drho u + rho (dD - u (u.dD))/|D| */
+        double D[3], Da[3], Db[3], rho, ra, rb;
+        for (int d = 0; d < 3; d++) peval(g->poly[3 + d], xi, eta, &D[d], &Da[d], &Db[d]);
+        peval(g->poly[6], xi, eta, &rho, &ra, &rb);
+        double il = 1.0 / sqrt(D[0] * D[0] + D[1] * D[1] + D[2] * D[2]), u[3];
+        hs_v3_scale(u, il, D);
+        double ua = hs_v3_dot(u, Da), ub = hs_v3_dot(u, Db), f = rho * il;
         for (int d = 0; d < 3; d++) {
-            p[d] = c[d] + rho * u[d];
-            a[d] = ca[d] + ra * u[d] + f * (da[d] - u[d] * ua);
-            b[d] = cb[d] + rb * u[d] + f * (db[d] - u[d] * ub);
+            p[d] += rho * u[d];
+            a[d] += ra * u[d] + f * (Da[d] - u[d] * ua);
+            b[d] += rb * u[d] + f * (Db[d] - u[d] * ub);
         }
     }
     if (x) hs_v3_copy(x, p);
@@ -325,6 +328,7 @@ void hs_mesh_elem_geom(const hs_mesh *m, int e, hs_elem_geom *g)
         if (m->centre) hs_v3_copy(g->C + 3 * k, m->centre + 3 * i);
         else hs_v3_copy(g->C + 3 * k, m->x + 3 * i);
     }
+    hs_elem_geom_init(g);
 }
 
 /* Parametric coordinates of the six element nodes. */

@@ -160,35 +160,32 @@ double hs_mean_speed(const double U[3], const double Omega[3], double omega_M, c
     return n > 0 ? hs_v3_dot(U, W) / n : hs_v3_norm(U);
 }
 
-hs_status hs_swimmer_rigid_solve(const hs_swimmer *s, const hs_bem_opts *o, hs_rigid_state *out,
-                                 hs_error *err)
+hs_status hs_swimmer_rigid_assemble(const hs_swimmer *s, const hs_bem_opts *o, const hs_mesh *m,
+                                    double *A, double *rhs, hs_error *err)
 {
-    hs_mesh m = {0};
-    double *A = NULL, *rhs = NULL, *w = NULL, *mom = NULL;
-    hs_status st = hs_swimmer_rigid_mesh(s, &m, err);
-    if (st) return st;
-    const int N = m.n_nodes, n = 3 * N + 7;
+    const int N = m->n_nodes, n = 3 * N + 7;
     const double eB[3] = {1, 0, 0};
-    A = calloc((size_t)n * n, sizeof(double));
-    rhs = calloc((size_t)n, sizeof(double));
-    w = malloc(sizeof(double) * N);
-    mom = malloc(sizeof(double) * 3 * N);
-    if (!A || !rhs || !w || !mom) {
+    double *w = malloc(sizeof(double) * N), *mom = malloc(sizeof(double) * 3 * N);
+    hs_status st = HS_OK;
+    if (!w || !mom) {
         st = hs_error_set(err, HS_ENOMEM, "swimmer: out of memory for %d nodes", N);
         goto end;
     }
-    if ((st = hs_bem_assemble(&m, o, A, n, err))) goto end;
-    hs_mesh_node_weights(&m, w, mom, NULL);
+    for (int c = 3 * N; c < n; c++) memset(A + (size_t)c * n, 0, sizeof(double) * n);
+    if ((st = hs_bem_assemble(m, o, A, n, err))) goto end;
+    for (int c = 0; c < 3 * N; c++) memset(A + (size_t)c * n + 3 * N, 0, sizeof(double) * 7);
+    memset(rhs, 0, sizeof(double) * n);
+    hs_mesh_node_weights(m, w, mom, NULL);
     const int cU = 3 * N, cO = 3 * N + 3, cM = 3 * N + 6;
 #define AT(r, c) A[(size_t)(c) * n + (r)]
     for (int i = 0; i < N; i++) {
-        const double *x = m.x + 3 * i; /* x^B is the origin */
+        const double *x = m->x + 3 * i; /* x^B is the origin */
         for (int a = 0; a < 3; a++) AT(3 * i + a, cU + a) = -1.0;
         /* -Omega ^ x = [x]_x Omega */
         AT(3 * i + 0, cO + 1) = -x[2]; AT(3 * i + 0, cO + 2) = x[1];
         AT(3 * i + 1, cO + 0) = x[2];  AT(3 * i + 1, cO + 2) = -x[0];
         AT(3 * i + 2, cO + 0) = -x[1]; AT(3 * i + 2, cO + 1) = x[0];
-        if (m.node_part[i] == 1) {
+        if (m->node_part[i] == 1) {
             double u[3];
             hs_v3_cross(u, eB, x);
             for (int a = 0; a < 3; a++) AT(3 * i + a, cM) = -u[a];
@@ -201,23 +198,52 @@ hs_status hs_swimmer_rigid_solve(const hs_swimmer *s, const hs_bem_opts *o, hs_r
         AT(cO + 0, 3 * j + 1) = -mj[2]; AT(cO + 0, 3 * j + 2) = mj[1];
         AT(cO + 1, 3 * j + 0) = mj[2];  AT(cO + 1, 3 * j + 2) = -mj[0];
         AT(cO + 2, 3 * j + 0) = -mj[1]; AT(cO + 2, 3 * j + 1) = mj[0];
-        if (m.node_part[j] == 1) { /* motor: e^B . torque of the flagellum on the fluid */
+        if (m->node_part[j] == 1) { /* motor: e^B . torque of the flagellum on the fluid */
             AT(cM, 3 * j + 1) = -mj[2];
             AT(cM, 3 * j + 2) = mj[1];
         }
     }
 #undef AT
     rhs[cM] = s->p.motor_torque;
-    if ((st = hs_bem_solve(n, 1, A, n, rhs, n, err))) goto end;
-    for (int a = 0; a < 3; a++) {
-        out->U[a] = rhs[cU + a];
-        out->Omega[a] = rhs[cO + a];
-    }
-    out->omega_M = rhs[cM];
-    out->U_star = hs_mean_speed(out->U, out->Omega, out->omega_M, eB);
-    out->nodes = N;
 end:
-    free(A); free(rhs); free(w); free(mom);
+    free(w);
+    free(mom);
+    return st;
+}
+
+void hs_swimmer_rigid_unpack(const double *x, int n_nodes, hs_rigid_state *out)
+{
+    const int cU = 3 * n_nodes, cO = cU + 3, cM = cU + 6;
+    const double eB[3] = {1, 0, 0};
+    for (int a = 0; a < 3; a++) { /* to scene units: per tau-bar */
+        out->U[a] = HS_TAU_BAR * x[cU + a];
+        out->Omega[a] = HS_TAU_BAR * x[cO + a];
+    }
+    out->omega_M = HS_TAU_BAR * x[cM];
+    out->U_star = hs_mean_speed(out->U, out->Omega, out->omega_M, eB);
+    out->nodes = n_nodes;
+}
+
+hs_status hs_swimmer_rigid_solve(const hs_swimmer *s, const hs_bem_opts *o, hs_rigid_state *out,
+                                 hs_error *err)
+{
+    hs_mesh m = {0};
+    double *A = NULL, *rhs = NULL;
+    hs_status st = hs_swimmer_rigid_mesh(s, &m, err);
+    if (st) return st;
+    const int n = 3 * m.n_nodes + 7;
+    A = malloc(sizeof(double) * (size_t)n * n);
+    rhs = malloc(sizeof(double) * (size_t)n);
+    if (!A || !rhs) {
+        st = hs_error_set(err, HS_ENOMEM, "swimmer: out of memory for %d nodes", m.n_nodes);
+        goto end;
+    }
+    if ((st = hs_swimmer_rigid_assemble(s, o, &m, A, rhs, err))) goto end;
+    if ((st = hs_bem_solve(n, 1, A, n, rhs, n, err))) goto end;
+    hs_swimmer_rigid_unpack(rhs, m.n_nodes, out);
+end:
+    free(A);
+    free(rhs);
     hs_mesh_clear(&m);
     return st;
 }

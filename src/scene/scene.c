@@ -1,1 +1,334 @@
-typedef int hs_unused;
+/* scene.c - scene files: the key table, parsing with inih, validation, writing. */
+#include "hookswim/scene.h"
+
+#include <ini.h>
+
+#include <errno.h>
+#include <float.h>
+#include <limits.h>
+#include <math.h>
+#include <stddef.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+
+typedef enum { K_DOUBLE, K_INT, K_ENUM } key_type;
+
+typedef struct key {
+    const char *name;   /* section.key */
+    key_type type;
+    size_t off;         /* offset in hs_scene */
+    double lo, hi;      /* allowed range */
+    int lo_open;        /* lo excluded */
+    const char *values; /* K_ENUM: names separated by '|', in enum order */
+    const char *unit;
+    const char *doc;
+} key;
+
+#define SW(f) (offsetof(hs_scene, swimmer) + offsetof(hs_swimmer_params, f))
+#define QD(f) (offsetof(hs_scene, quad) + offsetof(hs_layer_opts, f))
+
+/* The one table of scene keys.  Ranges here are the per-key checks; checks that join
+ * several keys (the tube against the body, pitch against radius) are the swimmer's. */
+static const key keys[] = {
+    {"swimmer.shape", K_ENUM, offsetof(hs_scene, shape), 0, 0, 0, "A|B", "-",
+     "Table I preset of body, hook and flagellum; the keys below override it"},
+    {"body.aspect", K_DOUBLE, SW(body_aspect), 1, 20, 0, NULL, "-",
+     "length/width of the prolate spheroidal cell body (volume 4 pi/3 abar^3)"},
+    {"hook.model", K_ENUM, SW(hook_model), 0, 0, 0, "kirchhoff|rigid", "-",
+     "kirchhoff: elastic hook (Simulator core II); rigid: the rigid curved hook of Shum et "
+     "al. 2010, flagellum amplitude grown by the envelope E(z)"},
+    {"hook.length", K_DOUBLE, SW(hook_length), 0, 10, 1, NULL, "abar",
+     "hook length L^H; in the rigid model the gap from the body's pole to the flagellum"},
+    {"hook.stiffness", K_DOUBLE, SW(hook_stiffness), 0, 1e6, 1, NULL, "-",
+     "relative hook stiffness k^H = EI/(tau^M L^H)"},
+    {"hook.gamma", K_DOUBLE, SW(hook_gamma), 0, 1e6, 1, NULL, "-",
+     "twist-to-bend stiffness ratio Gamma = GJ/EI"},
+    {"flagellum.length", K_DOUBLE, SW(flag_length), 0, 200, 1, NULL, "abar",
+     "length of the flagellum's centreline, measured as flagellum.length_measure says"},
+    {"flagellum.length_measure", K_ENUM, SW(flag_length_measure), 0, 0, 0, "axial|contour", "-",
+     "whether flagellum.length is along the helix axis or along the centreline"},
+    {"flagellum.radius", K_DOUBLE, SW(flag_radius), 0, 1, 1, NULL, "abar",
+     "radius of the flagellum tube (closed by hemispherical caps)"},
+    {"flagellum.pitch", K_DOUBLE, SW(flag_pitch), 0, 100, 1, NULL, "abar", "helix pitch"},
+    {"flagellum.amplitude", K_DOUBLE, SW(flag_amplitude), 0, 10, 0, NULL, "abar",
+     "helix amplitude (radius of the helix)"},
+    {"flagellum.handedness", K_INT, SW(flag_hand), -1, 1, 0, NULL, "-",
+     "-1 left-handed (swims body first with the paper's motor sign), +1 right-handed"},
+    {"flagellum.phase", K_DOUBLE, SW(flag_phase), -1e3, 1e3, 0, NULL, "rad",
+     "turn of the helix about its own axis"},
+    {"flagellum.envelope_k", K_DOUBLE, SW(envelope_k), 0, 1e3, 0, NULL, "1/abar",
+     "k_E of the rigid-hook envelope E(z) = 1 - exp(-k_E^2 z^2); 0 means 2 pi/pitch"},
+    {"mesh.nodes", K_INT, SW(mesh_nodes), 100, 20000, 0, NULL, "-",
+     "target total number of BEM nodes, body and flagellum"},
+    {"mesh.body_fraction", K_DOUBLE, SW(mesh_body_fraction), 0.05, 0.95, 1, NULL, "-",
+     "share of the nodes given to the cell body"},
+    {"mesh.around", K_INT, SW(mesh_around), 0, 32, 0, NULL, "-",
+     "elements round the flagellum tube (0: 4 sqrt(nodes/550), at least 3)"},
+    {"quadrature.eta_far", K_DOUBLE, QD(eta_far), 0.5, 100, 0, NULL, "-",
+     "7-point rule beyond this many element sizes"},
+    {"quadrature.eta_near", K_DOUBLE, QD(eta_near), 0.2, 100, 0, NULL, "-",
+     "16-point rule beyond this many sizes; nearer pieces are subdivided"},
+    {"quadrature.duffy_points", K_INT, QD(n_duffy), 2, 64, 0, NULL, "-",
+     "Gauss points per direction on the singular (Duffy) pieces"},
+    {"quadrature.max_aspect", K_DOUBLE, QD(max_aspect), 1.2, 100, 0, NULL, "-",
+     "singular pieces are bisected until (longest side)/(height) is at most this"},
+    {"quadrature.max_depth", K_INT, QD(max_depth), 1, 60, 0, NULL, "-",
+     "bound on recursive subdivision"},
+};
+#define N_KEYS ((int)(sizeof keys / sizeof keys[0]))
+
+static const key *find_key(const char *name)
+{
+    for (int i = 0; i < N_KEYS; i++)
+        if (!strcmp(keys[i].name, name)) return &keys[i];
+    return NULL;
+}
+
+void hs_scene_default(hs_scene *sc)
+{
+    memset(sc, 0, sizeof *sc);
+    sc->shape = 'A';
+    hs_swimmer_params_preset(&sc->swimmer, 'A');
+    sc->swimmer.hook_model = HS_HOOK_RIGID; /* until the Kirchhoff hook lands */
+    sc->quad = hs_layer_opts_default();
+    snprintf(sc->source, sizeof sc->source, "(built-in default)");
+}
+
+/* ---- reading ---------------------------------------------------------------------- */
+
+typedef struct entry {
+    char name[128];
+    char value[256];
+    char where[600]; /* "file:line" or "--set" */
+    int from_file;
+} entry;
+
+typedef struct reader {
+    FILE *f;
+    int line;
+    entry *e;
+    int n, cap;
+    char section[64];
+    const char *path;
+    hs_error *err;
+    int failed;
+} reader;
+
+static char *read_line(char *str, int num, void *stream)
+{
+    reader *r = stream;
+    char *s = fgets(str, num, r->f);
+    if (s) r->line++;
+    return s;
+}
+
+static int add_entry(reader *r, const char *name, const char *value, const char *where, int from_file)
+{
+    if (r->n == r->cap) {
+        int cap = r->cap ? 2 * r->cap : 32;
+        entry *e = realloc(r->e, sizeof(entry) * (size_t)cap);
+        if (!e) return 0;
+        r->e = e;
+        r->cap = cap;
+    }
+    entry *e = &r->e[r->n++];
+    snprintf(e->name, sizeof e->name, "%s", name);
+    snprintf(e->value, sizeof e->value, "%s", value);
+    snprintf(e->where, sizeof e->where, "%s", where);
+    e->from_file = from_file;
+    return 1;
+}
+
+static int on_entry(void *user, const char *section, const char *name, const char *value)
+{
+    reader *r = user;
+    if (r->failed) return 0; /* keep the first error */
+    char full[128], where[600];
+    snprintf(full, sizeof full, "%s.%s", section, name);
+    snprintf(where, sizeof where, "%s:%d", r->path, r->line);
+    if (!*section) {
+        hs_error_set(r->err, HS_EINPUT, "%s: key '%s' outside any [section]", where, name);
+        r->failed = 1;
+        return 0;
+    }
+    for (int i = 0; i < r->n; i++)
+        if (r->e[i].from_file && !strcmp(r->e[i].name, full)) {
+            hs_error_set(r->err, HS_EINPUT, "%s: %s given twice (first at %s)", where, full, r->e[i].where);
+            r->failed = 1;
+            return 0;
+        }
+    if (!add_entry(r, full, value, where, 1)) {
+        hs_error_set(r->err, HS_ENOMEM, "%s: out of memory", where);
+        r->failed = 1;
+        return 0;
+    }
+    return 1;
+}
+
+static hs_status parse_value(const key *k, const entry *e, hs_scene *sc, hs_error *err)
+{
+    char *base = (char *)sc + k->off;
+    const char *v = e->value;
+    if (k->type == K_ENUM) {
+        const char *p = k->values;
+        for (int idx = 0; *p; idx++) {
+            const char *bar = strchr(p, '|');
+            size_t len = bar ? (size_t)(bar - p) : strlen(p);
+            if (strlen(v) == len && !strncasecmp(v, p, len)) {
+                if (k->off == offsetof(hs_scene, shape)) *(char *)base = (char)('A' + idx);
+                else *(int *)base = idx; /* enums of hs_swimmer_params are ints in table order */
+                return HS_OK;
+            }
+            p += len + (bar ? 1 : 0);
+        }
+        return hs_error_set(err, HS_EINPUT, "%s: %s = '%s': expected one of %s", e->where, e->name, v,
+                            k->values);
+    }
+    char *end;
+    errno = 0;
+    if (k->type == K_INT) {
+        long x = strtol(v, &end, 10);
+        if (end == v || *end || errno)
+            return hs_error_set(err, HS_EINPUT, "%s: %s = '%s': expected an integer", e->where, e->name, v);
+        if (x < k->lo || x > k->hi || (k->lo_open && x <= k->lo))
+            return hs_error_set(err, HS_EINPUT, "%s: %s = %ld: expected an integer in %c%g, %g]",
+                                e->where, e->name, x, k->lo_open ? '(' : '[', k->lo, k->hi);
+        *(int *)base = (int)x;
+        return HS_OK;
+    }
+    double x = strtod(v, &end);
+    if (end == v || *end || errno || !isfinite(x))
+        return hs_error_set(err, HS_EINPUT, "%s: %s = '%s': expected a number (%s)", e->where, e->name, v,
+                            k->unit);
+    if (x < k->lo || x > k->hi || (k->lo_open && x <= k->lo))
+        return hs_error_set(err, HS_EINPUT, "%s: %s = %g: expected a number in %c%g, %g] (%s)", e->where,
+                            e->name, x, k->lo_open ? '(' : '[', k->lo, k->hi, k->unit);
+    *(double *)base = x;
+    return HS_OK;
+}
+
+hs_status hs_scene_load(hs_scene *sc, const char *path, const char *const *sets, int n_sets,
+                        hs_error *err)
+{
+    reader r = {.path = path, .err = err};
+    hs_status st = HS_OK;
+    hs_scene_default(sc);
+    if (path) {
+        snprintf(sc->source, sizeof sc->source, "%s", path);
+        r.f = fopen(path, "r");
+        if (!r.f) return hs_error_set(err, HS_EINPUT, "%s: cannot open: %s", path, strerror(errno));
+        int bad = ini_parse_stream(read_line, &r, on_entry, &r);
+        fclose(r.f);
+        if (r.failed) {
+            st = err->status;
+            goto end;
+        }
+        if (bad > 0) {
+            st = hs_error_set(err, HS_EINPUT, "%s:%d: not an INI line (expected [section] or key = value)",
+                              path, bad);
+            goto end;
+        }
+        if (bad < 0) {
+            st = hs_error_set(err, HS_EIO, "%s: read error", path);
+            goto end;
+        }
+    }
+    for (int i = 0; i < n_sets; i++) {
+        const char *eq = strchr(sets[i], '=');
+        if (!eq || eq == sets[i]) {
+            st = hs_error_set(err, HS_EINPUT, "--set '%s': expected SECTION.KEY=VALUE", sets[i]);
+            goto end;
+        }
+        char name[128];
+        snprintf(name, sizeof name, "%.*s", (int)(eq - sets[i]), sets[i]);
+        if (!add_entry(&r, name, eq + 1, "--set", 0)) {
+            st = hs_error_set(err, HS_ENOMEM, "out of memory");
+            goto end;
+        }
+    }
+    for (int i = 0; i < r.n; i++)
+        if (!find_key(r.e[i].name)) {
+            st = hs_error_set(err, HS_EINPUT, "%s: unknown key '%s' (`hookswim keys` lists them all)",
+                              r.e[i].where, r.e[i].name);
+            goto end;
+        }
+    /* the preset first, then every other key in order */
+    for (int i = 0; i < r.n; i++)
+        if (!strcmp(r.e[i].name, "swimmer.shape") && (st = parse_value(find_key("swimmer.shape"), &r.e[i], sc, err)))
+            goto end;
+    {
+        hs_hook_model model = sc->swimmer.hook_model; /* the default scene's, not Table I's */
+        hs_swimmer_params_preset(&sc->swimmer, sc->shape);
+        sc->swimmer.hook_model = model;
+    }
+    for (int i = 0; i < r.n; i++) {
+        if (!strcmp(r.e[i].name, "swimmer.shape")) continue;
+        if ((st = parse_value(find_key(r.e[i].name), &r.e[i], sc, err))) goto end;
+    }
+    if (sc->swimmer.flag_hand == 0) {
+        st = hs_error_set(err, HS_EINPUT, "%s: flagellum.handedness = 0: expected -1 (left) or +1 (right)",
+                          sc->source);
+        goto end;
+    }
+end:
+    free(r.e);
+    return st;
+}
+
+/* ---- writing ---------------------------------------------------------------------- */
+
+static void format_value(const key *k, const hs_scene *sc, char *buf, size_t n)
+{
+    const char *base = (const char *)sc + k->off;
+    if (k->type == K_ENUM) {
+        int idx = k->off == offsetof(hs_scene, shape) ? *(const char *)base - 'A' : *(const int *)base;
+        const char *p = k->values;
+        for (int i = 0; i < idx && p; i++) {
+            p = strchr(p, '|');
+            if (p) p++;
+        }
+        size_t len = p ? (strchr(p, '|') ? (size_t)(strchr(p, '|') - p) : strlen(p)) : 0;
+        snprintf(buf, n, "%.*s", (int)len, p ? p : "");
+    } else if (k->type == K_INT) {
+        snprintf(buf, n, "%d", *(const int *)base);
+    } else {
+        snprintf(buf, n, "%.17g", *(const double *)base);
+    }
+}
+
+int hs_scene_write(const hs_scene *sc, FILE *f)
+{
+    char section[64] = "";
+    fprintf(f, "; hookswim resolved scene (from %s)\n", sc->source);
+    for (int i = 0; i < N_KEYS; i++) {
+        const char *dot = strchr(keys[i].name, '.');
+        int sl = (int)(dot - keys[i].name);
+        if (strncmp(section, keys[i].name, (size_t)sl) || section[sl]) {
+            snprintf(section, sizeof section, "%.*s", sl, keys[i].name);
+            fprintf(f, "\n[%s]\n", section);
+        }
+        char v[64];
+        format_value(&keys[i], sc, v, sizeof v);
+        fprintf(f, "%s = %s\n", dot + 1, v);
+    }
+    return ferror(f) ? -1 : 0;
+}
+
+int hs_scene_write_keys(FILE *f)
+{
+    hs_scene d;
+    hs_scene_default(&d);
+    fprintf(f, "| key | values | unit | default | meaning |\n|---|---|---|---|---|\n");
+    for (int i = 0; i < N_KEYS; i++) {
+        const key *k = &keys[i];
+        char range[96], v[64];
+        if (k->type == K_ENUM) snprintf(range, sizeof range, "%s", k->values);
+        else snprintf(range, sizeof range, "%s %c%g, %g]", k->type == K_INT ? "integer" : "number",
+                      k->lo_open ? '(' : '[', k->lo, k->hi);
+        format_value(k, &d, v, sizeof v);
+        if (k->type == K_DOUBLE) snprintf(v, sizeof v, "%g", *(const double *)((const char *)&d + k->off));
+        fprintf(f, "| `%s` | %s | %s | %s | %s |\n", k->name, range, k->unit, v, k->doc);
+    }
+    return ferror(f) ? -1 : 0;
+}

@@ -1,0 +1,41 @@
+/* scene.h - scene files: INI keys, the shape presets, validation, the resolved scene.
+ *
+ * A scene is read from an INI file (or is the built-in default) and then from
+ * command-line overrides "section.key=value".  `swimmer.shape` applies a Table I preset
+ * first, wherever it stands; every other key then overrides it.  Unknown keys, values
+ * that do not parse, values out of range and keys given twice in one file are errors
+ * naming the file, the line and the key.  Every key, its unit and its default are in
+ * one table (scene.c), printed by hs_scene_write_keys and by `hookswim keys`.
+ */
+#ifndef HOOKSWIM_SCENE_H
+#define HOOKSWIM_SCENE_H
+
+#include "hookswim/error.h"
+#include "hookswim/layer.h"
+#include "hookswim/swimmer.h"
+
+#include <stdio.h>
+
+typedef struct hs_scene {
+    char shape;                /* 'A' or 'B', the Table I preset */
+    hs_swimmer_params swimmer; /* body, hook, flagellum, mesh */
+    hs_layer_opts quad;        /* BEM quadrature */
+    char source[512];          /* file the scene came from, or "(built-in default)" */
+} hs_scene;
+
+/* The built-in default scene (shape A). */
+void hs_scene_default(hs_scene *sc);
+
+/* Loads path (NULL: the built-in default), then applies the n_sets overrides
+ * "section.key=value".  On failure *sc is unspecified and err names what is wrong. */
+hs_status hs_scene_load(hs_scene *sc, const char *path, const char *const *sets, int n_sets,
+                        hs_error *err);
+
+/* Writes the fully resolved scene as an INI file that hs_scene_load reads back to the
+ * same scene. */
+int hs_scene_write(const hs_scene *sc, FILE *f);
+
+/* Writes the table of every key (Markdown): key, values, unit, default, meaning. */
+int hs_scene_write_keys(FILE *f);
+
+#endif
