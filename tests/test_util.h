@@ -9,7 +9,7 @@
 
 static int hs_test_failed, hs_test_passed;
 
-static void hs_test_report(int ok, const char *fmt, va_list ap)
+static inline void hs_test_report(int ok, const char *fmt, va_list ap)
 {
     printf("%s ", ok ? "PASS:" : "FAIL:");
     vprintf(fmt, ap);
@@ -19,7 +19,7 @@ static void hs_test_report(int ok, const char *fmt, va_list ap)
 }
 
 /* Passes when cond holds. */
-static void hs_test(int cond, const char *fmt, ...)
+static inline void hs_test(int cond, const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
@@ -28,7 +28,7 @@ static void hs_test(int cond, const char *fmt, ...)
 }
 
 /* Passes when |result - expected| <= tol |expected|; prints both and the error. */
-static void hs_test_rel(double result, double expected, double tol, const char *what)
+static inline void hs_test_rel(double result, double expected, double tol, const char *what)
 {
     double e = fabs(result - expected) / fabs(expected);
     int ok = e <= tol && isfinite(result);
@@ -39,7 +39,7 @@ static void hs_test_rel(double result, double expected, double tol, const char *
 }
 
 /* Passes when |result - expected| <= tol. */
-static void hs_test_abs(double result, double expected, double tol, const char *what)
+static inline void hs_test_abs(double result, double expected, double tol, const char *what)
 {
     double e = fabs(result - expected);
     int ok = e <= tol && isfinite(result);
@@ -49,7 +49,7 @@ static void hs_test_abs(double result, double expected, double tol, const char *
     else hs_test_failed++;
 }
 
-static int hs_test_summary(void)
+static inline int hs_test_summary(void)
 {
     printf("%d passed, %d failed\n", hs_test_passed, hs_test_failed);
     return hs_test_failed ? 1 : 0;

@@ -112,7 +112,7 @@ typedef struct reader {
     char section[64];
     const char *path;
     hs_error *err;
-    int failed;
+    int failed; /* line of the first error the handler found, 0 if none */
 } reader;
 
 static char *read_line(char *str, int num, void *stream)
@@ -149,18 +149,18 @@ static int on_entry(void *user, const char *section, const char *name, const cha
     snprintf(where, sizeof where, "%s:%d", r->path, r->line);
     if (!*section) {
         hs_error_set(r->err, HS_EINPUT, "%s: key '%s' outside any [section]", where, name);
-        r->failed = 1;
+        r->failed = r->line;
         return 0;
     }
     for (int i = 0; i < r->n; i++)
         if (r->e[i].from_file && !strcmp(r->e[i].name, full)) {
             hs_error_set(r->err, HS_EINPUT, "%s: %s given twice (first at %s)", where, full, r->e[i].where);
-            r->failed = 1;
+            r->failed = r->line;
             return 0;
         }
     if (!add_entry(r, full, value, where, 1)) {
         hs_error_set(r->err, HS_ENOMEM, "%s: out of memory", where);
-        r->failed = 1;
+        r->failed = r->line;
         return 0;
     }
     return 1;
@@ -220,7 +220,7 @@ hs_status hs_scene_load(hs_scene *sc, const char *path, const char *const *sets,
         if (!r.f) return hs_error_set(err, HS_EINPUT, "%s: cannot open: %s", path, strerror(errno));
         int bad = ini_parse_stream(read_line, &r, on_entry, &r);
         fclose(r.f);
-        if (r.failed) {
+        if (r.failed && r.failed <= bad) { /* the handler's error came first */
             st = err->status;
             goto end;
         }
@@ -323,7 +323,11 @@ int hs_scene_write_keys(FILE *f)
     for (int i = 0; i < N_KEYS; i++) {
         const key *k = &keys[i];
         char range[96], v[64];
-        if (k->type == K_ENUM) snprintf(range, sizeof range, "%s", k->values);
+        if (k->type == K_ENUM) {
+            snprintf(range, sizeof range, "%s", k->values);
+            for (char *c = range; *c; c++)
+                if (*c == '|') *c = '/'; /* a bar would split the Markdown cell */
+        }
         else snprintf(range, sizeof range, "%s %c%g, %g]", k->type == K_INT ? "integer" : "number",
                       k->lo_open ? '(' : '[', k->lo, k->hi);
         format_value(k, &d, v, sizeof v);
