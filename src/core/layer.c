@@ -61,9 +61,20 @@ static inline void kernel_eval(hs_kernel kernel, const double x0[3], const doubl
     }
 }
 
-/* B_k += w N_k G */
-static inline void accumulate(double B[54], const double N[6], double w, const double G[9])
+/* B_k += w N_k G.  The Stokeslet is symmetric: for it B holds 6 entries per k
+ * (xx, yy, zz, xy, xz, yz), expanded at the end of hs_layer_integrate. */
+static inline void accumulate(double *B, const double N[6], double w, const double G[9],
+                              hs_kernel kernel)
 {
+    if (kernel == HS_KERNEL_FREE) {
+        const double g[6] = {G[0], G[4], G[8], G[1], G[2], G[5]};
+        for (int k = 0; k < 6; k++) {
+            double c = w * N[k];
+            double *b = B + 6 * k;
+            for (int m = 0; m < 6; m++) b[m] += c * g[m];
+        }
+        return;
+    }
     for (int k = 0; k < 6; k++) {
         double c = w * N[k];
         double *b = B + 9 * k;
@@ -72,18 +83,18 @@ static inline void accumulate(double B[54], const double N[6], double w, const d
 }
 
 static void cached_rule(const double (*q)[4], const double (*N)[6], int n, hs_kernel kernel,
-                        const double x0[3], double B[54])
+                        const double x0[3], double *B)
 {
     for (int p = 0; p < n; p++) {
         double G[9];
         kernel_eval(kernel, x0, q[p], G);
-        accumulate(B, N[p], q[p][3], G);
+        accumulate(B, N[p], q[p][3], G, kernel);
     }
 }
 
 /* A rule on the parametric sub-triangle P (3 points of 2). */
 static void sub_rule(const hs_layer_elem *E, const double P[3][2], const hs_tri_rule *r,
-                     hs_kernel kernel, const double x0[3], double B[54])
+                     hs_kernel kernel, const double x0[3], double *B)
 {
     double a[2] = {P[1][0] - P[0][0], P[1][1] - P[0][1]};
     double b[2] = {P[2][0] - P[0][0], P[2][1] - P[0][1]};
@@ -95,7 +106,7 @@ static void sub_rule(const hs_layer_elem *E, const double P[3][2], const hs_tri_
         double J = hs_elem_map(&E->g, xi, eta, x, NULL, NULL);
         hs_shape6(xi, eta, N);
         kernel_eval(kernel, x0, x, G);
-        accumulate(B, N, r->p[3 * p + 2] * det * J, G);
+        accumulate(B, N, r->p[3 * p + 2] * det * J, G, kernel);
     }
 }
 
@@ -111,7 +122,7 @@ static void mid2(double m[2], const double a[2], const double b[2])
  * in two across that side, which also undoes the elongation of the tube's elements. */
 static void near_rec(const hs_layer_elem *E, const double P[3][2], const double xv[3][3],
                      const double t[3], hs_kernel kernel, const double x0[3],
-                     const hs_layer_opts *o, int depth, double B[54])
+                     const hs_layer_opts *o, int depth, double *B)
 {
     double e[3], h = 0, c[3];
     int L = 0;
@@ -142,7 +153,7 @@ static void near_rec(const hs_layer_elem *E, const double P[3][2], const double 
 /* near_rec on P, mapping its corners first. */
 static void near_start(const hs_layer_elem *E, const double P[3][2], const double t[3],
                        hs_kernel kernel, const double x0[3], const hs_layer_opts *o, int depth,
-                       double B[54])
+                       double *B)
 {
     double xv[3][3];
     for (int i = 0; i < 3; i++) hs_elem_map(&E->g, P[i][0], P[i][1], xv[i], NULL, NULL);
@@ -151,7 +162,7 @@ static void near_start(const hs_layer_elem *E, const double P[3][2], const doubl
 
 /* Duffy's collapsed coordinates on a sub-triangle whose corner P[0] is x0. */
 static void duffy(const hs_layer_elem *E, const double P[3][2], const double x0[3],
-                  const hs_layer_opts *o, double B[54])
+                  const hs_layer_opts *o, double *B)
 {
     static _Thread_local double gx[64], gw[64];
     static _Thread_local int gn;
@@ -172,13 +183,13 @@ static void duffy(const hs_layer_elem *E, const double P[3][2], const double x0[
             double J = hs_elem_map(&E->g, xi, eta, x, NULL, NULL);
             hs_shape6(xi, eta, N);
             kernel_eval(HS_KERNEL_FREE, x0, x, G);
-            accumulate(B, N, gw[i] * gw[j] * u * det * J, G);
+            accumulate(B, N, gw[i] * gw[j] * u * det * J, G, HS_KERNEL_FREE);
         }
     }
 }
 
 static void sing_rec(const hs_layer_elem *E, const double P[3][2], const double x0[3],
-                     const hs_layer_opts *o, int depth, double B[54])
+                     const hs_layer_opts *o, int depth, double *B)
 {
     double xv[3][3];
     for (int i = 0; i < 3; i++) hs_elem_map(&E->g, P[i][0], P[i][1], xv[i], NULL, NULL);
@@ -214,8 +225,8 @@ static void sing_rec(const hs_layer_elem *E, const double P[3][2], const double 
 
 static const double node_xi[6][2] = {{0, 0}, {1, 0}, {0, 1}, {0.5, 0}, {0.5, 0.5}, {0, 0.5}};
 
-void hs_layer_integrate(const hs_layer_elem *E, const double x0[3], int singular_node,
-                        hs_kernel kernel, const hs_layer_opts *o, double B[54])
+static void integrate(const hs_layer_elem *E, const double x0[3], int singular_node,
+                      hs_kernel kernel, const hs_layer_opts *o, double *B)
 {
     if (kernel == HS_KERNEL_FREE && singular_node >= 0) {
         static const double corner[3][2] = {{0, 0}, {1, 0}, {0, 1}};
@@ -249,5 +260,24 @@ void hs_layer_integrate(const hs_layer_elem *E, const double x0[3], int singular
                                  {E->g.X[3], E->g.X[4], E->g.X[5]},
                                  {E->g.X[6], E->g.X[7], E->g.X[8]}};
         near_rec(E, P, xv, t, kernel, x0, o, 0, B);
+    }
+}
+
+void hs_layer_integrate(const hs_layer_elem *E, const double x0[3], int singular_node,
+                        hs_kernel kernel, const hs_layer_opts *o, double B[54])
+{
+    if (kernel != HS_KERNEL_FREE) {
+        integrate(E, x0, singular_node, kernel, o, B);
+        return;
+    }
+    double S[36] = {0};
+    integrate(E, x0, singular_node, kernel, o, S);
+    for (int k = 0; k < 6; k++) {
+        const double *s = S + 6 * k;
+        double *b = B + 9 * k;
+        b[0] += s[0]; b[4] += s[1]; b[8] += s[2];
+        b[1] += s[3]; b[3] += s[3];
+        b[2] += s[4]; b[6] += s[4];
+        b[5] += s[5]; b[7] += s[5];
     }
 }
