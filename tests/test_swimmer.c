@@ -7,21 +7,29 @@
 #include <stdio.h>
 #include <stdlib.h>
 
-static hs_rigid_state solve(int nodes, double phase, char shape)
+static hs_rigid_state solve_hand(int nodes, double phase, char shape, int hand)
 {
     hs_swimmer_params p;
     hs_swimmer_params_preset(&p, shape);
     p.hook_model = HS_HOOK_RIGID;
     p.mesh_nodes = nodes;
     p.flag_phase = phase;
-    hs_swimmer *s;
+    p.flag_hand = hand;
+    hs_swimmer *s = NULL;
     hs_error err;
     hs_rigid_state r = {0};
     hs_bem_opts o = hs_bem_opts_default();
-    if (hs_swimmer_create(&p, &s, &err) || hs_swimmer_rigid_solve(s, &o, &r, &err))
+    if (hs_swimmer_create(&p, &s, &err) || hs_swimmer_rigid_solve(s, &o, &r, &err)) {
         printf("error: %s\n", err.msg);
+        r.U_star = NAN;
+    }
     hs_swimmer_free(s);
     return r;
+}
+
+static hs_rigid_state solve(int nodes, double phase, char shape)
+{
+    return solve_hand(nodes, phase, shape, -1);
 }
 
 /* Residuals of the balance equations, recomputed from the tractions. */
@@ -33,14 +41,16 @@ static void balances(void)
     hs_swimmer *s;
     hs_error err;
     hs_mesh m = {0};
-    hs_swimmer_create(&p, &s, &err);
-    hs_swimmer_rigid_mesh(s, &m, &err);
+    if (hs_swimmer_create(&p, &s, &err) || hs_swimmer_rigid_mesh(s, &m, &err)) {
+        hs_test(0, "build the swimmer: %s", err.msg);
+        return;
+    }
     const int N = m.n_nodes, n = 3 * N + 7;
     double *A = malloc(sizeof(double) * n * n), *x = malloc(sizeof(double) * n);
     double *w = malloc(sizeof(double) * N), *mom = malloc(sizeof(double) * 3 * N);
     hs_bem_opts o = hs_bem_opts_default();
-    hs_swimmer_rigid_assemble(s, &o, &m, A, x, &err);
-    hs_bem_solve(n, 1, A, n, x, n, &err);
+    hs_test(!hs_swimmer_rigid_assemble(s, &o, &m, A, x, &err) && !hs_bem_solve(n, 1, A, n, x, n, &err),
+            "assemble and solve the rigid-hook system");
     hs_mesh_node_weights(&m, w, mom, NULL);
     double F[3] = {0, 0, 0}, T[3] = {0, 0, 0}, Tflag = 0, Fscale = 0;
     for (int j = 0; j < N; j++) {
@@ -77,8 +87,16 @@ int main(void)
         hs_rigid_state rp = solve(550, phases[k], 'A');
         char what[96];
         snprintf(what, sizeof what, "U_star independent of the helix phase (%.1f rad)", phases[k]);
-        hs_test_rel(rp.U_star, r0.U_star, 5e-4, what);
+        hs_test_rel(rp.U_star, r0.U_star, 1e-4, what);
     }
+    /* The mirror image (z -> -z) of the left-handed swimmer is right-handed and driven
+     * by -tau^M along e^B; by linearity in tau^M the right-handed swimmer driven by
+     * +tau^M swims the other way at the same speed, with the same motor rate.  The two
+     * meshes are not exact mirror images (tube ring frames, body lattice), so they agree
+     * to the discretisation error (measured 8e-4 in U_star, 6e-5 in omega_M). */
+    hs_rigid_state rr = solve_hand(550, 0.0, 'A', +1);
+    hs_test_rel(rr.U_star, -r0.U_star, 2e-3, "right-handed helix: U_star reversed");
+    hs_test_rel(rr.omega_M, r0.omega_M, 2e-4, "right-handed helix: same omega_M");
     hs_rigid_state rb = solve(550, 0.0, 'B');
     hs_test(rb.U_star < 0 && rb.nodes > 500, "shape B swims body first (U_star = %.5f)", rb.U_star);
     balances();

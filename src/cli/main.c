@@ -154,11 +154,9 @@ static int cmd_resistance(int argc, char **argv)
     int rc = parse_args(argc, argv, 1, &a);
     if (rc || (rc = load_scene(&a, &sc))) return rc;
     hs_error err;
-    hs_swimmer *s;
-    if (hs_swimmer_create(&sc.swimmer, &s, &err)) return fail(&sc, &err);
-    double ax = s->a, bx = s->b, centre[3] = {0, 0, a.has_height ? a.height : 0};
-    int level = s->plan.body_level;
-    hs_swimmer_free(s);
+    double ax, bx, centre[3] = {0, 0, a.has_height ? a.height : 0};
+    hs_swimmer_body_axes(sc.swimmer.body_aspect, &ax, &bx); /* the body alone */
+    int level = hs_swimmer_mesh_plan(&sc.swimmer).body_level;
     if (a.has_height && a.height <= bx) {
         fprintf(stderr, "hookswim: --height %g: the body (half-width %.4g abar across its axis) would "
                         "touch or cross the wall at z = 0; expected a height > %.4g\n",

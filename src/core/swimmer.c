@@ -74,8 +74,8 @@ static hs_status check_params(const hs_swimmer_params *p, hs_error *err)
     NEED(p->flag_amplitude >= 0, "flagellum.amplitude = %g: must be >= 0", p->flag_amplitude);
     NEED(p->envelope_k >= 0, "flagellum.envelope_k = %g: must be >= 0", p->envelope_k);
     NEED(p->motor_torque > 0, "motor torque %g: must be > 0", p->motor_torque);
-    NEED(p->mesh_nodes >= 100 && p->mesh_nodes <= 20000, "mesh.nodes = %d: must be in [100, 20000]", p->mesh_nodes);
-    NEED(p->mesh_body_fraction > 0.05 && p->mesh_body_fraction < 0.95, "mesh.body_fraction = %g: must be in (0.05, 0.95)", p->mesh_body_fraction);
+    NEED(p->mesh_nodes >= 100 && p->mesh_nodes <= 8000, "mesh.nodes = %d: must be in [100, 8000] (the dense matrix of 8000 nodes takes 4.6 GB)", p->mesh_nodes);
+    NEED(p->mesh_body_fraction > 0.05 && p->mesh_body_fraction <= 0.95, "mesh.body_fraction = %g: must be in (0.05, 0.95]", p->mesh_body_fraction);
     NEED(p->mesh_around == 0 || (p->mesh_around >= 3 && p->mesh_around <= 32), "mesh.around = %d: must be 0 (automatic) or in [3, 32]", p->mesh_around);
     NEED(p->flag_pitch > 2 * p->flag_radius, "flagellum.pitch = %g is not more than twice flagellum.radius = %g: neighbouring turns of the tube would overlap", p->flag_pitch, p->flag_radius);
 #undef NEED

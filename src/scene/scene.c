@@ -59,7 +59,7 @@ static const key keys[] = {
      "turn of the helix about its own axis"},
     {"flagellum.envelope_k", K_DOUBLE, SW(envelope_k), 0, 1e3, 0, NULL, "1/abar",
      "k_E of the rigid-hook envelope E(z) = 1 - exp(-k_E^2 z^2); 0 means 2 pi/pitch"},
-    {"mesh.nodes", K_INT, SW(mesh_nodes), 100, 20000, 0, NULL, "-",
+    {"mesh.nodes", K_INT, SW(mesh_nodes), 100, 8000, 0, NULL, "-",
      "target total number of BEM nodes, body and flagellum"},
     {"mesh.body_fraction", K_DOUBLE, SW(mesh_body_fraction), 0.05, 0.95, 1, NULL, "-",
      "share of the nodes given to the cell body"},
@@ -219,7 +219,12 @@ hs_status hs_scene_load(hs_scene *sc, const char *path, const char *const *sets,
         r.f = fopen(path, "r");
         if (!r.f) return hs_error_set(err, HS_EINPUT, "%s: cannot open: %s", path, strerror(errno));
         int bad = ini_parse_stream(read_line, &r, on_entry, &r);
+        int read_failed = ferror(r.f);
         fclose(r.f);
+        if (read_failed) {
+            st = hs_error_set(err, HS_EINPUT, "%s: cannot read (a directory, or a read error)", path);
+            goto end;
+        }
         if (r.failed && r.failed <= bad) { /* the handler's error came first */
             st = err->status;
             goto end;
@@ -230,7 +235,7 @@ hs_status hs_scene_load(hs_scene *sc, const char *path, const char *const *sets,
             goto end;
         }
         if (bad < 0) {
-            st = hs_error_set(err, HS_EIO, "%s: read error", path);
+            st = hs_error_set(err, HS_ENOMEM, "%s: out of memory while reading", path);
             goto end;
         }
     }
