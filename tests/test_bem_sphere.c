@@ -14,7 +14,10 @@ static void resistance(double a, double b, int level, double R[36])
     const double c[3] = {0, 0, 0};
     hs_mesh_spheroid(a, b, c, level, 0, &m, &err);
     hs_bem_opts o = hs_bem_opts_default();
-    if (hs_bem_resistance(&m, &o, c, R, &err)) printf("error: %s\n", err.msg);
+    if (hs_bem_resistance(&m, &o, c, R, &err)) {
+        printf("error: %s\n", err.msg);
+        for (int k = 0; k < 36; k++) R[k] = NAN; /* fail every check that reads it */
+    }
     hs_mesh_clear(&m);
 }
 

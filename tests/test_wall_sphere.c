@@ -36,7 +36,10 @@ static void wall_resistance(double h, int level, double R[36])
     hs_mesh_spheroid(1, 1, c, level, 0, &m, &err);
     hs_bem_opts o = hs_bem_opts_default();
     o.wall = 1;
-    if (hs_bem_resistance(&m, &o, c, R, &err)) printf("error: %s\n", err.msg);
+    if (hs_bem_resistance(&m, &o, c, R, &err)) {
+        printf("error: %s\n", err.msg);
+        for (int k = 0; k < 36; k++) R[k] = NAN; /* fail every check that reads it */
+    }
     hs_mesh_clear(&m);
 }
 

@@ -12,7 +12,7 @@
 hs_layer_opts hs_layer_opts_default(void)
 {
     return (hs_layer_opts){
-        .eta_far = 3.0, .eta_near = 1.0, .max_aspect = 2.5, .max_depth = 24, .n_duffy = 8};
+        .eta_far = 6.0, .eta_near = 1.0, .max_aspect = 2.5, .max_depth = 24, .n_duffy = 8};
 }
 
 /* Shape functions at the points of the two cached rules (the same for every element). */
@@ -48,6 +48,17 @@ void hs_layer_elem_init(hs_layer_elem *E, const hs_elem_geom *g)
     for (int p = 0; p < 16; p++) {
         double J = hs_elem_map(g, r16->p[3 * p], r16->p[3 * p + 1], E->q16[p], NULL, NULL);
         E->q16[p][3] = r16->p[3 * p + 2] * J;
+    }
+    memset(E->s7, 0, sizeof E->s7);
+    memset(E->w7, 0, sizeof E->w7); /* the eighth point is padding of weight 0 */
+    for (int p = 0; p < 7; p++)
+        for (int d = 0; d < 3; d++) E->s7[d][p] = E->q7[p][d];
+    for (int d = 0; d < 3; d++) E->s7[d][7] = E->q7[0][d]; /* padding: point 0 again */
+    for (int p = 0; p < 16; p++)
+        for (int d = 0; d < 3; d++) E->s16[d][p] = E->q16[p][d];
+    for (int k = 0; k < 6; k++) {
+        for (int p = 0; p < 7; p++) E->w7[k][p] = E->q7[p][3] * N7[p][k];
+        for (int p = 0; p < 16; p++) E->w16[k][p] = E->q16[p][3] * N16[p][k];
     }
 }
 
@@ -90,6 +101,31 @@ static void cached_rule(const double (*q)[4], const double (*N)[6], int n, hs_ke
         kernel_eval(kernel, x0, q[p], G);
         accumulate(B, N[p], q[p][3], G, kernel);
     }
+}
+
+/* The cached rule of n points (n = 8 or 16, a multiple of the vector width) for the
+ * Stokeslet, in loops the compiler vectorises: the six distinct components of G at
+ * every point, then B_k,m += sum_p w_kp G_m(p). */
+static void cached_free(const double (*s)[16], const double (*w)[16], int n, const double x0[3],
+                        double *B)
+{
+    double g[6][16];
+    for (int p = 0; p < n; p++) {
+        double dx = x0[0] - s[0][p], dy = x0[1] - s[1][p], dz = x0[2] - s[2][p];
+        double ir = 1.0 / sqrt(dx * dx + dy * dy + dz * dz), ir3 = ir * ir * ir;
+        g[0][p] = ir + dx * dx * ir3;
+        g[1][p] = ir + dy * dy * ir3;
+        g[2][p] = ir + dz * dz * ir3;
+        g[3][p] = dx * dy * ir3;
+        g[4][p] = dx * dz * ir3;
+        g[5][p] = dy * dz * ir3;
+    }
+    for (int k = 0; k < 6; k++)
+        for (int m = 0; m < 6; m++) {
+            double acc = 0;
+            for (int p = 0; p < n; p++) acc += w[k][p] * g[m][p];
+            B[6 * k + m] += acc;
+        }
 }
 
 /* A rule on the parametric sub-triangle P (3 points of 2). */
@@ -251,9 +287,11 @@ static void integrate(const hs_layer_elem *E, const double x0[3], int singular_n
     double t[3] = {x0[0], x0[1], kernel == HS_KERNEL_IMAGE ? -x0[2] : x0[2]};
     double d = hs_v3_dist(t, E->centroid);
     if (d >= o->eta_far * E->size) {
-        cached_rule((const double (*)[4])E->q7, (const double (*)[6])N7, 7, kernel, x0, B);
+        if (kernel == HS_KERNEL_FREE) cached_free((const double (*)[16])E->s7, (const double (*)[16])E->w7, 8, x0, B);
+        else cached_rule((const double (*)[4])E->q7, (const double (*)[6])N7, 7, kernel, x0, B);
     } else if (d >= o->eta_near * E->size) {
-        cached_rule((const double (*)[4])E->q16, (const double (*)[6])N16, 16, kernel, x0, B);
+        if (kernel == HS_KERNEL_FREE) cached_free((const double (*)[16])E->s16, (const double (*)[16])E->w16, 16, x0, B);
+        else cached_rule((const double (*)[4])E->q16, (const double (*)[6])N16, 16, kernel, x0, B);
     } else {
         static const double P[3][2] = {{0, 0}, {1, 0}, {0, 1}};
         const double xv[3][3] = {{E->g.X[0], E->g.X[1], E->g.X[2]},

@@ -49,7 +49,7 @@ hs_mesh_plan hs_swimmer_mesh_plan(const hs_swimmer_params *p)
     double nb = p->mesh_body_fraction * N;
     m.body_level = (int)lround(sqrt(fmax(nb - 2, 40) / 40.0));
     if (m.body_level < 1) m.body_level = 1;
-    m.around = p->mesh_around > 0 ? p->mesh_around : (int)lround(4.0 * sqrt(N / 550.0));
+    m.around = p->mesh_around > 0 ? p->mesh_around : (int)lround(3.0 * sqrt(N / 550.0));
     if (m.around < 3) m.around = 3;
     int nf = N - hs_mesh_spheroid_nodes(m.body_level) - 2 * (m.around + 1);
     int rings = (int)lround((double)nf / (2 * m.around));

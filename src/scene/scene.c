@@ -64,7 +64,7 @@ static const key keys[] = {
     {"mesh.body_fraction", K_DOUBLE, SW(mesh_body_fraction), 0.05, 0.95, 1, NULL, "-",
      "share of the nodes given to the cell body"},
     {"mesh.around", K_INT, SW(mesh_around), 0, 32, 0, NULL, "-",
-     "elements round the flagellum tube (0: 4 sqrt(nodes/550), at least 3)"},
+     "elements round the flagellum tube (0: 3 sqrt(nodes/550), at least 3)"},
     {"quadrature.eta_far", K_DOUBLE, QD(eta_far), 0.5, 100, 0, NULL, "-",
      "7-point rule beyond this many element sizes"},
     {"quadrature.eta_near", K_DOUBLE, QD(eta_near), 0.2, 100, 0, NULL, "-",
