@@ -37,6 +37,7 @@ add_library(hookswim_core STATIC
   src/core/layer.c
   src/core/bem.c
   src/core/helix.c
+  src/core/rod.c
   src/core/swimmer.c)
 target_include_directories(hookswim_core PUBLIC include)
 target_link_libraries(hookswim_core PUBLIC PkgConfig::LAPACKE PkgConfig::OPENBLAS m)
