@@ -9,9 +9,11 @@
  *
  *     k1' = (n.d2)/EI - k2 k3 (Gamma - 1),  k2' = -(n.d1)/EI + k1 k3 (Gamma - 1),  k3' = 0,
  *
- * and m(L) = m(0) - X x n exactly (X = x(L) - x(0)).  With these signs the hook pulls
- * the cell body with n and turns it with m(0) (paper Eq. 15: F^B = n^B, tau^B = m^B),
- * and an external force f applied at s = L (a free end loaded by f) is n = f.
+ * and m(L) = m(0) - X x n, X = x(L) - x(0) (the RK4 solution keeps this to its own
+ * truncation error, 2e-10 relative at 64 steps in the test).  With these signs the hook
+ * pulls the cell body with n and turns it with m(0) (paper Eq. 15: F^B = n^B,
+ * tau^B = m^B), and the flagellum (or any load at s = L) applies n and m(L) to the rod's
+ * far end: a free end loaded by a force f alone has n = f and m(L) = 0.
  *
  * Units.  Any consistent set: EI is force x length^2, n a force, m a moment, lengths
  * in the unit of `length`.  In the swimmer's scene units (swimmer.h) EI = k^H tau^M L^H.

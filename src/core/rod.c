@@ -49,10 +49,12 @@ static double frame_defect(const double D[9])
     return e;
 }
 
-/* Replaces D by its polar factor (Newton-Schulz); D must be near a rotation. */
+/* Replaces D by its polar factor (Newton-Schulz); D must be near a rotation.  One
+ * iteration takes a drift of 1e-8 to rounding; 1e-15 is just above rounding's floor, so
+ * the loop stops there instead of running out its iterations. */
 static void project(double D[9])
 {
-    for (int it = 0; it < 8 && frame_defect(D) > 2e-16; it++) {
+    for (int it = 0; it < 8 && frame_defect(D) > 1e-15; it++) {
         double G[9], T[9];
         for (int i = 0; i < 3; i++)
             for (int j = 0; j < 3; j++)
