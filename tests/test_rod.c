@@ -318,6 +318,18 @@ static void large_cantilever(void)
         snprintf(what, sizeof what, "large cantilever P L^2/EI = %g, tip angle phi0 (rad)",
                  alphas[a]);
         hs_test_rel(atan2(-e.D[7], e.D[6]), phi0, 1e-8, what);
+        if (a == 2) {
+            /* the same cantilever at 64 steps: 4^4 = 256 times the error */
+            hs_rod_params p64 = params(EI, 1.0, L, 64);
+            double n[3] = {0, -alphas[a] * EI / (L * L), 0};
+            hs_rod_end e64;
+            int it = cantilever(&p64, d0, n, m0, &e64);
+            double e1 = fabs(-e.X[1] / L - delta), e0 = fabs(-e64.X[1] / L - delta);
+            hs_test(it >= 0 && e0 / e1 > 200 && e0 / e1 < 320,
+                    "large cantilever P L^2/EI = 5, deflection error 64 -> 256 steps: %.2e -> %.2e "
+                    "(ratio %.0f, RK4: 256)",
+                    e0, e1, e0 / e1);
+        }
     }
 }
 

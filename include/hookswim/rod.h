@@ -60,7 +60,8 @@ hs_rod_params hs_rod_params_default(void);
  * d3 each.  The directors are kept orthonormal by projecting onto the rotations after
  * every step (rod.c says why).
  * Errors: HS_EINPUT (bad parameter, non-finite load, d0 not a right-handed orthonormal
- * frame), HS_EFAIL (a step too coarse for the curvature: increase steps). */
+ * frame), HS_EFAIL (a step too coarse for the curvature, or a non-finite result:
+ * increase steps; xs and ds hold the samples computed before the failure). */
 hs_status hs_rod_shoot(const hs_rod_params *p, const double d0[9], const double n[3],
                        const double m0[3], hs_rod_end *end, double *xs, double *ds, hs_error *err);
 
