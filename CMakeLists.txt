@@ -38,7 +38,10 @@ add_library(hookswim_core STATIC
   src/core/bem.c
   src/core/helix.c
   src/core/rod.c
-  src/core/swimmer.c)
+  src/core/swimmer.c
+  src/core/dynamics.c
+  src/core/steady.c
+  src/core/stepper.c)
 target_include_directories(hookswim_core PUBLIC include)
 target_link_libraries(hookswim_core PUBLIC PkgConfig::LAPACKE PkgConfig::OPENBLAS m)
 

@@ -34,6 +34,15 @@ hs_bem_opts hs_bem_opts_default(void);
 hs_status hs_bem_assemble(const hs_mesh *m, const hs_bem_opts *o, double *A, int lda,
                           hs_error *err);
 
+/* Adds to A (layout as above) the integrals for the collocation nodes of part row_part
+ * against the elements of part elem_part (-1: all), without deflation: a block of the
+ * matrix, for callers that keep the blocks that do not change. */
+hs_status hs_bem_assemble_parts(const hs_mesh *m, const hs_bem_opts *o, int row_part,
+                                int elem_part, double *A, int lda, hs_error *err);
+
+/* Adds the deflation term of part `part` (-1: every part) to A. */
+hs_status hs_bem_deflate(const hs_mesh *m, int part, double *A, int lda, hs_error *err);
+
 /* Solves A X = B in place (column-major, n x nrhs) with LAPACK's dgesv. */
 hs_status hs_bem_solve(int n, int nrhs, double *A, int lda, double *B, int ldb, hs_error *err);
 

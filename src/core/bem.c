@@ -20,26 +20,34 @@ static int local_index(const int *el, int i)
     return -1;
 }
 
-hs_status hs_bem_assemble(const hs_mesh *m, const hs_bem_opts *o, double *A, int lda,
-                          hs_error *err)
+static hs_status check_wall(const hs_mesh *m, const hs_bem_opts *o, hs_error *err)
 {
-    const int N = m->n_nodes;
-    const double c = 1.0 / (8.0 * M_PI);
-    if (lda < 3 * N) return hs_error_set(err, HS_EFAIL, "bem: leading dimension too small");
     if (o->wall)
-        for (int i = 0; i < N; i++)
+        for (int i = 0; i < m->n_nodes; i++)
             if (!(m->x[3 * i + 2] > 0))
                 return hs_error_set(err, HS_EINPUT,
                                     "bem: node %d is at z = %g, on or below the wall z = 0", i,
                                     m->x[3 * i + 2]);
-    for (int col = 0; col < 3 * N; col++) memset(A + (size_t)col * lda, 0, sizeof(double) * 3 * N);
+    return HS_OK;
+}
+
+hs_status hs_bem_assemble_parts(const hs_mesh *m, const hs_bem_opts *o, int row_part,
+                                int elem_part, double *A, int lda, hs_error *err)
+{
+    const int N = m->n_nodes;
+    const double c = 1.0 / (8.0 * M_PI);
+    if (lda < 3 * N) return hs_error_set(err, HS_EFAIL, "bem: leading dimension too small");
+    hs_status st = check_wall(m, o, err);
+    if (st) return st;
     for (int e = 0; e < m->n_elems; e++) {
+        if (elem_part >= 0 && m->elem_part[e] != elem_part) continue;
         const int *el = m->elem + 6 * e;
         hs_elem_geom g;
         hs_layer_elem E;
         hs_mesh_elem_geom(m, e, &g);
         hs_layer_elem_init(&E, &g);
         for (int i = 0; i < N; i++) {
+            if (row_part >= 0 && m->node_part[i] != row_part) continue;
             double B[54] = {0};
             const double *x0 = m->x + 3 * i;
             hs_layer_integrate(&E, x0, local_index(el, i), HS_KERNEL_FREE, &o->layer, B);
@@ -53,7 +61,12 @@ hs_status hs_bem_assemble(const hs_mesh *m, const hs_bem_opts *o, double *A, int
             }
         }
     }
-    if (o->no_deflation) return HS_OK;
+    return HS_OK;
+}
+
+hs_status hs_bem_deflate(const hs_mesh *m, int part, double *A, int lda, hs_error *err)
+{
+    const int N = m->n_nodes;
     double *n = malloc(sizeof(double) * 3 * N), *nw = malloc(sizeof(double) * 3 * N),
            *w = malloc(sizeof(double) * N);
     if (!n || !nw || !w) {
@@ -66,6 +79,7 @@ hs_status hs_bem_assemble(const hs_mesh *m, const hs_bem_opts *o, double *A, int
     for (int i = 0; i < N; i++)
         if (m->node_part[i] + 1 > n_parts) n_parts = m->node_part[i] + 1;
     for (int p = 0; p < n_parts; p++) {
+        if (part >= 0 && p != part) continue;
         double S = hs_mesh_area(m, p);
         if (!(S > 0)) continue;
         double alpha = sqrt(S / (4 * M_PI)) / S;
@@ -82,6 +96,17 @@ hs_status hs_bem_assemble(const hs_mesh *m, const hs_bem_opts *o, double *A, int
     }
     free(n); free(nw); free(w);
     return HS_OK;
+}
+
+hs_status hs_bem_assemble(const hs_mesh *m, const hs_bem_opts *o, double *A, int lda,
+                          hs_error *err)
+{
+    const int N = m->n_nodes;
+    if (lda < 3 * N) return hs_error_set(err, HS_EFAIL, "bem: leading dimension too small");
+    for (int col = 0; col < 3 * N; col++) memset(A + (size_t)col * lda, 0, sizeof(double) * 3 * N);
+    hs_status st = hs_bem_assemble_parts(m, o, -1, -1, A, lda, err);
+    if (st || o->no_deflation) return st;
+    return hs_bem_deflate(m, -1, A, lda, err);
 }
 
 hs_status hs_bem_solve(int n, int nrhs, double *A, int lda, double *B, int ldb, hs_error *err)

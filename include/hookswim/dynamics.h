@@ -1,0 +1,90 @@
+/* dynamics.h - the swimmer with the elastic (Kirchhoff) hook: the coupled system of the
+ * boundary integral equation and the hook (paper Eqs. 1, 2, 12-15) with the motor
+ * condition m_3^B = -tau^M, in unbounded fluid.
+ *
+ * Everything here is in the body frame of swimmer.h (x^B at the origin, e^B = +x,
+ * e^perp = +y).  The hook's frame at the body end is
+ *     d3^B = e^B,  d1^B = cos(phi) e^perp + sin(phi) e^B x e^perp,  d2^B = d3^B x d1^B,
+ * and the hook state is given by the components of n^B and m^B in that frame (the rod's
+ * response depends on them only), so m[2] = -tau^M is the motor condition and the
+ * unknown rates are ndot (3), mdot_1, mdot_2.
+ *
+ * The flagellum is attached rigidly to the hook's far end: its centreline starts at x^T
+ * with tangent d3^T, and the helix's radial direction at its start is d1^T.
+ *
+ * Kinematics of a flagellum point x (paper Eq. 12 with the hook frame spinning at
+ * omega^B = Omega^B + omega^M e^B):
+ *     u = U^B + Omega^B x x + omega^M e^B x x + dX + dTheta x (x - x^T),
+ * dX and dTheta the far end's displacement and rotation rates due to ndot and mdot
+ * (rod.h's linearisation).  (Paper Eq. 14 writes Omega^T x (x^B - x^T) in U^T, which
+ * would turn the flagellum about x^T instead of x^B under the motor; we follow the
+ * kinematics: Omega^H in its place.)
+ *
+ * Cost: the matrix blocks within the body and within the flagellum do not change in
+ * their own frames (G(Qx, Qy) = Q G Q^T); they are assembled once and only rotated;
+ * the body-flagellum blocks are assembled at every evaluation.
+ */
+#ifndef HOOKSWIM_DYNAMICS_H
+#define HOOKSWIM_DYNAMICS_H
+
+#include "hookswim/bem.h"
+#include "hookswim/error.h"
+#include "hookswim/swimmer.h"
+
+typedef struct hs_hook_state {
+    double n[3]; /* n^B in the frame d_i^B, tau^M/abar */
+    double m[3]; /* m^B in the frame d_i^B, tau^M; m[2] = -tau^M */
+    double phi;  /* phi^H, rad */
+} hs_hook_state;
+
+/* The hook and flagellum placed by a hook state (body frame). */
+typedef struct hs_hook_pose {
+    double dB[9];  /* rows d1^B, d2^B, d3^B */
+    double XT[3];  /* x^T - x^B, abar */
+    double DT[9];  /* rows d_i^T */
+    double mT[3];  /* m(L^H) */
+    double R[9];   /* flagellum frame to body frame: x = R y + t (row-major) */
+    double t[3];
+    double eT[3];  /* axis of the helix, e^T */
+    double psi;    /* alignment angle between e^B and e^T, rad */
+} hs_hook_pose;
+
+/* Instantaneous rates (body frame; per tau-bar). */
+typedef struct hs_rates {
+    double U[3];     /* U^B */
+    double Omega[3]; /* Omega^B */
+    double ndot[3];  /* d n_i / dt of the components in d_i^B */
+    double mdot[3];  /* likewise; mdot[2] = 0 by the motor condition */
+    double omega_M;  /* motor rate */
+    double hook_dX[3];     /* velocity of x^T relative to the hook's base frame, abar/tau */
+    double hook_dTheta[3]; /* spin of the far end relative to it, Omega^H, rad/tau */
+} hs_rates;
+
+typedef struct hs_dynamics hs_dynamics;
+
+/* Builds the meshes and the fixed matrix blocks for swimmer s (any hook.model; the
+ * flagellum is the constant-amplitude helix of the Kirchhoff model).  *out is freed with
+ * hs_dynamics_free. */
+hs_status hs_dynamics_create(const hs_swimmer *s, const hs_bem_opts *o, hs_dynamics **out,
+                             hs_error *err);
+void hs_dynamics_free(hs_dynamics *d);
+
+/* Solves the hook for state h and places the flagellum.  xs (3 (steps + 1) doubles, or
+ * NULL) receives the hook centreline in the body frame. */
+hs_status hs_dynamics_pose(const hs_dynamics *d, const hs_hook_state *h, hs_hook_pose *pose,
+                           double *xs, hs_error *err);
+
+/* Number of RK4 steps along the hook (the length of xs is 3 (steps + 1)). */
+int hs_dynamics_hook_steps(const hs_dynamics *d);
+
+/* The rates at hook state h: one solve of the 3N + 12 system.  Fails with HS_EINPUT
+ * when the flagellum would reach into the body. */
+hs_status hs_dynamics_rates(hs_dynamics *d, const hs_hook_state *h, hs_rates *r, hs_error *err);
+
+/* Timings of the last hs_dynamics_rates, seconds: rod, assembly, LU + solve. */
+void hs_dynamics_timings(const hs_dynamics *d, double t[3]);
+
+/* The swimmer it was built for. */
+const hs_swimmer *hs_dynamics_swimmer(const hs_dynamics *d);
+
+#endif

@@ -1,0 +1,229 @@
+/* stepper.c - implicit time stepping of the elastic-hook swimmer. */
+#include "hookswim/stepper.h"
+
+#include "hookswim/vec3.h"
+
+#include <lapacke.h>
+#include <math.h>
+#include <string.h>
+
+hs_stepper_opts hs_stepper_opts_default(void)
+{
+    return (hs_stepper_opts){.dt = 0.005, .duration = 1.0, .tol = 1e-7, .max_newton = 12};
+}
+
+hs_status hs_state_init(hs_dynamics *d, const double x0[3], const double Q0[9],
+                        const hs_hook_state *h, hs_state *s, hs_error *err)
+{
+    memset(s, 0, sizeof *s);
+    hs_v3_copy(s->x, x0);
+    memcpy(s->Q, Q0, sizeof s->Q);
+    s->h = *h;
+    s->h.m[2] = -hs_dynamics_swimmer(d)->p.motor_torque;
+    hs_status st = hs_dynamics_rates(d, &s->h, &s->r, err);
+    if (!st) st = hs_dynamics_pose(d, &s->h, &s->pose, NULL, err);
+    return st;
+}
+
+static void rates5(const hs_rates *r, double f[5])
+{
+    f[0] = r->ndot[0]; f[1] = r->ndot[1]; f[2] = r->ndot[2];
+    f[3] = r->mdot[0]; f[4] = r->mdot[1];
+}
+
+/* The implicit residual G(z) = z - z0 - dt (ndot(z); (mdot0 + mdot(z))/2). */
+static void residual(const double z[5], const double z0[5], const double f0[5], const double f[5],
+                     double dt, double G[5])
+{
+    for (int k = 0; k < 3; k++) G[k] = z[k] - z0[k] - dt * f[k];
+    for (int k = 3; k < 5; k++) G[k] = z[k] - z0[k] - 0.5 * dt * (f0[k] + f[k]);
+}
+
+static void scales(const hs_dynamics *d, const double z[5], double sc[5])
+{
+    const hs_swimmer_params *p = &hs_dynamics_swimmer(d)->p;
+    double L = p->hook_length, EI = p->hook_stiffness * p->motor_torque * L;
+    double nn = sqrt(z[0] * z[0] + z[1] * z[1] + z[2] * z[2]);
+    double mm = sqrt(z[3] * z[3] + z[4] * z[4] + p->motor_torque * p->motor_torque);
+    double S = fmax(nn * L, fmax(mm, EI / L));
+    for (int k = 0; k < 5; k++) sc[k] = k < 3 ? S / L : S;
+}
+
+static hs_status eval(hs_dynamics *d, const double z[5], double phi, hs_rates *r, hs_error *err)
+{
+    hs_hook_state h = {{z[0], z[1], z[2]}, {z[3], z[4], -hs_dynamics_swimmer(d)->p.motor_torque}, phi};
+    return hs_dynamics_rates(d, &h, r, err);
+}
+
+/* df/dz by central differences (row-major 5 x 5). */
+static hs_status rate_jacobian(hs_dynamics *d, const double z[5], double phi, double J[25], hs_error *err)
+{
+    double sc[5];
+    scales(d, z, sc);
+    for (int c = 0; c < 5; c++) {
+        double zp[5], zm[5], fp[5], fm[5];
+        hs_rates r;
+        memcpy(zp, z, sizeof zp);
+        memcpy(zm, z, sizeof zm);
+        double h = 1e-4 * sc[c];
+        zp[c] += h;
+        zm[c] -= h;
+        hs_status st = eval(d, zp, phi, &r, err);
+        if (st) return st;
+        rates5(&r, fp);
+        if ((st = eval(d, zm, phi, &r, err))) return st;
+        rates5(&r, fm);
+        for (int k = 0; k < 5; k++) J[5 * k + c] = (fp[k] - fm[k]) / (2 * h);
+    }
+    return HS_OK;
+}
+
+/* Q <- Q R[w] (w a body-frame rotation vector) */
+static void rotate_body(double Q[9], const double w[3])
+{
+    double R[9];
+    hs_m3_rotation(R, w);
+    hs_m3_mul(Q, Q, R);
+}
+
+hs_status hs_run(hs_dynamics *d, hs_state *s, const hs_stepper_opts *o, hs_observer obs,
+                 void *user, hs_error *err)
+{
+    double J[25];
+    int have_jacobian = 0, cuts = 0, have_prev = 0;
+    double zprev[5] = {0}, dtprev = 0;
+    double h = o->dt; /* the step: o->dt, cut by 4 where Newton fails, doubled back after */
+    if (obs && obs(s, user)) return HS_OK;
+    while (s->t < o->duration - 1e-12 * o->duration) {
+        const double dt = fmin(h, o->duration - s->t);
+        const double z0[5] = {s->h.n[0], s->h.n[1], s->h.n[2], s->h.m[0], s->h.m[1]};
+        double f0[5], z[5], f[5], G[5], sc[5];
+        rates5(&s->r, f0);
+        /* Newton from z0 (an explicit predictor is unstable for the stiff hook).  phi is
+         * held at its explicit prediction during the iteration: the rates depend on it
+         * only through the discretised body's small departure from axial symmetry. */
+        memcpy(z, z0, sizeof z);
+        if (have_prev) /* on the slow manifold the hook state is smooth: extrapolate */
+            for (int k = 0; k < 5; k++) z[k] = z0[k] + (z0[k] - zprev[k]) * dt / dtprev;
+        const double phi = s->h.phi + dt * s->r.omega_M;
+        hs_rates r = s->r;
+        int it = 0, converged = 0, fresh = 0;
+        hs_status st0 = eval(d, z, phi, &r, err);
+        if (st0) return st0;
+        for (; it < o->max_newton; it++) {
+            hs_status st = HS_OK;
+            rates5(&r, f);
+            residual(z, z0, f0, f, dt, G);
+            if (!have_jacobian || (it >= 5 && !fresh)) { /* slow convergence: renew J */
+                if ((st = rate_jacobian(d, z, phi, J, err))) return st;
+                have_jacobian = 1;
+                fresh = 1;
+                s->jacobians++;
+            }
+            double M[25], dz[5];
+            lapack_int ipiv[5];
+            for (int k = 0; k < 5; k++)
+                for (int c = 0; c < 5; c++)
+                    M[5 * k + c] = (k == c) - dt * (k < 3 ? 1.0 : 0.5) * J[5 * k + c];
+            for (int k = 0; k < 5; k++) dz[k] = -G[k];
+            if (LAPACKE_dgesv(LAPACK_ROW_MAJOR, 5, 1, M, 5, ipiv, dz, 1))
+                return hs_error_set(err, HS_ESING, "stepper: singular Newton matrix at t = %g", s->t);
+            scales(d, z, sc);
+            double upd = 0;
+            for (int k = 0; k < 5; k++) upd = fmax(upd, fabs(dz[k]) / sc[k]);
+            /* damping: a far start (a hook out of its quasi-static balance) makes the
+             * linear model poor; accept a step only where the hook is valid and the
+             * residual falls, halving it otherwise */
+            double gn = 0;
+            for (int k = 0; k < 5; k++) gn += (G[k] / sc[k]) * (G[k] / sc[k]);
+            double lam = upd > 0.2 ? 0.2 / upd : 1.0;
+            int ok = 0;
+            for (int ls = 0; ls < 12 && !ok; ls++, lam *= 0.5) {
+                double zt[5], ft[5], Gt[5];
+                hs_rates rt;
+                hs_error e2;
+                for (int k = 0; k < 5; k++) zt[k] = z[k] + lam * dz[k];
+                if (eval(d, zt, phi, &rt, &e2)) continue;
+                rates5(&rt, ft);
+                residual(zt, z0, f0, ft, dt, Gt);
+                double gt = 0;
+                for (int k = 0; k < 5; k++) gt += (Gt[k] / sc[k]) * (Gt[k] / sc[k]);
+                if (gt < gn || lam * upd < o->tol) {
+                    /* Broyden's update of the rate Jacobian from the secant just taken */
+                    double dzz = 0, sdz[5], res5[5];
+                    for (int k = 0; k < 5; k++) {
+                        sdz[k] = (zt[k] - z[k]) / sc[k];
+                        dzz += sdz[k] * sdz[k];
+                    }
+                    for (int k = 0; k < 5; k++) {
+                        res5[k] = ft[k] - f[k];
+                        for (int c = 0; c < 5; c++) res5[k] -= J[5 * k + c] * (zt[c] - z[c]);
+                    }
+                    if (dzz > 0)
+                        for (int k = 0; k < 5; k++)
+                            for (int c = 0; c < 5; c++) J[5 * k + c] += res5[k] * sdz[c] / (dzz * sc[c]);
+                    memcpy(z, zt, sizeof z);
+                    r = rt;
+                    ok = 1;
+                    fresh = 0; /* the Jacobian is now from another point */
+                }
+            }
+            if (!ok) {
+                if (!fresh) { /* an old Jacobian may be the cause: renew it and retry */
+                    if ((st = rate_jacobian(d, z, phi, J, err))) return st;
+                    fresh = 1;
+                    s->jacobians++;
+                    continue;
+                }
+                break;
+            }
+            upd *= lam * 2; /* the step taken */
+            if (upd < o->tol) {
+                converged = 1;
+                it++;
+                break;
+            }
+        }
+        if (!converged) {
+            if (have_prev) { /* first retry without the extrapolation */
+                have_prev = 0;
+                continue;
+            }
+            if (dt > 1e-6 * o->dt) {
+                h = dt / 4;
+                cuts++;
+                have_jacobian = 0;
+                continue;
+            }
+            return hs_error_set(err, HS_EMAXITER,
+                                "stepper: Newton did not converge at t = %g even with dt = %g: the hook "
+                                "state is out of the model's reach (unstable hook?)", s->t, dt);
+        }
+        if (h < o->dt) h = fmin(2 * h, o->dt);
+        hs_status st;
+        /* the body: trapezoidal in the lab frame for x^B, body-frame rotation for Q */
+        double w[3], u0[3], u1[3], Qn[9];
+        for (int a = 0; a < 3; a++) w[a] = 0.5 * dt * (s->r.Omega[a] + r.Omega[a]);
+        memcpy(Qn, s->Q, sizeof Qn);
+        rotate_body(Qn, w);
+        hs_m3_apply(u0, s->Q, s->r.U);
+        hs_m3_apply(u1, Qn, r.U);
+        for (int a = 0; a < 3; a++) s->x[a] += 0.5 * dt * (u0[a] + u1[a]);
+        memcpy(s->Q, Qn, sizeof Qn);
+        memcpy(zprev, z0, sizeof zprev);
+        dtprev = dt;
+        have_prev = 1;
+        s->h.n[0] = z[0]; s->h.n[1] = z[1]; s->h.n[2] = z[2];
+        s->h.m[0] = z[3]; s->h.m[1] = z[4];
+        s->h.phi += 0.5 * dt * (s->r.omega_M + r.omega_M);
+        s->r = r;
+        s->t += dt;
+        s->step++;
+        s->newton = it;
+        s->dt = dt;
+        s->cuts = cuts;
+        if ((st = hs_dynamics_pose(d, &s->h, &s->pose, NULL, err))) return st;
+        if (obs && obs(s, user)) return HS_OK;
+    }
+    return HS_OK;
+}

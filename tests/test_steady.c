@@ -1,0 +1,112 @@
+/* Steady states of the elastic hook: Newton converges; at the steady state the coupled
+ * BEM-hook system agrees with the rigid-swimmer solve of the same geometry (the hook
+ * rates vanish, so the flagellum turns rigidly with the motor); the rates do not depend
+ * on the hook's phase; Gamma leaves the steady state unchanged. */
+#include "hookswim/steady.h"
+#include "hookswim/vec3.h"
+#include "test_util.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static hs_swimmer *make(double kH, double gamma, int nodes)
+{
+    hs_swimmer_params p;
+    hs_swimmer_params_preset(&p, 'A');
+    p.hook_model = HS_HOOK_KIRCHHOFF;
+    p.hook_stiffness = kH;
+    p.hook_gamma = gamma;
+    p.mesh_nodes = nodes;
+    hs_swimmer *s = NULL;
+    hs_error err;
+    if (hs_swimmer_create(&p, &s, &err)) printf("error: %s\n", err.msg);
+    return s;
+}
+
+/* The rigid-swimmer system on the posed geometry of a steady state. */
+static void rigid_check(hs_dynamics *d, const hs_swimmer *s, const hs_steady *st)
+{
+    hs_mesh m = {0};
+    hs_error err;
+    hs_mesh flag = {0};
+    hs_mesh_append(&m, &s->body, &err);
+    hs_mesh_append(&flag, &s->flag, &err);
+    hs_mesh_transform(&flag, 1, st->pose.R, st->pose.t);
+    hs_mesh_append(&m, &flag, &err);
+    const int n = 3 * m.n_nodes + 7;
+    double *A = malloc(sizeof(double) * n * n), *x = malloc(sizeof(double) * n);
+    hs_bem_opts o = hs_bem_opts_default();
+    hs_rigid_state r = {0};
+    if (hs_swimmer_rigid_assemble(s, &o, &m, A, x, &err) || hs_bem_solve(n, 1, A, n, x, n, &err))
+        printf("error: %s\n", err.msg);
+    hs_swimmer_rigid_unpack(x, m.n_nodes, &r);
+    double du = 0, dw = 0;
+    for (int a = 0; a < 3; a++) {
+        du = fmax(du, fabs(r.U[a] - st->r.U[a]));
+        dw = fmax(dw, fabs(r.Omega[a] - st->r.Omega[a]));
+    }
+    hs_test(du < 1e-6 * hs_v3_norm(r.U) && dw < 1e-6 * hs_v3_norm(r.Omega),
+            "steady state = rigid swimmer of the same shape: |dU| %.1e, |dOmega| %.1e", du, dw);
+    hs_test_rel(st->r.omega_M, r.omega_M, 1e-6, "steady omega_M against the rigid solve");
+    (void)d;
+    free(A);
+    free(x);
+    hs_mesh_clear(&m);
+    hs_mesh_clear(&flag);
+}
+
+int main(void)
+{
+    const int nodes = 300;
+    hs_error err;
+    hs_swimmer *s = make(1.0, 1.0, nodes);
+    hs_dynamics *d = NULL;
+    hs_bem_opts o = hs_bem_opts_default();
+    if (!s || hs_dynamics_create(s, &o, &d, &err)) {
+        printf("error: %s\n", err.msg);
+        return 1;
+    }
+    /* rates in the hook frame do not depend on the hook's phase */
+    hs_hook_state h = {{0.1, 0.2, -0.1}, {0.5, -0.2, -1.0}, 0.0}, h2 = h;
+    h2.phi = 1.3;
+    hs_rates r1, r2;
+    hs_dynamics_rates(d, &h, &r1, &err);
+    hs_dynamics_rates(d, &h2, &r2, &err);
+    double dn = 0;
+    for (int a = 0; a < 3; a++) dn = fmax(dn, fabs(r1.ndot[a] - r2.ndot[a]) / hs_v3_norm(r1.ndot));
+    hs_test(dn < 1e-6, "hook rates independent of the hook phase phi (%.1e)", dn);
+    hs_test_rel(r2.omega_M, r1.omega_M, 1e-8, "omega_M independent of phi");
+
+    hs_steady st;
+    hs_steady_opts so = hs_steady_opts_default();
+    hs_hook_state guess = {{0, 0, 0}, {0.3, 0, -1}, 0};
+    hs_status rc = hs_steady_solve(d, &guess, &so, &st, &err);
+    printf("k^H = 1: psi* = %.5f, U* = %.5f, Lambda = %.4f, %d iterations, %d solves, residual %.1e\n",
+           st.psi_star, st.U_star, st.Lambda, st.iterations, st.evaluations, st.residual);
+    hs_test(rc == HS_OK && st.converged, "Newton converges at k^H = 1 (%s)", rc ? err.msg : "ok");
+    hs_test(st.Lambda < 0, "k^H = 1 is stable: Lambda = %.3f < 0", st.Lambda);
+    hs_test(fabs(st.h.m[2] + 1.0) < 1e-15, "motor condition m3 = -tau^M exact");
+    rigid_check(d, s, &st);
+
+    /* Gamma: the paper finds no more than 0.002 % change from 0.5 to 32 */
+    const double gammas[2] = {0.5, 32};
+    for (int k = 0; k < 2; k++) {
+        hs_swimmer *sg = make(1.0, gammas[k], nodes);
+        hs_dynamics *dg = NULL;
+        hs_steady sg_st;
+        if (!sg || hs_dynamics_create(sg, &o, &dg, &err) || hs_steady_solve(dg, &st.h, &so, &sg_st, &err))
+            printf("error: %s\n", err.msg);
+        char what[96];
+        snprintf(what, sizeof what, "psi* at Gamma = %g against Gamma = 1", gammas[k]);
+        hs_test_rel(sg_st.psi_star, st.psi_star, 2e-5, what);
+        snprintf(what, sizeof what, "U* at Gamma = %g against Gamma = 1", gammas[k]);
+        hs_test_rel(sg_st.U_star, st.U_star, 2e-5, what);
+        hs_dynamics_free(dg);
+        hs_swimmer_free(sg);
+    }
+    hs_dynamics_free(d);
+    hs_swimmer_free(s);
+    return hs_test_summary();
+}
