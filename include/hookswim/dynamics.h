@@ -84,6 +84,15 @@ hs_status hs_dynamics_rates(hs_dynamics *d, const hs_hook_state *h, hs_rates *r,
 /* Timings of the last hs_dynamics_rates, seconds: rod, assembly, LU + solve. */
 void hs_dynamics_timings(const hs_dynamics *d, double t[3]);
 
+/* Changes the hook's length (abar), relative stiffness k^H and Gamma without rebuilding
+ * the meshes: the flagellum and body do not depend on them. */
+hs_status hs_dynamics_set_hook(hs_dynamics *d, double length, double stiffness, double gamma,
+                               hs_error *err);
+
+/* The hook's current length and k^H. */
+double hs_dynamics_hook_length(const hs_dynamics *d);
+double hs_dynamics_hook_stiffness(const hs_dynamics *d);
+
 /* The swimmer it was built for. */
 const hs_swimmer *hs_dynamics_swimmer(const hs_dynamics *d);
 

@@ -16,10 +16,27 @@
 
 #include <stdio.h>
 
+/* How a run's hook starts. */
+typedef enum hs_initial_hook {
+    HS_INITIAL_STRAIGHT = 0, /* straight, at rest (see scenes/KEYS.md) */
+    HS_INITIAL_STEADY,       /* at its steady state */
+    HS_INITIAL_GIVEN         /* initial.force and initial.moment */
+} hs_initial_hook;
+
 typedef struct hs_scene {
     char shape;                /* 'A' or 'B', the Table I preset */
     hs_swimmer_params swimmer; /* body, hook, flagellum, mesh */
     hs_layer_opts quad;        /* BEM quadrature */
+    struct {
+        double duration;       /* tau-bar */
+        double dt;             /* tau-bar */
+    } time;
+    struct {
+        int hook;              /* hs_initial_hook */
+        double force[3];       /* n^B in the hook frame, tau^M/abar */
+        double moment[2];      /* m_1^B, m_2^B, tau^M (m_3^B = -tau^M) */
+        double position[3];    /* x^B, abar */
+    } initial;
     char source[512];          /* file the scene came from, or "(built-in default)" */
 } hs_scene;
 

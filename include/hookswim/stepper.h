@@ -6,7 +6,7 @@
  *     n(t+dt)  = n(t) + dt ndot(t+dt)                          (backward Euler, Eq. 18)
  *     m12(t+dt) = m12(t) + dt (mdot12(t) + mdot12(t+dt))/2      (trapezoidal, Eq. 19)
  *     phi(t+dt) = phi(t) + dt (omega_M(t) + omega_M(t+dt))/2
- * by damped Newton's method, the Jacobian of the hook rates by central differences, kept
+ * (the paper's scheme; hs_scheme offers BDF2 instead) by damped Newton's method, the Jacobian of the hook rates by central differences, kept
  * over steps while Newton converges fast and renewed when it does not.  Where Newton
  * fails (a hook started far from its quasi-static balance) the step is cut by 4 and
  * grows back by doubling.  In unbounded fluid
@@ -40,7 +40,15 @@ typedef struct hs_state {
  * run (hs_run then returns HS_OK). */
 typedef int (*hs_observer)(const hs_state *s, void *user);
 
+/* How the hook state is advanced.  HS_SCHEME_EULER is the paper's: backward Euler for
+ * n^B, the trapezoidal rule for m_1^B, m_2^B (first order; and the trapezoidal rule,
+ * A- but not L-stable, lets the stiff moment modes ring from step to step after a start
+ * out of equilibrium).  HS_SCHEME_BDF2: BDF2 for all five (second order, L-stable;
+ * backward Euler on the first step and after a change of step). */
+typedef enum hs_scheme { HS_SCHEME_BDF2 = 0, HS_SCHEME_EULER } hs_scheme;
+
 typedef struct hs_stepper_opts {
+    hs_scheme scheme;
     double dt;        /* tau-bar */
     double duration;  /* tau-bar */
     double tol;       /* Newton: converged when the update of the hook state is below

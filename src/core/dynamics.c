@@ -13,6 +13,7 @@ struct hs_dynamics {
     const hs_swimmer *s;
     hs_bem_opts o;
     hs_rod_params rod;
+    double hook_length, hook_stiffness; /* the hook's, which hs_dynamics_set_hook may change */
     hs_mesh mesh;    /* body (part 0) then flagellum (part 1), body frame; flagellum moved per call */
     double *yflag;   /* flagellum nodes in the flagellum frame, 3 per node */
     double *cflag;   /* their centres */
@@ -48,6 +49,23 @@ void hs_dynamics_free(hs_dynamics *d)
 }
 
 const hs_swimmer *hs_dynamics_swimmer(const hs_dynamics *d) { return d->s; }
+
+hs_status hs_dynamics_set_hook(hs_dynamics *d, double length, double stiffness, double gamma,
+                               hs_error *err)
+{
+    if (!(length > 0) || !(stiffness > 0) || !(gamma > 0))
+        return hs_error_set(err, HS_EINPUT, "hook: length %g, stiffness %g and gamma %g must be > 0",
+                            length, stiffness, gamma);
+    d->hook_length = length;
+    d->hook_stiffness = stiffness;
+    d->rod.length = length;
+    d->rod.EI = stiffness * d->s->p.motor_torque * length;
+    d->rod.gamma = gamma;
+    return HS_OK;
+}
+
+double hs_dynamics_hook_length(const hs_dynamics *d) { return d->hook_length; }
+double hs_dynamics_hook_stiffness(const hs_dynamics *d) { return d->hook_stiffness; }
 int hs_dynamics_hook_steps(const hs_dynamics *d) { return d->rod.steps; }
 
 void hs_dynamics_timings(const hs_dynamics *d, double t[3])
@@ -83,6 +101,8 @@ hs_status hs_dynamics_create(const hs_swimmer *s, const hs_bem_opts *o, hs_dynam
     d->rod.EI = s->p.hook_stiffness * s->p.motor_torque * s->p.hook_length;
     d->rod.gamma = s->p.hook_gamma;
     d->rod.length = s->p.hook_length;
+    d->hook_length = s->p.hook_length;
+    d->hook_stiffness = s->p.hook_stiffness;
     d->nb = s->body.n_nodes;
     d->nt = s->flag.n_nodes;
     hs_status st;

@@ -41,7 +41,7 @@ static hs_status eval(hs_dynamics *d, const double z[5], double m3, double F[5],
 static void scales(const hs_dynamics *d, const double z[5], double m3, double sc[5])
 {
     const hs_swimmer_params *p = &hs_dynamics_swimmer(d)->p;
-    double L = p->hook_length, EI = p->hook_stiffness * p->motor_torque * L;
+    double L = hs_dynamics_hook_length(d), EI = hs_dynamics_hook_stiffness(d) * p->motor_torque * L;
     double nn = sqrt(z[0] * z[0] + z[1] * z[1] + z[2] * z[2]);
     double mm = sqrt(z[3] * z[3] + z[4] * z[4] + m3 * m3);
     double S = fmax(nn * L, fmax(mm, EI / L));
@@ -96,7 +96,7 @@ hs_status hs_steady_solve(hs_dynamics *d, const hs_hook_state *guess, const hs_s
     hs_status st = eval(d, z, m3, F, &r, &out->evaluations, err);
     if (st) return st;
     double sc[5];
-    const double L = hs_dynamics_swimmer(d)->p.hook_length;
+    const double L = hs_dynamics_hook_length(d);
     scales(d, z, m3, sc);
     double res = shape_rate(&r, L), mer = merit(F, sc, r.omega_M);
     int it = 0;

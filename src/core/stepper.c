@@ -9,7 +9,8 @@
 
 hs_stepper_opts hs_stepper_opts_default(void)
 {
-    return (hs_stepper_opts){.dt = 0.005, .duration = 1.0, .tol = 1e-7, .max_newton = 12};
+    return (hs_stepper_opts){.dt = 0.005, .duration = 1.0, .tol = 1e-7, .max_newton = 12,
+                              .scheme = HS_SCHEME_BDF2};
 }
 
 hs_status hs_state_init(hs_dynamics *d, const double x0[3], const double Q0[9],
@@ -31,18 +32,34 @@ static void rates5(const hs_rates *r, double f[5])
     f[3] = r->mdot[0]; f[4] = r->mdot[1];
 }
 
-/* The implicit residual G(z) = z - z0 - dt (ndot(z); (mdot0 + mdot(z))/2). */
-static void residual(const double z[5], const double z0[5], const double f0[5], const double f[5],
-                     double dt, double G[5])
+/* How a step treats the five hook unknowns. */
+enum { STEP_PAPER, STEP_EULER, STEP_BDF2 };
+
+/* The implicit residual of a step.  STEP_PAPER: backward Euler for n, G = z - z0 -
+ * dt f(z), and the trapezoidal rule for m_1, m_2, G = z - z0 - dt (f0 + f(z))/2.
+ * STEP_EULER: backward Euler for all five.  STEP_BDF2 (zp the state one step back, same
+ * dt): G = z - (4 z0 - zp)/3 - (2/3) dt f(z) for all five. */
+static void residual(const double z[5], const double z0[5], const double zp[5], int mode,
+                     const double f0[5], const double f[5], double dt, double G[5])
 {
-    for (int k = 0; k < 3; k++) G[k] = z[k] - z0[k] - dt * f[k];
-    for (int k = 3; k < 5; k++) G[k] = z[k] - z0[k] - 0.5 * dt * (f0[k] + f[k]);
+    for (int k = 0; k < 5; k++) {
+        if (mode == STEP_BDF2) G[k] = z[k] - (4 * z0[k] - zp[k]) / 3 - (2.0 / 3.0) * dt * f[k];
+        else if (k < 3 || mode == STEP_EULER) G[k] = z[k] - z0[k] - dt * f[k];
+        else G[k] = z[k] - z0[k] - 0.5 * dt * (f0[k] + f[k]);
+    }
+}
+
+/* The factor of dt df/dz in the Newton matrix of component k. */
+static double implicit_weight(int k, int mode)
+{
+    if (mode == STEP_BDF2) return 2.0 / 3.0;
+    return (k < 3 || mode == STEP_EULER) ? 1.0 : 0.5;
 }
 
 static void scales(const hs_dynamics *d, const double z[5], double sc[5])
 {
     const hs_swimmer_params *p = &hs_dynamics_swimmer(d)->p;
-    double L = p->hook_length, EI = p->hook_stiffness * p->motor_torque * L;
+    double L = hs_dynamics_hook_length(d), EI = hs_dynamics_hook_stiffness(d) * p->motor_torque * L;
     double nn = sqrt(z[0] * z[0] + z[1] * z[1] + z[2] * z[2]);
     double mm = sqrt(z[3] * z[3] + z[4] * z[4] + p->motor_torque * p->motor_torque);
     double S = fmax(nn * L, fmax(mm, EI / L));
@@ -106,6 +123,8 @@ hs_status hs_run(hs_dynamics *d, hs_state *s, const hs_stepper_opts *o, hs_obser
         if (have_prev) /* on the slow manifold the hook state is smooth: extrapolate */
             for (int k = 0; k < 5; k++) z[k] = z0[k] + (z0[k] - zprev[k]) * dt / dtprev;
         const double phi = s->h.phi + dt * s->r.omega_M;
+        const int mode = o->scheme == HS_SCHEME_EULER ? STEP_PAPER
+                         : (have_prev && fabs(dtprev - dt) <= 1e-12 * dt) ? STEP_BDF2 : STEP_EULER;
         hs_rates r = s->r;
         int it = 0, converged = 0, fresh = 0;
         hs_status st0 = eval(d, z, phi, &r, err);
@@ -113,7 +132,7 @@ hs_status hs_run(hs_dynamics *d, hs_state *s, const hs_stepper_opts *o, hs_obser
         for (; it < o->max_newton; it++) {
             hs_status st = HS_OK;
             rates5(&r, f);
-            residual(z, z0, f0, f, dt, G);
+            residual(z, z0, zprev, mode, f0, f, dt, G);
             if (!have_jacobian || (it >= 5 && !fresh)) { /* slow convergence: renew J */
                 if ((st = rate_jacobian(d, z, phi, J, err))) return st;
                 have_jacobian = 1;
@@ -124,7 +143,7 @@ hs_status hs_run(hs_dynamics *d, hs_state *s, const hs_stepper_opts *o, hs_obser
             lapack_int ipiv[5];
             for (int k = 0; k < 5; k++)
                 for (int c = 0; c < 5; c++)
-                    M[5 * k + c] = (k == c) - dt * (k < 3 ? 1.0 : 0.5) * J[5 * k + c];
+                    M[5 * k + c] = (k == c) - dt * implicit_weight(k, mode) * J[5 * k + c];
             for (int k = 0; k < 5; k++) dz[k] = -G[k];
             if (LAPACKE_dgesv(LAPACK_ROW_MAJOR, 5, 1, M, 5, ipiv, dz, 1))
                 return hs_error_set(err, HS_ESING, "stepper: singular Newton matrix at t = %g", s->t);
@@ -145,7 +164,7 @@ hs_status hs_run(hs_dynamics *d, hs_state *s, const hs_stepper_opts *o, hs_obser
                 for (int k = 0; k < 5; k++) zt[k] = z[k] + lam * dz[k];
                 if (eval(d, zt, phi, &rt, &e2)) continue;
                 rates5(&rt, ft);
-                residual(zt, z0, f0, ft, dt, Gt);
+                residual(zt, z0, zprev, mode, f0, ft, dt, Gt);
                 double gt = 0;
                 for (int k = 0; k < 5; k++) gt += (Gt[k] / sc[k]) * (Gt[k] / sc[k]);
                 if (gt < gn || lam * upd < o->tol) {

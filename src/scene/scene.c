@@ -12,7 +12,7 @@
 #include <string.h>
 #include <strings.h>
 
-typedef enum { K_DOUBLE, K_INT, K_ENUM } key_type;
+typedef enum { K_DOUBLE, K_INT, K_ENUM, K_VEC2, K_VEC3 } key_type;
 
 typedef struct key {
     const char *name;   /* section.key */
@@ -75,6 +75,20 @@ static const key keys[] = {
      "singular pieces are bisected until (longest side)/(height) is at most this"},
     {"quadrature.max_depth", K_INT, QD(max_depth), 1, 60, 0, NULL, "-",
      "bound on recursive subdivision"},
+    {"time.duration", K_DOUBLE, offsetof(hs_scene, time.duration), 0, 1e6, 1, NULL, "tau",
+     "length of a run"},
+    {"time.dt", K_DOUBLE, offsetof(hs_scene, time.dt), 0, 10, 1, NULL, "tau",
+     "time step (cut where Newton needs it, then grown back)"},
+    {"initial.hook", K_ENUM, offsetof(hs_scene, initial.hook), 0, 0, 0, "straight|steady|given", "-",
+     "the hook at t = 0: straight and at rest (n = 0, m = -tau^M d3, and a bend m_1 = 1e-3 tau^M: "
+     "the exactly straight inextensible rod leaves its axial force undetermined), at its steady "
+     "state, or initial.force and initial.moment"},
+    {"initial.force", K_VEC3, offsetof(hs_scene, initial.force), -1e3, 1e3, 0, NULL, "tau^M/abar",
+     "n^B in the hook's frame d_i^B at t = 0 (initial.hook = given): three numbers"},
+    {"initial.moment", K_VEC2, offsetof(hs_scene, initial.moment), -1e3, 1e3, 0, NULL, "tau^M",
+     "m_1^B, m_2^B at t = 0 (initial.hook = given); m_3^B = -tau^M always"},
+    {"initial.position", K_VEC3, offsetof(hs_scene, initial.position), -1e6, 1e6, 0, NULL, "abar",
+     "x^B at t = 0: three numbers"},
 };
 #define N_KEYS ((int)(sizeof keys / sizeof keys[0]))
 
@@ -90,8 +104,10 @@ void hs_scene_default(hs_scene *sc)
     memset(sc, 0, sizeof *sc);
     sc->shape = 'A';
     hs_swimmer_params_preset(&sc->swimmer, 'A');
-    sc->swimmer.hook_model = HS_HOOK_RIGID; /* until the Kirchhoff hook lands */
     sc->quad = hs_layer_opts_default();
+    sc->time.duration = 2.0;
+    sc->time.dt = 0.01;
+    sc->initial.hook = HS_INITIAL_STRAIGHT;
     snprintf(sc->source, sizeof sc->source, "(built-in default)");
 }
 
@@ -187,6 +203,25 @@ static hs_status parse_value(const key *k, const entry *e, hs_scene *sc, hs_erro
     }
     char *end;
     errno = 0;
+    if (k->type == K_VEC2 || k->type == K_VEC3) {
+        int n = k->type == K_VEC2 ? 2 : 3;
+        double x[3];
+        const char *p = v;
+        for (int i = 0; i < n; i++) {
+            while (*p == ' ' || *p == '\t' || (i > 0 && *p == ',')) p++;
+            x[i] = strtod(p, &end);
+            if (end == p || !isfinite(x[i]) || x[i] < k->lo || x[i] > k->hi)
+                return hs_error_set(err, HS_EINPUT, "%s: %s = '%s': expected %d numbers in [%g, %g] "
+                                    "separated by commas (%s)", e->where, e->name, v, n, k->lo, k->hi, k->unit);
+            p = end;
+        }
+        while (*p == ' ' || *p == '\t') p++;
+        if (*p)
+            return hs_error_set(err, HS_EINPUT, "%s: %s = '%s': expected %d numbers, found more", e->where,
+                                e->name, v, n);
+        memcpy(base, x, sizeof(double) * (size_t)n);
+        return HS_OK;
+    }
     if (k->type == K_INT) {
         long x = strtol(v, &end, 10);
         if (end == v || *end || errno)
@@ -295,8 +330,11 @@ static void format_value(const key *k, const hs_scene *sc, char *buf, size_t n)
         }
         size_t len = p ? (strchr(p, '|') ? (size_t)(strchr(p, '|') - p) : strlen(p)) : 0;
         snprintf(buf, n, "%.*s", (int)len, p ? p : "");
+    } else if (k->type == K_VEC2 || k->type == K_VEC3) {
+        const double *x = (const double *)base;
+        if (k->type == K_VEC2) snprintf(buf, n, "%.17g, %.17g", x[0], x[1]);
+        else snprintf(buf, n, "%.17g, %.17g, %.17g", x[0], x[1], x[2]);
     } else if (k->type == K_INT) {
-        snprintf(buf, n, "%d", *(const int *)base);
     } else {
         snprintf(buf, n, "%.17g", *(const double *)base);
     }
@@ -313,7 +351,7 @@ int hs_scene_write(const hs_scene *sc, FILE *f)
             snprintf(section, sizeof section, "%.*s", sl, keys[i].name);
             fprintf(f, "\n[%s]\n", section);
         }
-        char v[64];
+        char v[96];
         format_value(&keys[i], sc, v, sizeof v);
         fprintf(f, "%s = %s\n", dot + 1, v);
     }
@@ -327,8 +365,10 @@ int hs_scene_write_keys(FILE *f)
     fprintf(f, "| key | values | unit | default | meaning |\n|---|---|---|---|---|\n");
     for (int i = 0; i < N_KEYS; i++) {
         const key *k = &keys[i];
-        char range[96], v[64];
-        if (k->type == K_ENUM) {
+        char range[96], v[96];
+        if (k->type == K_VEC2 || k->type == K_VEC3) {
+            snprintf(range, sizeof range, "%d numbers in [%g, %g]", k->type == K_VEC2 ? 2 : 3, k->lo, k->hi);
+        } else if (k->type == K_ENUM) {
             snprintf(range, sizeof range, "%s", k->values);
             for (char *c = range; *c; c++)
                 if (*c == '|') *c = '/'; /* a bar would split the Markdown cell */

@@ -1,0 +1,59 @@
+/* cli.h - what the command-line commands share: arguments, scene loading, reporting.
+ *
+ * Only the command line prints for the user and exits.  Exit status: 0 done, 1 a
+ * computation failed, 2 bad input (scene, key, value, argument).
+ */
+#ifndef HOOKSWIM_CLI_H
+#define HOOKSWIM_CLI_H
+
+#include "hookswim/scene.h"
+
+#include <cjson/cJSON.h>
+
+enum { HS_EXIT_COMPUTE = 1, HS_EXIT_INPUT = 2, HS_MAX_SETS = 256 };
+
+typedef struct hs_args {
+    const char *scene;                /* SCENE, or NULL for the built-in default */
+    const char *sets[HS_MAX_SETS];    /* --set SECTION.KEY=VALUE */
+    int n_sets;
+    const char *out;                  /* --out DIR */
+    const char *sweep;                /* --sweep KEY=START:STOP:STEP */
+    int has_height;
+    double height;                    /* --height H */
+    int progress;                     /* --progress: progress line even when not a tty */
+} hs_args;
+
+/* Which options a command takes. */
+enum { HS_OPT_HEIGHT = 1, HS_OPT_OUT = 2, HS_OPT_SWEEP = 4, HS_OPT_PROGRESS = 8 };
+
+/* Reports a bad command line on stderr; returns HS_EXIT_INPUT. */
+int hs_cli_bad(const char *what, const char *arg);
+
+/* Parses argv[2..] into a; returns 0 or an exit status. */
+int hs_cli_parse(int argc, char **argv, int allowed, hs_args *a);
+
+/* Loads the scene of a; returns 0 or an exit status (message printed). */
+int hs_cli_load(const hs_args *a, hs_scene *sc);
+
+/* Reports a library failure for scene sc; returns the exit status (2 for bad input). */
+int hs_cli_fail(const hs_scene *sc, const hs_error *err);
+
+/* The resolved scene as INI text (malloc'd; NULL when out of memory). */
+char *hs_cli_scene_text(const hs_scene *sc);
+
+/* Prints the JSON document whole to stdout with the resolved scene added, frees it. */
+int hs_cli_emit(cJSON *root, const hs_scene *sc);
+
+/* Writes text to DIR/name through a temporary file and a rename, so that a reader
+ * never sees half a file.  Returns 0 or -1 (errno set). */
+int hs_cli_write_file(const char *dir, const char *name, const char *text);
+
+/* Creates DIR if missing; returns 0 or an exit status (message printed). */
+int hs_cli_make_dir(const char *dir);
+
+/* The commands. */
+int hs_cmd_resistance(int argc, char **argv);
+int hs_cmd_steady(int argc, char **argv);
+int hs_cmd_run(int argc, char **argv);
+
+#endif

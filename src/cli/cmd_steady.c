@@ -1,0 +1,259 @@
+/* cmd_steady.c - `hookswim steady`: the free swimmer's steady state (rigid hook: its
+ * velocities; elastic hook: Newton's steady hook state and its stability), and sweeps
+ * of any scene key with continuation from the previous point. */
+#include "cli.h"
+
+#include "hookswim/steady.h"
+#include "hookswim/swimmer.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* Shape A's steady hook at k^H = 1: the start of every continuation. */
+static const hs_hook_state default_guess = {{0.1587, 0.3026, -0.1737}, {0.6761, -0.2882, -1.0}, 0};
+
+/* Newton at the hook of d, from guess (a steady state at stiffness k_from); where Newton
+ * fails from there, k^H is walked from k_from in steps that halve on failure. */
+static hs_status steady_continued(hs_dynamics *d, double gamma, double length, double k_to,
+                                  double k_from, const hs_hook_state *guess, hs_steady *out,
+                                  int *newton, hs_error *err)
+{
+    hs_steady_opts so = hs_steady_opts_default();
+    hs_status st = hs_dynamics_set_hook(d, length, k_to, gamma, err);
+    if (st) return st;
+    st = hs_steady_solve(d, guess, &so, out, err);
+    *newton += out->iterations;
+    if (st != HS_EMAXITER || k_from == k_to) return st;
+    hs_hook_state g = *guess;
+    double k = k_from, step = (k_to - k_from) / ceil(fabs(k_to - k_from) / 0.1);
+    while (k != k_to) {
+        double kn = (fabs(k_to - k) <= fabs(step)) ? k_to : k + step;
+        if ((st = hs_dynamics_set_hook(d, length, kn, gamma, err))) return st;
+        st = hs_steady_solve(d, &g, &so, out, err);
+        *newton += out->iterations;
+        if (st == HS_OK) {
+            g = out->h;
+            k = kn;
+        } else if (st == HS_EMAXITER && fabs(step) > 0.004) {
+            step *= 0.5;
+        } else {
+            return st;
+        }
+    }
+    return HS_OK;
+}
+
+static hs_status rigid_speed(const hs_swimmer_params *p0, const hs_layer_opts *q, double *U_R,
+                             hs_error *err)
+{
+    hs_swimmer_params p = *p0;
+    p.hook_model = HS_HOOK_RIGID;
+    hs_swimmer *s;
+    hs_status st = hs_swimmer_create(&p, &s, err);
+    if (st) return st;
+    hs_bem_opts o = hs_bem_opts_default();
+    o.layer = *q;
+    hs_rigid_state r;
+    st = hs_swimmer_rigid_solve(s, &o, &r, err);
+    hs_swimmer_free(s);
+    *U_R = r.U_star;
+    return st;
+}
+
+static int rigid_steady(const hs_scene *sc)
+{
+    hs_error err;
+    hs_swimmer *s;
+    if (hs_swimmer_create(&sc->swimmer, &s, &err)) return hs_cli_fail(sc, &err);
+    hs_bem_opts o = hs_bem_opts_default();
+    o.layer = sc->quad;
+    hs_rigid_state r;
+    hs_status st = hs_swimmer_rigid_solve(s, &o, &r, &err);
+    hs_mesh_plan plan = s->plan;
+    hs_swimmer_free(s);
+    if (st) return hs_cli_fail(sc, &err);
+    cJSON *root = cJSON_CreateObject();
+    cJSON_AddNumberToObject(root, "nodes", r.nodes);
+    cJSON_AddStringToObject(root, "hook_model", "rigid");
+    cJSON_AddNumberToObject(root, "U_star", r.U_star);
+    cJSON_AddNumberToObject(root, "omega_M", r.omega_M);
+    cJSON_AddItemToObject(root, "U_B", cJSON_CreateDoubleArray(r.U, 3));
+    cJSON_AddItemToObject(root, "Omega_B", cJSON_CreateDoubleArray(r.Omega, 3));
+    cJSON_AddNumberToObject(root, "motor_revolutions_per_tau", r.omega_M / (2 * M_PI));
+    cJSON *mesh = cJSON_AddObjectToObject(root, "mesh");
+    cJSON_AddNumberToObject(mesh, "body_level", plan.body_level);
+    cJSON_AddNumberToObject(mesh, "around", plan.around);
+    cJSON_AddNumberToObject(mesh, "rings", plan.rings);
+    cJSON_AddStringToObject(root, "units", "abar, tau = 16 pi^2 abar^3 mu/tau^M; body frame: x^B at "
+                                           "the origin, e^B = +x towards the flagellum");
+    return hs_cli_emit(root, sc);
+}
+
+static int elastic_steady(const hs_scene *sc)
+{
+    hs_error err;
+    hs_swimmer *s = NULL;
+    hs_dynamics *d = NULL;
+    hs_bem_opts o = hs_bem_opts_default();
+    o.layer = sc->quad;
+    hs_steady res;
+    int newton = 0, rc;
+    double U_R;
+    const hs_swimmer_params *p = &sc->swimmer;
+    hs_status st = hs_swimmer_create(p, &s, &err);
+    if (!st) st = hs_dynamics_create(s, &o, &d, &err);
+    if (!st) st = steady_continued(d, p->hook_gamma, p->hook_length, p->hook_stiffness, 1.0,
+                                   &default_guess, &res, &newton, &err);
+    if (!st) st = rigid_speed(p, &sc->quad, &U_R, &err);
+    if (st) {
+        rc = hs_cli_fail(sc, &err);
+        goto end;
+    }
+    cJSON *root = cJSON_CreateObject();
+    cJSON_AddNumberToObject(root, "nodes", s->body.n_nodes + s->flag.n_nodes);
+    cJSON_AddStringToObject(root, "hook_model", "kirchhoff");
+    cJSON_AddNumberToObject(root, "k_H", p->hook_stiffness);
+    cJSON_AddNumberToObject(root, "psi_star", res.psi_star);
+    cJSON_AddNumberToObject(root, "Lambda", res.Lambda);
+    cJSON_AddBoolToObject(root, "stable", res.Lambda < 0);
+    cJSON_AddNumberToObject(root, "U_star", res.U_star);
+    cJSON_AddNumberToObject(root, "U_R", U_R);
+    cJSON_AddNumberToObject(root, "U_star_over_U_R", res.U_star / U_R);
+    cJSON_AddNumberToObject(root, "omega_M", res.r.omega_M);
+    cJSON_AddItemToObject(root, "n_B", cJSON_CreateDoubleArray(res.h.n, 3));
+    cJSON_AddItemToObject(root, "m_B", cJSON_CreateDoubleArray(res.h.m, 3));
+    cJSON_AddItemToObject(root, "U_B", cJSON_CreateDoubleArray(res.r.U, 3));
+    cJSON_AddItemToObject(root, "Omega_B", cJSON_CreateDoubleArray(res.r.Omega, 3));
+    cJSON_AddItemToObject(root, "eigenvalues_re", cJSON_CreateDoubleArray(res.eig_re, 5));
+    cJSON_AddItemToObject(root, "eigenvalues_im", cJSON_CreateDoubleArray(res.eig_im, 5));
+    cJSON_AddBoolToObject(root, "converged", res.converged);
+    cJSON_AddNumberToObject(root, "iterations", newton);
+    cJSON_AddNumberToObject(root, "residual", res.residual);
+    cJSON_AddStringToObject(root, "units", "abar, tau = 16 pi^2 abar^3 mu/tau^M, tau^M = 1; n_B, m_B in "
+                                           "the hook frame d_i^B; U_B, Omega_B in the body frame");
+    rc = hs_cli_emit(root, sc);
+end:
+    hs_dynamics_free(d);
+    hs_swimmer_free(s);
+    return rc;
+}
+
+/* --sweep KEY=START:STOP:STEP */
+static int parse_sweep(const char *spec, char *key, size_t n, double v[3])
+{
+    const char *eq = strchr(spec, '=');
+    if (!eq || eq == spec || (size_t)(eq - spec) >= n) return -1;
+    snprintf(key, n, "%.*s", (int)(eq - spec), spec);
+    char *end;
+    const char *p = eq + 1;
+    for (int i = 0; i < 3; i++) {
+        v[i] = strtod(p, &end);
+        if (end == p || !isfinite(v[i])) return -1;
+        p = end;
+        if (i < 2 && *p++ != ':') return -1;
+    }
+    if (*p || v[2] == 0 || (v[1] - v[0]) / v[2] < -1e-9 || (v[1] - v[0]) / v[2] > 1e4) return -1;
+    return 0;
+}
+
+static int sweep(const hs_args *a, const hs_scene *base)
+{
+    char key[128];
+    double v[3];
+    if (parse_sweep(a->sweep, key, sizeof key, v))
+        return hs_cli_bad("--sweep: expected KEY=START:STOP:STEP with STEP != 0 towards STOP, got", a->sweep);
+    if (base->swimmer.hook_model != HS_HOOK_KIRCHHOFF)
+        return hs_cli_bad("--sweep: steady states need hook.model = kirchhoff", NULL);
+    int hook_key = !strcmp(key, "hook.stiffness") || !strcmp(key, "hook.gamma") || !strcmp(key, "hook.length");
+    int rc = 0;
+    if (a->out && (rc = hs_cli_make_dir(a->out))) return rc;
+    const int npts = (int)floor((v[1] - v[0]) / v[2] + 1e-9) + 1;
+    char *csv = NULL;
+    size_t csv_len = 0;
+    FILE *f = open_memstream(&csv, &csv_len);
+    if (!f) return HS_EXIT_COMPUTE;
+    fprintf(f, "%s,psi_star,Lambda,U_star,U_star/U_R,converged,omega_M,n1,n2,n3,m1,m2,iterations\n", key);
+    hs_swimmer *s = NULL;
+    hs_dynamics *d = NULL;
+    hs_hook_state guess = default_guess;
+    double k_from = 1.0, U_R = NAN;
+    hs_scene sc = *base;
+    for (int i = 0; i < npts && !rc; i++) {
+        double value = v[0] + i * v[2];
+        char set[160];
+        snprintf(set, sizeof set, "%s=%.12g", key, value);
+        const char *sets[HS_MAX_SETS + 1];
+        int ns = a->n_sets;
+        memcpy(sets, a->sets, sizeof(char *) * (size_t)ns);
+        sets[ns++] = set;
+        hs_error err;
+        if (hs_scene_load(&sc, a->scene, sets, ns, &err)) {
+            fprintf(stderr, "hookswim: %s\n", err.msg);
+            rc = err.status == HS_EINPUT ? HS_EXIT_INPUT : HS_EXIT_COMPUTE;
+            break;
+        }
+        const hs_swimmer_params *p = &sc.swimmer;
+        hs_status st = HS_OK;
+        if (!d || !hook_key) { /* the geometry changed: new meshes */
+            hs_dynamics_free(d);
+            hs_swimmer_free(s);
+            d = NULL;
+            s = NULL;
+            hs_bem_opts o = hs_bem_opts_default();
+            o.layer = sc.quad;
+            st = hs_swimmer_create(p, &s, &err);
+            if (!st) st = hs_dynamics_create(s, &o, &d, &err);
+        }
+        if (!st && (i == 0 || strcmp(key, "hook.stiffness")))
+            st = rigid_speed(p, &sc.quad, &U_R, &err);
+        hs_steady res;
+        int newton = 0;
+        if (!st) st = steady_continued(d, p->hook_gamma, p->hook_length, p->hook_stiffness, k_from,
+                                       &guess, &res, &newton, &err);
+        if (st && st != HS_EMAXITER) {
+            rc = hs_cli_fail(&sc, &err);
+            break;
+        }
+        fprintf(f, "%.12g,%.10g,%.10g,%.10g,%.10g,%d,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%d\n", value,
+                res.psi_star, res.Lambda, res.U_star, res.U_star / U_R, res.converged, res.r.omega_M,
+                res.h.n[0], res.h.n[1], res.h.n[2], res.h.m[0], res.h.m[1], newton);
+        fprintf(stderr, "hookswim: sweep %d/%d: %s = %g: psi* = %.5f, Lambda = %.4g, U*/U_R = %.4f%s\n",
+                i + 1, npts, key, value, res.psi_star, res.Lambda, res.U_star / U_R,
+                res.converged ? "" : " (not converged)");
+        if (res.converged) {
+            guess = res.h;
+            k_from = p->hook_stiffness;
+        }
+    }
+    hs_dynamics_free(d);
+    hs_swimmer_free(s);
+    fclose(f);
+    if (!rc) {
+        if (a->out) {
+            char *text = hs_cli_scene_text(base);
+            if (hs_cli_write_file(a->out, "sweep.csv", csv) || !text ||
+                hs_cli_write_file(a->out, "scene.ini", text)) {
+                fprintf(stderr, "hookswim: cannot write into %s\n", a->out);
+                rc = HS_EXIT_COMPUTE;
+            }
+            free(text);
+        } else if (fputs(csv, stdout) < 0 || fflush(stdout)) {
+            rc = HS_EXIT_COMPUTE;
+        }
+    }
+    free(csv);
+    return rc;
+}
+
+int hs_cmd_steady(int argc, char **argv)
+{
+    hs_args a;
+    hs_scene sc;
+    int rc = hs_cli_parse(argc, argv, HS_OPT_SWEEP | HS_OPT_OUT, &a);
+    if (rc || (rc = hs_cli_load(&a, &sc))) return rc;
+    if (a.out && !a.sweep) return hs_cli_bad("--out goes with --sweep", NULL);
+    if (a.sweep) return sweep(&a, &sc);
+    return sc.swimmer.hook_model == HS_HOOK_RIGID ? rigid_steady(&sc) : elastic_steady(&sc);
+}

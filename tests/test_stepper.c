@@ -1,0 +1,107 @@
+/* The time stepper: a steady state is a fixed point; the motor condition holds at every
+ * step; a perturbed hook relaxes to the steady state at k^H = 1; step halving converges. */
+#include "hookswim/steady.h"
+#include "hookswim/stepper.h"
+#include "test_util.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+typedef struct record {
+    int n;
+    double t[512], psi[512];
+    double worst_m3;
+} record;
+
+static int keep(const hs_state *s, void *user)
+{
+    record *r = user;
+    if (r->n < 512) {
+        r->t[r->n] = s->t;
+        r->psi[r->n] = s->pose.psi;
+        r->n++;
+    }
+    r->worst_m3 = fmax(r->worst_m3, fabs(s->h.m[2] + 1.0));
+    return 0;
+}
+
+static hs_status run(hs_dynamics *d, const hs_hook_state *h, double dt, double T, record *r,
+                     hs_scheme scheme, hs_error *err)
+{
+    const double x0[3] = {0, 0, 0}, Q0[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    hs_state s;
+    memset(r, 0, sizeof *r);
+    hs_status st = hs_state_init(d, x0, Q0, h, &s, err);
+    if (st) return st;
+    hs_stepper_opts o = hs_stepper_opts_default();
+    o.dt = dt;
+    o.duration = T;
+    o.scheme = scheme;
+    return hs_run(d, &s, &o, keep, r, err);
+}
+
+int main(void)
+{
+    hs_swimmer_params p;
+    hs_swimmer_params_preset(&p, 'A');
+    p.mesh_nodes = 300; /* a coarse mesh keeps the test short; the physics is the same */
+    hs_swimmer *s = NULL;
+    hs_dynamics *d = NULL;
+    hs_error err;
+    hs_bem_opts o = hs_bem_opts_default();
+    hs_steady ss;
+    hs_steady_opts so = hs_steady_opts_default();
+    const hs_hook_state guess = {{0.1587, 0.3026, -0.1737}, {0.6761, -0.2882, -1.0}, 0};
+    if (hs_swimmer_create(&p, &s, &err) || hs_dynamics_create(s, &o, &d, &err) ||
+        hs_steady_solve(d, &guess, &so, &ss, &err)) {
+        printf("error: %s\n", err.msg);
+        return 1;
+    }
+    static record r, r2;
+    /* fixed point: 10 steps of 0.01 tau (half a motor revolution) from the steady state */
+    hs_status st = run(d, &ss.h, 0.01, 0.1, &r, HS_SCHEME_BDF2, &err);
+    double drift = 0;
+    for (int i = 0; i < r.n; i++) drift = fmax(drift, fabs(r.psi[i] - ss.psi_star));
+    /* 3e-6 at 550 nodes; this mesh's body is less nearly axisymmetric */
+    hs_test(st == HS_OK && drift < 1e-3, "steady state is a fixed point: |psi - psi*| <= %.1e over %d steps (%s)",
+            drift, r.n - 1, st ? err.msg : "ok");
+    hs_test(r.worst_m3 == 0, "motor condition m3 = -tau^M at every step (largest error %.1e)", r.worst_m3);
+
+    /* relaxation: a hook bent 0.1 tau^M away in m_1 returns to the steady state */
+    hs_hook_state h = ss.h;
+    h.m[0] += 0.1;
+    st = run(d, &h, 0.01, 1.5, &r, HS_SCHEME_BDF2, &err);
+    double dev0 = fabs(r.psi[0] - ss.psi_star), dev1 = 0;
+    for (int i = r.n - 10; i < r.n; i++) dev1 = fmax(dev1, fabs(r.psi[i] - ss.psi_star));
+    printf("relaxation: |psi - psi*| = %.4f at t = 0, %.2e over the last 10 steps (t = %.2f)\n", dev0, dev1,
+           r.t[r.n - 1]);
+    hs_test(st == HS_OK && dev1 < 0.05 * dev0, "perturbed hook relaxes to psi* = %.5f (%s)", ss.psi_star,
+            st ? err.msg : "ok");
+
+    /* step halving over the first motor revolution (0.2 tau) of the perturbed hook, for
+     * both schemes: the paper's backward Euler is first order, BDF2 second */
+    const char *names[2] = {"BDF2", "backward Euler"};
+    for (int sch = 0; sch < 2; sch++) {
+        static record rh;
+        st = run(d, &h, 0.01, 0.2, &r, (hs_scheme)sch, &err);
+        if (!st) st = run(d, &h, 0.005, 0.2, &r2, (hs_scheme)sch, &err);
+        if (!st) st = run(d, &h, 0.0025, 0.2, &rh, (hs_scheme)sch, &err);
+        double e1 = 0, e2 = 0;
+        for (int i = 0; i < r.n; i++) {
+            e1 = fmax(e1, fabs(r.psi[i] - r2.psi[2 * i]));
+            e2 = fmax(e2, fabs(r2.psi[2 * i] - rh.psi[4 * i]));
+        }
+        printf("%s step halving: max |psi(dt) - psi(dt/2)| = %.2e (dt = 0.01), %.2e (dt = 0.005); ratio %.2f\n",
+               names[sch], e1, e2, e1 / e2);
+        if (sch == 0) {
+            hs_test(st == HS_OK && e1 < 5e-3, "BDF2: psi(t) at dt = 0.01 and 0.005 agree to 5e-3 (%.1e)", e1);
+            hs_test(e1 / e2 > 3, "BDF2 is second order: the difference falls %.1fx when dt halves", e1 / e2);
+        } else {
+            hs_test(st == HS_OK && e1 / e2 > 1.6, "backward Euler is first order: %.1fx when dt halves", e1 / e2);
+        }
+    }
+    hs_dynamics_free(d);
+    hs_swimmer_free(s);
+    return hs_test_summary();
+}
