@@ -49,6 +49,18 @@ add_executable(hookswim src/cli/main.c)
 target_link_libraries(hookswim PRIVATE hookswim_scene hookswim_core PkgConfig::CJSON ${CMAKE_DL_LIBS})
 target_compile_definitions(hookswim PRIVATE HS_VERSION="${PROJECT_VERSION}")
 
+# Off-screen renderer and media (PNG, MP4): everything that knows GL, FFmpeg, libpng or
+# FreeType lives here, above the core.  -DHS_RENDER=OFF builds the simulator alone.
+option(HS_RENDER "Build the off-screen renderer and the media layer" ON)
+if(HS_RENDER)
+  pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
+  pkg_check_modules(AV REQUIRED IMPORTED_TARGET libavcodec libavformat libswscale libavutil)
+
+  # PNG stills and MP4 movies; no GL.
+  add_library(hookswim_media STATIC src/media/png.c src/media/video.c)
+  target_link_libraries(hookswim_media PUBLIC hookswim_core PkgConfig::PNG PkgConfig::AV)
+endif()
+
 add_executable(bench_bem tests/bench/bench_bem.c)
 target_link_libraries(bench_bem PRIVATE hookswim_core ${CMAKE_DL_LIBS})
 

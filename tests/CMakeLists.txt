@@ -24,3 +24,8 @@ set_tests_properties(keys_doc PROPERTIES LABELS e2e)
 add_test(NAME scene_roundtrip COMMAND bash -c
          "$<TARGET_FILE:hookswim> steady ${PROJECT_SOURCE_DIR}/scenes/shape_b_rigid.ini --set mesh.nodes=300 > out1.json && python3 -c \"import json;open('resolved.ini','w').write(json.load(open('out1.json'))['scene'])\" && $<TARGET_FILE:hookswim> steady resolved.ini > out2.json && python3 -c \"import json;a=json.load(open('out1.json'));b=json.load(open('out2.json'));assert a['U_star']==b['U_star'] and a['scene'].split(chr(10))[1:]==b['scene'].split(chr(10))[1:], (a['U_star'],b['U_star']);print('1 passed, 0 failed')\"")
 set_tests_properties(scene_roundtrip PROPERTIES LABELS e2e)
+
+if(HS_RENDER)
+  hs_test(test_png media hookswim_media)
+  hs_test(test_video media hookswim_media)
+endif()

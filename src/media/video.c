@@ -1,0 +1,241 @@
+/* video.c - the MP4 encoder (send_frame/receive_packet API of libavcodec 59). */
+#include "hookswim/video.h"
+
+#include <libavcodec/avcodec.h>
+#include <libavformat/avformat.h>
+#include <libavutil/error.h>
+#include <libavutil/imgutils.h>
+#include <libavutil/opt.h>
+#include <libswscale/swscale.h>
+
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+struct hs_video {
+    AVFormatContext *fmt;
+    AVCodecContext *enc;
+    AVStream *st;
+    AVFrame *frame;
+    AVPacket *pkt;
+    struct SwsContext *sws;
+    int header_written;
+    int mpeg4;
+    long n_frames;
+    char path[512];
+};
+
+/* Library code does not print: FFmpeg's log goes through this callback, which keeps the
+ * last error-level line (added to our error messages) and drops the rest. */
+static _Thread_local char last_log[256];
+
+static void on_log(void *avcl, int level, const char *fmt, va_list ap)
+{
+    (void)avcl;
+    if (level > AV_LOG_ERROR) return;
+    vsnprintf(last_log, sizeof last_log, fmt, ap);
+    size_t n = strlen(last_log);
+    while (n > 0 && (last_log[n - 1] == '\n' || last_log[n - 1] == '\r')) last_log[--n] = '\0';
+}
+
+static hs_status av_fail(hs_error *err, hs_status st, const char *path, const char *what, int ret)
+{
+    char buf[AV_ERROR_MAX_STRING_SIZE] = {0};
+    av_strerror(ret, buf, sizeof buf);
+    if (last_log[0])
+        return hs_error_set(err, st, "video %s: %s: %s (%s)", path, what, buf, last_log);
+    return hs_error_set(err, st, "video %s: %s: %s", path, what, buf);
+}
+
+/* Hands every packet the encoder has ready to the muxer. */
+static hs_status drain(hs_video *v, hs_error *err)
+{
+    for (;;) {
+        int ret = avcodec_receive_packet(v->enc, v->pkt);
+        if (ret == AVERROR(EAGAIN) || ret == AVERROR_EOF) return HS_OK;
+        if (ret < 0) return av_fail(err, HS_EFAIL, v->path, "encoding failed", ret);
+        if (v->pkt->duration == 0) v->pkt->duration = 1;
+        /* the muxer chose its own time base (mp4: 1/15360 at 30 fps) */
+        av_packet_rescale_ts(v->pkt, v->enc->time_base, v->st->time_base);
+        v->pkt->stream_index = v->st->index;
+        ret = av_interleaved_write_frame(v->fmt, v->pkt); /* takes the packet's reference */
+        if (ret < 0) return av_fail(err, HS_EIO, v->path, "writing a packet failed", ret);
+    }
+}
+
+static void video_free(hs_video *v)
+{
+    if (!v) return;
+    if (v->fmt && v->fmt->pb) avio_closep(&v->fmt->pb);
+    avformat_free_context(v->fmt);
+    avcodec_free_context(&v->enc);
+    av_frame_free(&v->frame);
+    av_packet_free(&v->pkt);
+    sws_freeContext(v->sws);
+    free(v);
+}
+
+hs_status hs_video_open(const char *path, const hs_video_opts *opts, hs_video **out, hs_error *err)
+{
+    *out = NULL;
+    av_log_set_callback(on_log);
+    last_log[0] = '\0';
+    int w = opts->width, h = opts->height;
+    int fps = opts->fps > 0 ? opts->fps : 30;
+    if (w <= 0 || h <= 0 || w % 2 || h % 2)
+        return hs_error_set(err, HS_EINPUT,
+                            "video %s: size %dx%d: width and height must be positive and even "
+                            "(yuv420p)", path, w, h);
+
+    const AVCodec *codec = NULL;
+    if (opts->codec) {
+        codec = avcodec_find_encoder_by_name(opts->codec);
+        if (!codec || (strcmp(opts->codec, "libx264") && strcmp(opts->codec, "mpeg4")))
+            return hs_error_set(err, HS_EINPUT,
+                                "video %s: codec '%s' is not available: expected libx264 or mpeg4",
+                                path, opts->codec);
+    } else {
+        codec = avcodec_find_encoder_by_name("libx264");
+        if (!codec) codec = avcodec_find_encoder(AV_CODEC_ID_MPEG4);
+        if (!codec) return hs_error_set(err, HS_EFAIL, "video %s: neither libx264 nor mpeg4 found", path);
+    }
+
+    hs_status st = HS_OK;
+    AVDictionary *copts = NULL, *mopts = NULL;
+    int ret;
+    hs_video *v = calloc(1, sizeof *v);
+    if (!v) return hs_error_set(err, HS_ENOMEM, "video %s: out of memory", path);
+    snprintf(v->path, sizeof v->path, "%s", path);
+    v->mpeg4 = codec->id == AV_CODEC_ID_MPEG4;
+
+    if ((ret = avformat_alloc_output_context2(&v->fmt, NULL, "mp4", path)) < 0) {
+        st = av_fail(err, HS_EFAIL, path, "no mp4 muxer", ret);
+        goto fail;
+    }
+    v->st = avformat_new_stream(v->fmt, NULL);
+    v->enc = avcodec_alloc_context3(codec);
+    v->frame = av_frame_alloc();
+    v->pkt = av_packet_alloc();
+    if (!v->st || !v->enc || !v->frame || !v->pkt) {
+        st = hs_error_set(err, HS_ENOMEM, "video %s: out of memory", path);
+        goto fail;
+    }
+    AVCodecContext *c = v->enc;
+    c->width = w;
+    c->height = h;
+    c->time_base = (AVRational){1, fps};
+    c->framerate = (AVRational){fps, 1};
+    c->pix_fmt = AV_PIX_FMT_YUV420P;
+    c->gop_size = 2 * fps;
+    c->color_primaries = AVCOL_PRI_BT709;
+    c->color_trc = AVCOL_TRC_BT709;
+    c->colorspace = AVCOL_SPC_BT709;
+    c->color_range = AVCOL_RANGE_MPEG;
+    c->thread_count = opts->threads;
+    if (v->fmt->oformat->flags & AVFMT_GLOBALHEADER) c->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
+    if (v->mpeg4) {
+        int q = opts->mpeg4_q > 0 ? opts->mpeg4_q : 3;
+        c->flags |= AV_CODEC_FLAG_QSCALE;
+        c->global_quality = FF_QP2LAMBDA * q; /* also set on every frame: see push */
+        c->max_b_frames = 0;
+    } else {
+        char crf[16];
+        snprintf(crf, sizeof crf, "%d", opts->crf > 0 ? opts->crf : 23);
+        av_dict_set(&copts, "preset", opts->preset ? opts->preset : "veryfast", 0);
+        av_dict_set(&copts, "crf", crf, 0);
+    }
+    if ((ret = avcodec_open2(c, codec, &copts)) < 0) {
+        st = av_fail(err, HS_EFAIL, path, "cannot open the encoder", ret);
+        goto fail;
+    }
+    if (av_dict_count(copts) > 0) {
+        st = hs_error_set(err, HS_EINPUT, "video %s: the encoder did not accept option '%s'", path,
+                          av_dict_get(copts, "", NULL, AV_DICT_IGNORE_SUFFIX)->key);
+        goto fail;
+    }
+    if ((ret = avcodec_parameters_from_context(v->st->codecpar, c)) < 0) {
+        st = av_fail(err, HS_EFAIL, path, "stream parameters", ret);
+        goto fail;
+    }
+    v->st->time_base = c->time_base;
+    v->st->avg_frame_rate = c->framerate;
+
+    v->frame->format = c->pix_fmt;
+    v->frame->width = w;
+    v->frame->height = h;
+    v->frame->color_primaries = c->color_primaries;
+    v->frame->color_trc = c->color_trc;
+    v->frame->colorspace = c->colorspace;
+    v->frame->color_range = c->color_range;
+    if ((ret = av_frame_get_buffer(v->frame, 0)) < 0) {
+        st = av_fail(err, HS_ENOMEM, path, "frame buffer", ret);
+        goto fail;
+    }
+
+    v->sws = sws_getContext(w, h, AV_PIX_FMT_RGBA, w, h, AV_PIX_FMT_YUV420P, SWS_BICUBIC, NULL, NULL,
+                            NULL);
+    if (!v->sws) {
+        st = hs_error_set(err, HS_EFAIL, "video %s: no RGBA -> yuv420p converter", path);
+        goto fail;
+    }
+    /* swscale's default matrix is BT.601: ask for BT.709 into limited range (the RGB
+     * side's table is unused, its range is full) */
+    const int *bt709 = sws_getCoefficients(SWS_CS_ITU709);
+    sws_setColorspaceDetails(v->sws, bt709, 1, bt709, 0, 0, 1 << 16, 1 << 16);
+
+    if ((ret = avio_open(&v->fmt->pb, path, AVIO_FLAG_WRITE)) < 0) {
+        st = av_fail(err, HS_EIO, path, "cannot open for writing", ret);
+        goto fail;
+    }
+    av_dict_set(&mopts, "movflags", "+faststart", 0);
+    if ((ret = avformat_write_header(v->fmt, &mopts)) < 0) {
+        st = av_fail(err, HS_EIO, path, "cannot write the header", ret);
+        goto fail;
+    }
+    v->header_written = 1;
+    av_dict_free(&copts);
+    av_dict_free(&mopts);
+    *out = v;
+    return HS_OK;
+fail:
+    av_dict_free(&copts);
+    av_dict_free(&mopts);
+    video_free(v);
+    return st;
+}
+
+hs_status hs_video_push(hs_video *v, const uint8_t *rgba, int stride, hs_error *err)
+{
+    int ret = av_frame_make_writable(v->frame); /* the encoder may still hold the last one */
+    if (ret < 0) return av_fail(err, HS_ENOMEM, v->path, "frame buffer", ret);
+    const uint8_t *src[1] = {rgba};
+    int src_stride[1] = {stride > 0 ? stride : 4 * v->enc->width};
+    sws_scale(v->sws, src, src_stride, 0, v->enc->height, v->frame->data, v->frame->linesize);
+    v->frame->pts = v->n_frames;
+    if (v->mpeg4) v->frame->quality = v->enc->global_quality; /* else mpeg4 ignores it */
+    if ((ret = avcodec_send_frame(v->enc, v->frame)) < 0)
+        return av_fail(err, HS_EFAIL, v->path, "encoding failed", ret);
+    v->n_frames++;
+    return drain(v, err);
+}
+
+hs_status hs_video_close(hs_video *v, hs_error *err)
+{
+    if (!v) return HS_OK;
+    hs_status st = HS_OK;
+    if (v->header_written) {
+        int ret = avcodec_send_frame(v->enc, NULL); /* flush */
+        if (ret < 0 && ret != AVERROR_EOF) st = av_fail(err, HS_EFAIL, v->path, "flushing failed", ret);
+        hs_status st2 = drain(v, st ? NULL : err);
+        if (!st) st = st2;
+        ret = av_write_trailer(v->fmt);
+        if (ret < 0 && !st) st = av_fail(err, HS_EIO, v->path, "cannot write the index", ret);
+    }
+    video_free(v);
+    return st;
+}
+
+const char *hs_video_codec(const hs_video *v) { return v->mpeg4 ? "mpeg4" : "libx264"; }
+
+long hs_video_frames(const hs_video *v) { return v->n_frames; }
