@@ -59,6 +59,36 @@ if(HS_RENDER)
   # PNG stills and MP4 movies; no GL.
   add_library(hookswim_media STATIC src/media/png.c src/media/video.c)
   target_link_libraries(hookswim_media PUBLIC hookswim_core PkgConfig::PNG PkgConfig::AV)
+
+  # GL context (OSMesa and/or EGL surfaceless: at least one), drawing, overlay text.
+  pkg_check_modules(FREETYPE REQUIRED IMPORTED_TARGET freetype2)
+  pkg_check_modules(OSMESA IMPORTED_TARGET osmesa)
+  pkg_check_modules(EGL IMPORTED_TARGET egl)
+  if(NOT OSMESA_FOUND AND NOT EGL_FOUND)
+    message(FATAL_ERROR "the renderer needs OSMesa (libosmesa6-dev) or EGL (libegl-dev libegl-mesa0); "
+                        "-DHS_RENDER=OFF builds without it")
+  endif()
+  # shaders/*.vert|frag -> one generated C file of arrays, rebuilt when a shader changes
+  set(HS_SHADERS ${PROJECT_SOURCE_DIR}/shaders/scene.vert ${PROJECT_SOURCE_DIR}/shaders/scene.frag
+                 ${PROJECT_SOURCE_DIR}/shaders/wall.vert ${PROJECT_SOURCE_DIR}/shaders/wall.frag)
+  string(REPLACE ";" "," HS_SHADER_LIST "${HS_SHADERS}") # a list would split into arguments
+  add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/generated/shaders.c
+    COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_BINARY_DIR}/generated/shaders.c "-DFILES=${HS_SHADER_LIST}"
+            -P ${PROJECT_SOURCE_DIR}/cmake/embed_shaders.cmake
+    DEPENDS ${HS_SHADERS} ${PROJECT_SOURCE_DIR}/cmake/embed_shaders.cmake
+    COMMENT "Embedding shaders" VERBATIM)
+  add_library(hookswim_render STATIC src/render/gl_context.c src/render/render.c src/render/text.c
+              ${CMAKE_BINARY_DIR}/generated/shaders.c)
+  target_include_directories(hookswim_render PRIVATE src/render)
+  target_link_libraries(hookswim_render PUBLIC hookswim_core PkgConfig::FREETYPE)
+  if(OSMESA_FOUND)
+    target_compile_definitions(hookswim_render PRIVATE HS_HAVE_OSMESA)
+    target_link_libraries(hookswim_render PUBLIC PkgConfig::OSMESA)
+  endif()
+  if(EGL_FOUND)
+    target_compile_definitions(hookswim_render PRIVATE HS_HAVE_EGL)
+    target_link_libraries(hookswim_render PUBLIC PkgConfig::EGL)
+  endif()
 endif()
 
 add_executable(bench_bem tests/bench/bench_bem.c)

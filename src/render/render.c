@@ -1,0 +1,796 @@
+/* render.c - the off-screen renderer: geometry on the CPU (doubles), GL 3.3 core. */
+#include "hookswim/render.h"
+
+#include "hookswim/text.h"
+#include "hookswim/vec3.h"
+
+#include "gl_funcs.h"
+#include "shaders.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+typedef struct range {
+    size_t first, count; /* indices */
+} range;
+
+struct hs_render {
+    hs_render_opts o;
+    char shader_dir[512]; /* "" : embedded */
+    hs_gl_context *ctx;
+    hs_gl gl;
+    GLuint fbo_ms, rb_colour_ms, rb_depth_ms, fbo_res, rb_colour_res;
+    GLuint prog_scene, prog_wall;
+    struct {
+        GLint view_proj, key, shadow, lift, colour, eye, fill, shininess, shadow_alpha;
+    } us;
+    struct {
+        GLint view_proj, wall, grid, background, centre, fade, spacing, key;
+    } uw;
+    GLuint vao, vbo, ibo, wall_vao, wall_vbo;
+    float *vert; /* 6 floats a vertex: position, normal (world) */
+    size_t n_vert, cap_vert;
+    GLuint *idx;
+    size_t n_idx, cap_idx;
+    uint8_t *readback; /* bottom-up rows from glReadPixels */
+    hs_text *text;
+};
+
+/* Lights, world frame: unit vectors towards the key (also casting the shadow) and fill. */
+static const double KEY[3] = {-0.30, -0.45, 1.0};
+static const double FILL[3] = {0.70, 0.45, 0.25};
+
+hs_render_opts hs_render_opts_default(int width, int height)
+{
+    hs_render_opts o;
+    memset(&o, 0, sizeof o);
+    o.width = width;
+    o.height = height;
+    o.samples = 4;
+    o.gl = HS_GL_AUTO;
+    o.tube_sides = 20;
+    hs_render_style s = {
+        .background = {0.72f, 0.78f, 0.85f},
+        .body = {0.90f, 0.56f, 0.26f},
+        .flagellum = {0.16f, 0.42f, 0.82f},
+        .hook = {0.82f, 0.18f, 0.30f},
+        .path = {0.20f, 0.58f, 0.32f},
+        .wall = {0.88f, 0.89f, 0.90f},
+        .grid = {0.42f, 0.46f, 0.52f},
+        .text = {0.08f, 0.10f, 0.14f},
+        .grid_spacing = 1.0,
+        .path_radius = 0.04,
+        .shadow_alpha = 0.45,
+    };
+    o.style = s;
+    o.camera.mode = HS_CAMERA_FOLLOW;
+    o.camera.fov = 30;
+    o.camera.azimuth = -65;
+    o.camera.elevation = 22;
+    return o;
+}
+
+/* ---------------------------------------------------------------- camera, matrices */
+
+static void bounds(const hs_render_frame *f, double lo[3], double hi[3])
+{
+    double r = fmax(f->body_a, f->body_b);
+    for (int k = 0; k < 3; k++) {
+        lo[k] = f->body_centre[k] - r;
+        hi[k] = f->body_centre[k] + r;
+    }
+    const double *sets[2] = {f->flag, f->hook};
+    int ns[2] = {f->n_flag, f->n_hook};
+    for (int s = 0; s < 2; s++)
+        for (int i = 0; i < ns[s]; i++)
+            for (int k = 0; k < 3; k++) {
+                lo[k] = fmin(lo[k], sets[s][3 * i + k]);
+                hi[k] = fmax(hi[k], sets[s][3 * i + k]);
+            }
+}
+
+static double fov_of(const hs_camera *c) { return c->fov > 0 ? c->fov : 30.0; }
+
+/* Eye distance for frame f: the camera's, or the one that fits the swimmer's bounding
+ * sphere in the vertical field of view. */
+static double distance_of(const hs_camera *c, const hs_render_frame *f)
+{
+    if (c->distance > 0) return c->distance;
+    double lo[3], hi[3];
+    bounds(f, lo, hi);
+    double R = 0.5 * hs_v3_dist(lo, hi);
+    return R / tan(0.5 * fov_of(c) * M_PI / 180);
+}
+
+void hs_render_camera_resolve(const hs_camera *c, const hs_render_frame *f, double eye[3],
+                              double target[3], double up[3])
+{
+    if (c->mode == HS_CAMERA_FIXED) {
+        hs_v3_copy(eye, c->eye);
+        hs_v3_copy(target, c->target);
+        hs_v3_copy(up, c->up);
+        if (hs_v3_norm(up) == 0) hs_v3_set(up, 0, 0, 1);
+        return;
+    }
+    double lo[3], hi[3];
+    bounds(f, lo, hi);
+    for (int k = 0; k < 3; k++) target[k] = 0.5 * (lo[k] + hi[k]);
+    double d = distance_of(c, f);
+    if (c->mode == HS_CAMERA_TOP) {
+        hs_v3_set(eye, target[0], target[1], target[2] + d);
+        hs_v3_set(up, 0, 1, 0);
+        return;
+    }
+    double az = c->azimuth, el = c->elevation;
+    if (c->mode == HS_CAMERA_ORBIT && isfinite(f->time)) az += c->orbit_rate * f->time;
+    az *= M_PI / 180;
+    el *= M_PI / 180;
+    hs_v3_set(eye, target[0] + d * cos(el) * cos(az), target[1] + d * cos(el) * sin(az),
+              target[2] + d * sin(el));
+    hs_v3_set(up, 0, 0, 1);
+}
+
+/* Column-major view-projection matrix (GL convention) and the eye. */
+static void view_proj(const hs_render *r, const hs_render_frame *f, const hs_camera *c, double m[16],
+                      double eye[3])
+{
+    double target[3], up[3];
+    hs_render_camera_resolve(c, f, eye, target, up);
+    double fw[3], s[3], u[3];
+    hs_v3_sub(fw, target, eye);
+    double d = hs_v3_normalize(fw);
+    hs_v3_cross(s, fw, up);
+    if (hs_v3_normalize(s) < 1e-12) hs_v3_perp(s, fw);
+    hs_v3_cross(u, s, fw);
+    double V[16] = {s[0], u[0], -fw[0], 0, s[1], u[1], -fw[1], 0, s[2], u[2], -fw[2], 0,
+                    -hs_v3_dot(s, eye), -hs_v3_dot(u, eye), hs_v3_dot(fw, eye), 1};
+    double n = fmax(0.01 * d, 1e-3), fa = 60 * d + 100;
+    double t = 1 / tan(0.5 * fov_of(c) * M_PI / 180), asp = (double)r->o.width / r->o.height;
+    double P[16] = {t / asp, 0, 0, 0, 0, t, 0, 0, 0, 0, (fa + n) / (n - fa), -1, 0, 0,
+                    2 * fa * n / (n - fa), 0};
+    for (int i = 0; i < 4; i++)
+        for (int j = 0; j < 4; j++) {
+            double acc = 0;
+            for (int k = 0; k < 4; k++) acc += P[4 * k + i] * V[4 * j + k];
+            m[4 * j + i] = acc;
+        }
+}
+
+int hs_render_project(const hs_render *r, const hs_render_frame *f, const hs_camera *cam,
+                      const double p[3], double px[2])
+{
+    double m[16], eye[3], c[4];
+    view_proj(r, f, cam ? cam : &r->o.camera, m, eye);
+    for (int i = 0; i < 4; i++) c[i] = m[i] * p[0] + m[4 + i] * p[1] + m[8 + i] * p[2] + m[12 + i];
+    if (c[3] <= 0) return 0;
+    px[0] = (0.5 * c[0] / c[3] + 0.5) * r->o.width;
+    px[1] = (0.5 - 0.5 * c[1] / c[3]) * r->o.height;
+    return 1;
+}
+
+/* ---------------------------------------------------------------- geometry */
+
+static int reserve(hs_render *r, size_t nv, size_t ni)
+{
+    if (r->n_vert + nv > r->cap_vert) {
+        size_t cap = 2 * (r->n_vert + nv);
+        float *v = realloc(r->vert, cap * 6 * sizeof *v);
+        if (!v) return -1;
+        r->vert = v;
+        r->cap_vert = cap;
+    }
+    if (r->n_idx + ni > r->cap_idx) {
+        size_t cap = 2 * (r->n_idx + ni);
+        GLuint *i = realloc(r->idx, cap * sizeof *i);
+        if (!i) return -1;
+        r->idx = i;
+        r->cap_idx = cap;
+    }
+    return 0;
+}
+
+static void vertex(hs_render *r, const double p[3], const double n[3])
+{
+    float *v = r->vert + 6 * r->n_vert++;
+    for (int k = 0; k < 3; k++) {
+        v[k] = (float)p[k];
+        v[3 + k] = (float)n[k];
+    }
+}
+
+/* Joins the ring of `sides` vertices starting at a to the one starting at b. */
+static void join(hs_render *r, size_t a, size_t b, int sides)
+{
+    for (int k = 0; k < sides; k++) {
+        GLuint a0 = (GLuint)(a + k), a1 = (GLuint)(a + (k + 1) % sides);
+        GLuint b0 = (GLuint)(b + k), b1 = (GLuint)(b + (k + 1) % sides);
+        GLuint *q = r->idx + r->n_idx;
+        q[0] = a0, q[1] = a1, q[2] = b1, q[3] = a0, q[4] = b1, q[5] = b0;
+        r->n_idx += 6;
+    }
+}
+
+/* Ring about centre c in the plane (n, b): points c + rho u, u = cos(phi) n + sin(phi) b,
+ * normals nr u + nt t. */
+static void ring(hs_render *r, const double c[3], const double t[3], const double n[3],
+                 const double b[3], double rho, double nr, double nt, int sides)
+{
+    for (int k = 0; k < sides; k++) {
+        double ph = 2 * M_PI * k / sides, u[3], p[3], nn[3];
+        for (int j = 0; j < 3; j++) {
+            u[j] = cos(ph) * n[j] + sin(ph) * b[j];
+            p[j] = c[j] + rho * u[j];
+            nn[j] = nr * u[j] + nt * t[j];
+        }
+        vertex(r, p, nn);
+    }
+}
+
+/* A tube of `radius` along the polyline pts[n] with hemispherical end caps; frames
+ * transported along it (projection of the previous normal), so it does not twist. */
+static int add_tube(hs_render *r, const double *pts, int n, double radius, int sides, range *out)
+{
+    out->first = r->n_idx;
+    out->count = 0;
+    if (n < 2 || !(radius > 0)) return 0;
+    const int K = sides / 4 > 2 ? sides / 4 : 2; /* rings per cap */
+    if (reserve(r, (size_t)(n + 2 * K + 2) * sides, (size_t)(n + 2 * K + 2) * sides * 6)) return -1;
+    double t[3], nv[3], bv[3], c[3];
+    size_t prev = 0;
+    int have_prev = 0, kept = 0;
+    const double *last = NULL;
+    for (int i = 0; i < n; i++) {
+        const double *p = pts + 3 * i;
+        if (last && hs_v3_dist(p, last) < 1e-9 * radius) continue; /* repeated point */
+        /* tangent: the mean of the neighbouring segments' directions */
+        double d1[3] = {0, 0, 0}, d2[3] = {0, 0, 0};
+        if (last) {
+            hs_v3_sub(d1, p, last);
+            hs_v3_normalize(d1);
+        }
+        for (int j = i + 1; j < n; j++) {
+            hs_v3_sub(d2, pts + 3 * j, p);
+            if (hs_v3_normalize(d2) > 1e-9 * radius) break;
+            hs_v3_set(d2, 0, 0, 0);
+        }
+        hs_v3_add(t, d1, d2);
+        if (hs_v3_normalize(t) < 1e-12) {
+            if (!last) return 0; /* all points equal: nothing to draw */
+            hs_v3_copy(t, d1);
+        }
+        if (!have_prev) {
+            hs_v3_perp(nv, t);
+        } else {
+            hs_v3_axpy(nv, -hs_v3_dot(nv, t), t);
+            if (hs_v3_normalize(nv) < 1e-9) hs_v3_perp(nv, t);
+        }
+        hs_v3_cross(bv, t, nv);
+        if (!have_prev) { /* start cap, from its pole */
+            for (int k = 0; k < K; k++) {
+                double th = -0.5 * M_PI + 0.5 * M_PI * k / K;
+                hs_v3_copy(c, p);
+                hs_v3_axpy(c, radius * sin(th), t);
+                size_t here = r->n_vert;
+                ring(r, c, t, nv, bv, radius * cos(th), cos(th), sin(th), sides);
+                if (k > 0) join(r, prev, here, sides);
+                prev = here;
+            }
+        }
+        size_t here = r->n_vert;
+        ring(r, p, t, nv, bv, radius, 1, 0, sides);
+        join(r, prev, here, sides);
+        prev = here;
+        have_prev = 1;
+        last = p;
+        kept++;
+    }
+    if (kept < 2) {
+        r->n_idx = out->first;
+        return 0;
+    }
+    for (int k = 1; k <= K; k++) { /* end cap, to its pole */
+        double th = 0.5 * M_PI * k / K;
+        hs_v3_copy(c, last);
+        hs_v3_axpy(c, radius * sin(th), t);
+        size_t here = r->n_vert;
+        ring(r, c, t, nv, bv, radius * cos(th), cos(th), sin(th), sides);
+        join(r, prev, here, sides);
+        prev = here;
+    }
+    out->count = r->n_idx - out->first;
+    return 0;
+}
+
+/* The spheroid: rings of latitude about its axis (column 0 of R). */
+static int add_body(hs_render *r, const hs_render_frame *f, range *out)
+{
+    const int S = 48, M = 64;
+    out->first = r->n_idx;
+    if (reserve(r, (size_t)(S + 1) * M, (size_t)S * M * 6)) return -1;
+    double a = f->body_a, b = f->body_b;
+    size_t prev = 0;
+    for (int k = 0; k <= S; k++) {
+        double th = M_PI * k / S;
+        size_t here = r->n_vert;
+        for (int j = 0; j < M; j++) {
+            double ph = 2 * M_PI * j / M;
+            double pl[3] = {a * cos(th), b * sin(th) * cos(ph), b * sin(th) * sin(ph)};
+            double nl[3] = {cos(th) / a, sin(th) * cos(ph) / b, sin(th) * sin(ph) / b};
+            double p[3], n[3];
+            hs_m3_apply(p, f->body_R, pl);
+            hs_v3_add(p, p, f->body_centre);
+            hs_m3_apply(n, f->body_R, nl);
+            hs_v3_normalize(n);
+            vertex(r, p, n);
+        }
+        if (k > 0) join(r, prev, here, M);
+        prev = here;
+    }
+    out->count = r->n_idx - out->first;
+    return 0;
+}
+
+/* ---------------------------------------------------------------- GL set-up */
+
+static const char *gl_error_name(GLenum e)
+{
+    switch (e) {
+    case GL_INVALID_ENUM: return "GL_INVALID_ENUM";
+    case GL_INVALID_VALUE: return "GL_INVALID_VALUE";
+    case GL_INVALID_OPERATION: return "GL_INVALID_OPERATION";
+    case GL_INVALID_FRAMEBUFFER_OPERATION: return "GL_INVALID_FRAMEBUFFER_OPERATION";
+    case GL_OUT_OF_MEMORY: return "GL_OUT_OF_MEMORY";
+    }
+    return "GL error";
+}
+
+static hs_status gl_check(hs_render *r, const char *where, hs_error *err)
+{
+    GLenum e = r->gl.GetError(), first = e;
+    while (e != GL_NO_ERROR) e = r->gl.GetError(); /* drain */
+    if (first != GL_NO_ERROR)
+        return hs_error_set(err, HS_EFAIL, "render: %s: %s (0x%04x)", where, gl_error_name(first),
+                            (unsigned)first);
+    return HS_OK;
+}
+
+/* The source of shader `name`: from r->shader_dir or embedded; *owned is set when the
+ * caller must free the result. */
+static hs_status shader_source(hs_render *r, const char *name, char **text, hs_error *err)
+{
+    *text = NULL;
+    if (!r->shader_dir[0]) {
+        const char *s = hs_shader_embedded(name);
+        if (!s) return hs_error_set(err, HS_EFAIL, "render: shader %s is not embedded", name);
+        *text = strdup(s);
+        return *text ? HS_OK : hs_error_set(err, HS_ENOMEM, "render: out of memory");
+    }
+    char path[1024];
+    snprintf(path, sizeof path, "%s/%s", r->shader_dir, name);
+    FILE *f = fopen(path, "rb");
+    if (!f) return hs_error_set(err, HS_EIO, "render: shader %s: %s", path, strerror(errno));
+    hs_status st = HS_OK;
+    long n = -1;
+    if (fseek(f, 0, SEEK_END) == 0) n = ftell(f);
+    rewind(f);
+    char *s = n >= 0 ? malloc((size_t)n + 1) : NULL;
+    if (!s || fread(s, 1, (size_t)n, f) != (size_t)n) {
+        st = hs_error_set(err, HS_EIO, "render: shader %s: cannot read it", path);
+        free(s);
+    } else {
+        s[n] = '\0';
+        *text = s;
+    }
+    fclose(f);
+    return st;
+}
+
+/* Info logs are multi-line; error messages are one line. */
+static void one_line(char *s)
+{
+    size_t n = strlen(s);
+    while (n > 0 && (s[n - 1] == '\n' || s[n - 1] == ' ')) s[--n] = '\0';
+    for (char *p = s; *p; p++)
+        if (*p == '\n') *p = '|';
+}
+
+static hs_status compile(hs_render *r, GLenum type, const char *name, GLuint *out, hs_error *err)
+{
+    char *src = NULL;
+    hs_status st = shader_source(r, name, &src, err);
+    if (st) return st;
+    const char *from = r->shader_dir[0] ? r->shader_dir : "embedded";
+    GLuint s = r->gl.CreateShader(type);
+    const GLchar *srcs[1] = {src};
+    r->gl.ShaderSource(s, 1, srcs, NULL);
+    r->gl.CompileShader(s);
+    free(src);
+    GLint ok = 0;
+    r->gl.GetShaderiv(s, GL_COMPILE_STATUS, &ok);
+    if (!ok) {
+        char log[768] = "";
+        r->gl.GetShaderInfoLog(s, sizeof log, NULL, log);
+        one_line(log);
+        r->gl.DeleteShader(s);
+        return hs_error_set(err, HS_EFAIL, "render: shader %s (%s): compile failed: %s", name, from, log);
+    }
+    *out = s;
+    return HS_OK;
+}
+
+static hs_status program(hs_render *r, const char *vs_name, const char *fs_name, GLuint *out,
+                         hs_error *err)
+{
+    GLuint vs = 0, fs = 0;
+    hs_status st = compile(r, GL_VERTEX_SHADER, vs_name, &vs, err);
+    if (!st) st = compile(r, GL_FRAGMENT_SHADER, fs_name, &fs, err);
+    if (st) {
+        if (vs) r->gl.DeleteShader(vs);
+        return st;
+    }
+    GLuint p = r->gl.CreateProgram();
+    r->gl.AttachShader(p, vs);
+    r->gl.AttachShader(p, fs);
+    r->gl.LinkProgram(p);
+    r->gl.DeleteShader(vs); /* the program keeps them */
+    r->gl.DeleteShader(fs);
+    GLint ok = 0;
+    r->gl.GetProgramiv(p, GL_LINK_STATUS, &ok);
+    if (!ok) {
+        char log[768] = "";
+        r->gl.GetProgramInfoLog(p, sizeof log, NULL, log);
+        one_line(log);
+        r->gl.DeleteProgram(p);
+        return hs_error_set(err, HS_EFAIL, "render: program %s + %s: link failed: %s", vs_name, fs_name,
+                            log);
+    }
+    *out = p;
+    return HS_OK;
+}
+
+static hs_status load_gl(hs_render *r, hs_error *err)
+{
+#define HS_GL_LOAD(type, name)                                                              \
+    r->gl.name = (type)hs_gl_context_proc(r->ctx, "gl" #name);                              \
+    if (!r->gl.name)                                                                        \
+        return hs_error_set(err, HS_EFAIL, "render: the %s context has no gl%s",            \
+                            hs_gl_backend_name(hs_gl_context_backend(r->ctx)), #name);
+    HS_GL_FUNCS(HS_GL_LOAD)
+#undef HS_GL_LOAD
+    return HS_OK;
+}
+
+static hs_status framebuffers(hs_render *r, hs_error *err)
+{
+    hs_gl *g = &r->gl;
+    GLint max_samples = 0;
+    g->GetIntegerv(GL_MAX_SAMPLES, &max_samples);
+    int samples = r->o.samples > 1 ? r->o.samples : 0;
+    if (samples > max_samples)
+        return hs_error_set(err, HS_EINPUT, "render: %d samples asked for, the renderer (%s) offers at most %d",
+                            samples, hs_gl_context_renderer(r->ctx), (int)max_samples);
+    GLsizei w = r->o.width, h = r->o.height;
+    g->GenRenderbuffers(1, &r->rb_colour_ms);
+    g->BindRenderbuffer(GL_RENDERBUFFER, r->rb_colour_ms);
+    g->RenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_RGBA8, w, h);
+    g->GenRenderbuffers(1, &r->rb_depth_ms);
+    g->BindRenderbuffer(GL_RENDERBUFFER, r->rb_depth_ms);
+    g->RenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH24_STENCIL8, w, h);
+    g->GenFramebuffers(1, &r->fbo_ms);
+    g->BindFramebuffer(GL_FRAMEBUFFER, r->fbo_ms);
+    g->FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, r->rb_colour_ms);
+    g->FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER, r->rb_depth_ms);
+    GLenum s1 = g->CheckFramebufferStatus(GL_FRAMEBUFFER);
+    g->GenRenderbuffers(1, &r->rb_colour_res);
+    g->BindRenderbuffer(GL_RENDERBUFFER, r->rb_colour_res);
+    g->RenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
+    g->GenFramebuffers(1, &r->fbo_res);
+    g->BindFramebuffer(GL_FRAMEBUFFER, r->fbo_res);
+    g->FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, r->rb_colour_res);
+    GLenum s2 = g->CheckFramebufferStatus(GL_FRAMEBUFFER);
+    if (s1 != GL_FRAMEBUFFER_COMPLETE || s2 != GL_FRAMEBUFFER_COMPLETE)
+        return hs_error_set(err, HS_EFAIL, "render: framebuffer %dx%d with %d samples incomplete (0x%04x, 0x%04x)",
+                            (int)w, (int)h, samples, (unsigned)s1, (unsigned)s2);
+    return gl_check(r, "creating the framebuffers", err);
+}
+
+static void attribs(hs_render *r)
+{
+    r->gl.VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), (const void *)0);
+    r->gl.EnableVertexAttribArray(0);
+    r->gl.VertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float),
+                              (const void *)(3 * sizeof(float)));
+    r->gl.EnableVertexAttribArray(1);
+}
+
+static hs_status create_gl(hs_render *r, hs_error *err)
+{
+    hs_status st;
+    if ((st = hs_gl_context_create(r->o.gl, &r->ctx, err))) return st;
+    if ((st = load_gl(r, err))) return st;
+    hs_gl *g = &r->gl;
+    g->GetError(); /* a context may start with a stale error */
+    if ((st = framebuffers(r, err))) return st;
+    if ((st = program(r, "scene.vert", "scene.frag", &r->prog_scene, err))) return st;
+    if ((st = program(r, "wall.vert", "wall.frag", &r->prog_wall, err))) return st;
+    GLuint p = r->prog_scene;
+    r->us.view_proj = g->GetUniformLocation(p, "u_view_proj");
+    r->us.key = g->GetUniformLocation(p, "u_key");
+    r->us.shadow = g->GetUniformLocation(p, "u_shadow");
+    r->us.lift = g->GetUniformLocation(p, "u_lift");
+    r->us.colour = g->GetUniformLocation(p, "u_colour");
+    r->us.eye = g->GetUniformLocation(p, "u_eye");
+    r->us.fill = g->GetUniformLocation(p, "u_fill");
+    r->us.shininess = g->GetUniformLocation(p, "u_shininess");
+    r->us.shadow_alpha = g->GetUniformLocation(p, "u_shadow_alpha");
+    p = r->prog_wall;
+    r->uw.view_proj = g->GetUniformLocation(p, "u_view_proj");
+    r->uw.wall = g->GetUniformLocation(p, "u_wall");
+    r->uw.grid = g->GetUniformLocation(p, "u_grid");
+    r->uw.background = g->GetUniformLocation(p, "u_background");
+    r->uw.centre = g->GetUniformLocation(p, "u_centre");
+    r->uw.fade = g->GetUniformLocation(p, "u_fade");
+    r->uw.spacing = g->GetUniformLocation(p, "u_spacing");
+    r->uw.key = g->GetUniformLocation(p, "u_key");
+
+    g->GenVertexArrays(1, &r->vao);
+    g->BindVertexArray(r->vao);
+    g->GenBuffers(1, &r->vbo);
+    g->GenBuffers(1, &r->ibo);
+    g->BindBuffer(GL_ARRAY_BUFFER, r->vbo);
+    g->BindBuffer(GL_ELEMENT_ARRAY_BUFFER, r->ibo); /* recorded in the VAO */
+    attribs(r);
+    g->GenVertexArrays(1, &r->wall_vao);
+    g->BindVertexArray(r->wall_vao);
+    g->GenBuffers(1, &r->wall_vbo);
+    g->BindBuffer(GL_ARRAY_BUFFER, r->wall_vbo);
+    attribs(r);
+    g->BindVertexArray(0);
+    return gl_check(r, "creating the renderer", err);
+}
+
+hs_status hs_render_create(const hs_render_opts *opts, hs_render **out, hs_error *err)
+{
+    *out = NULL;
+    if (opts->width < 2 || opts->height < 2 || opts->width > 8192 || opts->height > 8192)
+        return hs_error_set(err, HS_EINPUT, "render: size %dx%d: expected 2..8192 pixels each way",
+                            opts->width, opts->height);
+    if (opts->samples != 0 && opts->samples != 1 && opts->samples != 4)
+        return hs_error_set(err, HS_EINPUT, "render: samples = %d: expected 1 or 4", opts->samples);
+    hs_render *r = calloc(1, sizeof *r);
+    if (!r) return hs_error_set(err, HS_ENOMEM, "render: out of memory");
+    r->o = *opts;
+    if (r->o.samples == 0) r->o.samples = 4;
+    if (r->o.tube_sides < 3) r->o.tube_sides = 20;
+    if (!(r->o.style.grid_spacing > 0)) r->o.style.grid_spacing = 1;
+    if (!(r->o.style.path_radius > 0)) r->o.style.path_radius = 0.04;
+    const char *dir = opts->shader_dir ? opts->shader_dir : getenv("HOOKSWIM_SHADER_DIR");
+    snprintf(r->shader_dir, sizeof r->shader_dir, "%s", dir ? dir : "");
+    r->o.shader_dir = NULL;
+    r->o.font = NULL; /* not kept: the caller's string */
+
+    hs_status st = HS_OK;
+    r->readback = malloc((size_t)4 * opts->width * opts->height);
+    if (!r->readback) {
+        st = hs_error_set(err, HS_ENOMEM, "render: out of memory");
+        goto fail;
+    }
+    const char *font = opts->font ? opts->font : HS_TEXT_DEFAULT_FONT;
+    if (font[0]) {
+        int px = opts->font_px > 0 ? opts->font_px : (opts->height + 14) / 28;
+        if (px < 8) px = 8;
+        if ((st = hs_text_create(font, px, &r->text, err))) goto fail;
+    }
+    hs_fp_guard g;
+    hs_gl_fp_enter(&g);
+    st = create_gl(r, err);
+    hs_gl_fp_leave(&g);
+    if (st) goto fail;
+    *out = r;
+    return HS_OK;
+fail:
+    hs_render_free(r);
+    return st;
+}
+
+void hs_render_free(hs_render *r)
+{
+    if (!r) return;
+    if (r->ctx) {
+        hs_fp_guard fg;
+        hs_gl_fp_enter(&fg);
+        hs_gl *g = &r->gl;
+        if (hs_gl_context_make_current(r->ctx, NULL) == HS_OK && g->DeleteBuffers) {
+            GLuint bufs[3] = {r->vbo, r->ibo, r->wall_vbo}, vaos[2] = {r->vao, r->wall_vao};
+            GLuint rbs[3] = {r->rb_colour_ms, r->rb_depth_ms, r->rb_colour_res}, fbos[2] = {r->fbo_ms, r->fbo_res};
+            g->DeleteBuffers(3, bufs);
+            g->DeleteVertexArrays(2, vaos);
+            g->DeleteRenderbuffers(3, rbs);
+            g->DeleteFramebuffers(2, fbos);
+            if (r->prog_scene) g->DeleteProgram(r->prog_scene);
+            if (r->prog_wall) g->DeleteProgram(r->prog_wall);
+        }
+        hs_gl_fp_leave(&fg);
+        hs_gl_context_free(r->ctx);
+    }
+    hs_text_free(r->text);
+    free(r->vert);
+    free(r->idx);
+    free(r->readback);
+    free(r);
+}
+
+const hs_gl_context *hs_render_context(const hs_render *r) { return r->ctx; }
+
+/* ---------------------------------------------------------------- drawing */
+
+static void set3(hs_render *r, GLint loc, const double v[3])
+{
+    GLfloat f[3] = {(GLfloat)v[0], (GLfloat)v[1], (GLfloat)v[2]};
+    r->gl.Uniform3fv(loc, 1, f);
+}
+
+static void set3f(hs_render *r, GLint loc, const float v[3]) { r->gl.Uniform3fv(loc, 1, v); }
+
+static void draw_range(hs_render *r, const range *q)
+{
+    if (q->count)
+        r->gl.DrawElements(GL_TRIANGLES, (GLsizei)q->count, GL_UNSIGNED_INT,
+                           (const void *)(q->first * sizeof(GLuint)));
+}
+
+static void overlay(hs_render *r, const hs_render_frame *f, uint8_t *rgba)
+{
+    char line[256] = "";
+    size_t n = 0;
+    if (isfinite(f->time)) n += (size_t)snprintf(line + n, sizeof line - n, "t = %.2f \xcf\x84\xcc\x84   ", f->time);
+    if (isfinite(f->hook_stiffness) && n < sizeof line)
+        n += (size_t)snprintf(line + n, sizeof line - n, "k\xe1\xb4\xb4 = %.3g   ", f->hook_stiffness);
+    if (isfinite(f->psi) && n < sizeof line)
+        n += (size_t)snprintf(line + n, sizeof line - n, "\xcf\x88 = %.3f   ", f->psi);
+    if (isfinite(f->height) && n < sizeof line)
+        n += (size_t)snprintf(line + n, sizeof line - n, "h = %.2f", f->height);
+    if (!line[0]) return;
+    const float *c = r->o.style.text;
+    uint8_t rgb[3] = {(uint8_t)lroundf(255 * c[0]), (uint8_t)lroundf(255 * c[1]), (uint8_t)lroundf(255 * c[2])};
+    int lh = hs_text_line_height(r->text);
+    hs_text_draw(r->text, rgba, r->o.width, r->o.height, lh / 2, lh, line, rgb);
+}
+
+hs_status hs_render_draw(hs_render *r, const hs_render_frame *f, const hs_camera *cam, uint8_t *rgba,
+                         hs_error *err)
+{
+    if (!cam) cam = &r->o.camera;
+    if (!(f->body_a > 0) || !(f->body_b > 0) || f->n_flag < 0 || f->n_hook < 0 || f->n_path < 0 ||
+        (f->n_flag > 0 && !f->flag) || (f->n_hook > 0 && !f->hook) || (f->n_path > 0 && !f->path))
+        return hs_error_set(err, HS_EINPUT,
+                            "render: bad frame (body semi-axes %g, %g; %d flagellum, %d hook, %d path "
+                            "points): expected positive semi-axes and point arrays for the counts",
+                            f->body_a, f->body_b, f->n_flag, f->n_hook, f->n_path);
+    hs_fp_guard fg;
+    hs_gl_fp_enter(&fg);
+    hs_status st = hs_gl_context_make_current(r->ctx, err);
+    if (st) goto end;
+    hs_gl *g = &r->gl;
+    const hs_render_style *s = &r->o.style;
+    double m[16], eye[3];
+    view_proj(r, f, cam, m, eye);
+    GLfloat vp[16];
+    for (int i = 0; i < 16; i++) vp[i] = (GLfloat)m[i];
+    double key[3], fill[3];
+    hs_v3_copy(key, KEY);
+    hs_v3_normalize(key);
+    hs_v3_copy(fill, FILL);
+    hs_v3_normalize(fill);
+
+    /* geometry */
+    r->n_vert = r->n_idx = 0;
+    range body, flag, hook, path;
+    int sides = r->o.tube_sides;
+    if (add_body(r, f, &body) || add_tube(r, f->flag, f->n_flag, f->flag_radius, sides, &flag) ||
+        add_tube(r, f->hook, f->n_hook, f->hook_radius, sides, &hook) ||
+        add_tube(r, f->path, f->n_path, s->path_radius, sides / 2 > 6 ? sides / 2 : 6, &path)) {
+        st = hs_error_set(err, HS_ENOMEM, "render: out of memory");
+        goto end;
+    }
+    g->BindVertexArray(r->vao);
+    g->BindBuffer(GL_ARRAY_BUFFER, r->vbo); /* not part of the VAO's state */
+    g->BufferData(GL_ARRAY_BUFFER, (GLsizeiptr)(r->n_vert * 6 * sizeof(float)), r->vert, GL_STREAM_DRAW);
+    g->BufferData(GL_ELEMENT_ARRAY_BUFFER, (GLsizeiptr)(r->n_idx * sizeof(GLuint)), r->idx, GL_STREAM_DRAW);
+
+    g->BindFramebuffer(GL_FRAMEBUFFER, r->fbo_ms);
+    g->Viewport(0, 0, r->o.width, r->o.height); /* the context's own buffer is tiny */
+    g->ClearColor(s->background[0], s->background[1], s->background[2], 1);
+    g->ClearStencil(0);
+    g->StencilMask(0xFF);
+    g->DepthMask(GL_TRUE);
+    g->Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+    g->Enable(GL_DEPTH_TEST);
+    g->DepthFunc(GL_LESS);
+    g->Disable(GL_CULL_FACE);
+
+    if (f->wall) {
+        double tgt[3], up[3], e2[3];
+        hs_render_camera_resolve(cam, f, e2, tgt, up);
+        double d = hs_v3_dist(e2, tgt);
+        double L = fmax(8 * d, 40), cx = tgt[0], cy = tgt[1];
+        float q[4][6] = {{(float)(cx - L), (float)(cy - L), 0, 0, 0, 1}, {(float)(cx + L), (float)(cy - L), 0, 0, 0, 1},
+                         {(float)(cx - L), (float)(cy + L), 0, 0, 0, 1}, {(float)(cx + L), (float)(cy + L), 0, 0, 0, 1}};
+        g->UseProgram(r->prog_wall);
+        g->UniformMatrix4fv(r->uw.view_proj, 1, GL_FALSE, vp);
+        set3f(r, r->uw.wall, s->wall);
+        set3f(r, r->uw.grid, s->grid);
+        set3f(r, r->uw.background, s->background);
+        set3(r, r->uw.centre, tgt);
+        g->Uniform2f(r->uw.fade, (GLfloat)(1.5 * d), (GLfloat)(4.5 * d));
+        g->Uniform1f(r->uw.spacing, (GLfloat)s->grid_spacing);
+        set3(r, r->uw.key, key);
+        g->BindVertexArray(r->wall_vao);
+        g->BindBuffer(GL_ARRAY_BUFFER, r->wall_vbo);
+        g->BufferData(GL_ARRAY_BUFFER, sizeof q, q, GL_STREAM_DRAW);
+        g->DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+
+        /* shadow: the swimmer flattened onto the wall along the key light, blended once
+         * per pixel (stencil) so overlapping parts do not darken twice; nothing but the
+         * wall is drawn yet, so it needs no depth test */
+        g->UseProgram(r->prog_scene);
+        g->UniformMatrix4fv(r->us.view_proj, 1, GL_FALSE, vp);
+        set3(r, r->us.key, key);
+        g->Uniform1i(r->us.shadow, 1);
+        g->Uniform1f(r->us.lift, 0.0f);
+        g->Uniform1f(r->us.shadow_alpha, (GLfloat)s->shadow_alpha);
+        g->Disable(GL_DEPTH_TEST);
+        g->Enable(GL_STENCIL_TEST);
+        g->StencilFunc(GL_EQUAL, 0, 0xFF);
+        g->StencilOp(GL_KEEP, GL_KEEP, GL_INCR);
+        g->Enable(GL_BLEND);
+        g->BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+        g->BindVertexArray(r->vao);
+        draw_range(r, &body);
+        draw_range(r, &flag);
+        draw_range(r, &hook);
+        g->Disable(GL_BLEND);
+        g->Disable(GL_STENCIL_TEST);
+        g->Enable(GL_DEPTH_TEST);
+    }
+
+    g->UseProgram(r->prog_scene);
+    g->UniformMatrix4fv(r->us.view_proj, 1, GL_FALSE, vp);
+    set3(r, r->us.key, key);
+    set3(r, r->us.fill, fill);
+    set3(r, r->us.eye, eye);
+    g->Uniform1i(r->us.shadow, 0);
+    g->BindVertexArray(r->vao);
+    const struct {
+        const range *q;
+        const float *colour;
+        float shininess;
+    } parts[4] = {{&body, s->body, 24}, {&flag, s->flagellum, 64}, {&hook, s->hook, 48}, {&path, s->path, 16}};
+    for (int i = 0; i < 4; i++) {
+        set3f(r, r->us.colour, parts[i].colour);
+        g->Uniform1f(r->us.shininess, parts[i].shininess);
+        draw_range(r, parts[i].q);
+    }
+    g->BindVertexArray(0);
+
+    /* resolve the samples, read back (rows bottom-up) */
+    g->BindFramebuffer(GL_READ_FRAMEBUFFER, r->fbo_ms);
+    g->BindFramebuffer(GL_DRAW_FRAMEBUFFER, r->fbo_res);
+    g->BlitFramebuffer(0, 0, r->o.width, r->o.height, 0, 0, r->o.width, r->o.height, GL_COLOR_BUFFER_BIT,
+                       GL_NEAREST);
+    g->BindFramebuffer(GL_FRAMEBUFFER, r->fbo_res);
+    g->PixelStorei(GL_PACK_ALIGNMENT, 1);
+    g->ReadPixels(0, 0, r->o.width, r->o.height, GL_RGBA, GL_UNSIGNED_BYTE, r->readback);
+    if ((st = gl_check(r, "drawing the frame", err))) goto end;
+    size_t row = (size_t)4 * r->o.width;
+    for (int y = 0; y < r->o.height; y++)
+        memcpy(rgba + row * y, r->readback + row * (r->o.height - 1 - y), row);
+    for (size_t i = 3; i < row * r->o.height; i += 4) rgba[i] = 255;
+    if (r->text) overlay(r, f, rgba);
+end:
+    hs_gl_fp_leave(&fg);
+    return st;
+}

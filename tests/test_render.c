@@ -1,0 +1,167 @@
+/* The renderer: every GL back end built in renders a 320x180 frame of the rigid-hook
+ * swimmer above the wall with floating-point traps enabled (llvmpipe would otherwise
+ * die of SIGFPE) and the image is not blank: body colour at the projected body centre,
+ * flagellum pixels along it, wall and shadow present; OSMesa and EGL give identical
+ * pixels on llvmpipe; a broken shader gives a clear error, not a crash. */
+#define _GNU_SOURCE /* feenableexcept */
+#include "hookswim/png.h"
+#include "hookswim/render.h"
+#include "render_scene.h"
+#include "test_util.h"
+
+#include <fenv.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+
+enum { W = 320, H = 180 };
+
+static double now(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+
+static int is_body(const uint8_t *p) { return p[0] > 150 && p[0] > p[1] + 40 && p[1] > p[2] + 20; }
+static int is_flag(const uint8_t *p) { return p[2] > p[0] + 50 && p[2] > p[1] + 15; }
+
+/* Renders the scene with back end b into px; returns 0 if the back end is unavailable. */
+static int render_with(hs_gl_backend b, const test_scene *s, uint8_t *px, int *is_llvmpipe)
+{
+    hs_render_opts o = hs_render_opts_default(W, H);
+    o.gl = b;
+    hs_render *r = NULL;
+    hs_error err = {0};
+    double t0 = now();
+    hs_status st = hs_render_create(&o, &r, &err);
+    if (st) {
+        printf("info: back end %s: %s\n", hs_gl_backend_name(b), err.msg);
+        hs_test(hs_gl_backend_built(b) == 0 || st == HS_EFAIL, "%s unavailable with a message",
+                hs_gl_backend_name(b));
+        return 0;
+    }
+    const hs_gl_context *c = hs_render_context(r);
+    double t1 = now();
+    st = hs_render_draw(r, &s->frame, NULL, px, &err);
+    double t2 = now();
+    hs_test(st == HS_OK, "%s draws%s%s", hs_gl_backend_name(b), st ? ": " : "", st ? err.msg : "");
+    for (int i = 0; i < 3 && st == HS_OK; i++) st = hs_render_draw(r, &s->frame, NULL, px, &err);
+    double t3 = now();
+    printf("info: %s: %s, %s; create %.0f ms, first frame %.1f ms, next %.1f ms/frame (%dx%d, 4x MSAA)\n",
+           hs_gl_backend_name(b), hs_gl_context_renderer(c), hs_gl_context_version(c), 1e3 * (t1 - t0),
+           1e3 * (t2 - t1), 1e3 * (t3 - t2) / 3, W, H);
+    *is_llvmpipe = strstr(hs_gl_context_renderer(c), "llvmpipe") != NULL;
+
+    /* pixel statistics */
+    double bc[2], fc[2], flag_mid[3];
+    hs_render_project(r, &s->frame, NULL, s->frame.body_centre, bc);
+    const uint8_t *centre = px + 4 * ((int)bc[1] * W + (int)bc[0]);
+    hs_test(is_body(centre), "%s: body colour (%d,%d,%d) at the projected body centre (%.0f, %.0f)",
+            hs_gl_backend_name(b), centre[0], centre[1], centre[2], bc[0], bc[1]);
+    int nflag = 0, nbody = 0, ndark = 0;
+    for (int i = 0; i < W * H; i++) {
+        nflag += is_flag(px + 4 * i);
+        nbody += is_body(px + 4 * i);
+        ndark += px[4 * i] < 140 && px[4 * i + 1] < 140 && px[4 * i + 2] < 150 && !is_flag(px + 4 * i);
+    }
+    hs_test(nflag > 150, "%s: %d flagellum pixels", hs_gl_backend_name(b), nflag);
+    hs_test(nbody > 300, "%s: %d body pixels", hs_gl_backend_name(b), nbody);
+    hs_test(ndark > 200, "%s: %d shadow/grid pixels", hs_gl_backend_name(b), ndark);
+    /* the flagellum is where its centreline projects: look near the middle point */
+    for (int k = 0; k < 3; k++) flag_mid[k] = s->frame.flag[3 * (SCENE_FLAG_POINTS / 2) + k];
+    hs_render_project(r, &s->frame, NULL, flag_mid, fc);
+    int near = 0;
+    for (int dy = -3; dy <= 3; dy++)
+        for (int dx = -3; dx <= 3; dx++) {
+            int x = (int)fc[0] + dx, y = (int)fc[1] + dy;
+            if (x >= 0 && x < W && y >= 0 && y < H) near += is_flag(px + 4 * (y * W + x));
+        }
+    hs_test(near > 0, "%s: %d flagellum pixels within 3 px of its projected midpoint", hs_gl_backend_name(b), near);
+    hs_render_free(r);
+    return 1;
+}
+
+static void copy_file(const char *from, const char *to, const char *replace_with)
+{
+    FILE *o = fopen(to, "wb");
+    if (replace_with) {
+        fputs(replace_with, o);
+    } else {
+        FILE *i = fopen(from, "rb");
+        int ch;
+        while (i && (ch = fgetc(i)) != EOF) fputc(ch, o);
+        if (i) fclose(i);
+    }
+    fclose(o);
+}
+
+static void broken_shader(void)
+{
+    const char *names[4] = {"scene.vert", "scene.frag", "wall.vert", "wall.frag"};
+    mkdir("broken_shaders", 0777);
+    for (int i = 0; i < 4; i++) {
+        char from[1024], to[256];
+        snprintf(from, sizeof from, "%s/%s", HS_SHADER_SRC_DIR, names[i]);
+        snprintf(to, sizeof to, "broken_shaders/%s", names[i]);
+        copy_file(from, to, i == 3 ? "#version 330 core\nout vec4 o;\nvoid main() { o = vec4(undeclared, 1.0); }\n"
+                                   : NULL);
+    }
+    hs_render_opts o = hs_render_opts_default(W, H);
+    o.shader_dir = "broken_shaders";
+    o.font = "";
+    hs_render *r = NULL;
+    hs_error err = {0};
+    hs_status st = hs_render_create(&o, &r, &err);
+    printf("info: %s\n", err.msg);
+    hs_test(st == HS_EFAIL && r == NULL && strstr(err.msg, "wall.frag") && strstr(err.msg, "compile failed") &&
+                strstr(err.msg, "undeclared"),
+            "a broken shader is a clear error naming the file and the compiler's complaint");
+    /* the good copies from disk work (the edit-without-rebuilding path) */
+    copy_file(NULL, "broken_shaders/wall.frag", NULL);
+    char from[1024];
+    snprintf(from, sizeof from, "%s/wall.frag", HS_SHADER_SRC_DIR);
+    copy_file(from, "broken_shaders/wall.frag", NULL);
+    st = hs_render_create(&o, &r, &err);
+    hs_test(st == HS_OK, "shaders loaded from a directory%s%s", st ? ": " : "", st ? err.msg : "");
+    hs_render_free(r);
+    o.shader_dir = "no_such_dir";
+    st = hs_render_create(&o, &r, &err);
+    hs_test(st == HS_EIO && strstr(err.msg, "no_such_dir/scene.vert"), "a missing shader file: %s", err.msg);
+    o = hs_render_opts_default(W, H);
+    o.font = "no_such_font.ttf";
+    st = hs_render_create(&o, &r, &err);
+    hs_test(st == HS_EIO && strstr(err.msg, "no_such_font.ttf"), "a missing font: %s", err.msg);
+    hs_render_free(NULL);
+}
+
+int main(void)
+{
+    /* llvmpipe raises FP exceptions internally: the renderer must mask them */
+    feenableexcept(FE_INVALID | FE_DIVBYZERO | FE_OVERFLOW);
+    static test_scene s;
+    test_scene_make(&s, 1.6, 0.0, 0.0);
+    feclearexcept(FE_ALL_EXCEPT); /* the helix envelope exp(-kE^2 z^2) underflows, legitimately */
+    uint8_t *a = malloc(4 * W * H), *b = malloc(4 * W * H);
+    int la = 0, lb = 0;
+    int have_osmesa = render_with(HS_GL_OSMESA, &s, a, &la);
+    if (have_osmesa) hs_png_write("render_osmesa.png", a, W, H, 4, 0, 1, NULL);
+    int have_egl = render_with(HS_GL_EGL, &s, b, &lb);
+    if (have_egl) hs_png_write("render_egl.png", b, W, H, 4, 0, 1, NULL);
+    hs_test(have_osmesa || have_egl, "at least one back end renders (osmesa %d, egl %d)", have_osmesa, have_egl);
+    if (have_osmesa && have_egl && la && lb) {
+        int differ = 0;
+        for (int i = 0; i < 4 * W * H; i++) differ += a[i] != b[i];
+        hs_test(differ == 0, "OSMesa and EGL give identical pixels on llvmpipe (%d bytes differ)", differ);
+    } else {
+        printf("SKIP: OSMesa vs EGL comparison (needs both, on llvmpipe)\n");
+    }
+    int fl = fetestexcept(FE_ALL_EXCEPT & ~FE_INEXACT);
+    hs_test(fl == 0, "no FP exception flags left by GL (invalid %d, div-by-zero %d, overflow %d, underflow %d)",
+            !!(fl & FE_INVALID), !!(fl & FE_DIVBYZERO), !!(fl & FE_OVERFLOW), !!(fl & FE_UNDERFLOW));
+    broken_shader();
+    free(a);
+    free(b);
+    return hs_test_summary();
+}
