@@ -93,6 +93,10 @@ endif()
 
 add_executable(bench_bem tests/bench/bench_bem.c)
 target_link_libraries(bench_bem PRIVATE hookswim_core ${CMAKE_DL_LIBS})
+if(HS_RENDER)
+  add_executable(bench_render tests/bench/bench_render.c)
+  target_link_libraries(bench_render PRIVATE hookswim_render hookswim_media hookswim_core)
+endif()
 
 enable_testing()
 add_subdirectory(tests)

@@ -1,10 +1,12 @@
 /* render_demo - writes a PNG still of the default (shape A, rigid-hook) swimmer near
  * the wall.  Usage: render_demo [out.png] [width height] [gl: auto|osmesa|egl]
- * [camera: follow|top|orbit] */
+ * [camera: follow|top|orbit]
+ * The swimmer's centre is h = 1.6 abar above the wall, its axis parallel to it. */
 #include "hookswim/png.h"
 #include "hookswim/render.h"
 #include "render_scene.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -23,6 +25,10 @@ int main(int argc, char **argv)
                                   : !strcmp(argv[5], "orbit") ? HS_CAMERA_ORBIT : HS_CAMERA_FOLLOW;
     static test_scene s;
     test_scene_make(&s, 1.6, 0.0, 0.0);
+    /* a still of a configuration, not of a run: no path, no time, no psi */
+    s.frame.n_path = 0;
+    s.frame.time = NAN;
+    s.frame.psi = NAN;
     hs_render *r = NULL;
     uint8_t *px = malloc((size_t)4 * w * h);
     int rc = 1;

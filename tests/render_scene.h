@@ -12,7 +12,7 @@
 #include <math.h>
 #include <stddef.h>
 
-enum { SCENE_FLAG_POINTS = 600, SCENE_HOOK_POINTS = 2, SCENE_PATH_POINTS = 200 };
+enum { SCENE_FLAG_POINTS = 300, SCENE_HOOK_POINTS = 2, SCENE_PATH_POINTS = 200 };
 
 typedef struct test_scene {
     double flag[3 * SCENE_FLAG_POINTS], hook[3 * SCENE_HOOK_POINTS], path[3 * SCENE_PATH_POINTS];

@@ -202,6 +202,23 @@ static void movie(const char *codec, int n, int stop_after, double min_psnr)
         size = ftell(f);
         fclose(f);
     }
+    /* ffprobe, when installed (Debian: ffmpeg), must accept the file as it is */
+    if (system("command -v ffprobe > /dev/null 2>&1") == 0) {
+        char cmd[256], out[256] = "";
+        snprintf(cmd, sizeof cmd,
+                 "ffprobe -v error -select_streams v:0 -count_frames -show_entries "
+                 "stream=codec_name,pix_fmt,color_space,nb_read_frames -of csv=p=0 %s 2>&1", path);
+        FILE *p = popen(cmd, "r");
+        size_t k = p ? fread(out, 1, sizeof out - 1, p) : 0;
+        out[k] = '\0';
+        int prc = p ? pclose(p) : -1;
+        if (k && out[k - 1] == '\n') out[k - 1] = '\0';
+        char expect[64];
+        snprintf(expect, sizeof expect, "%s,yuv420p,bt709,%d", d.codec, pushed);
+        hs_test(prc == 0 && !strcmp(out, expect), "ffprobe: '%s' (expected '%s')", out, expect);
+    } else {
+        printf("SKIP: ffprobe not installed (Debian package ffmpeg)\n");
+    }
     printf("info: %s %dx%d %d frames: %ld bytes, %.2f ms/frame pushing (incl. RGBA->yuv420p), "
            "%.2f s total\n", codec, W, H, pushed, size, 1e3 * tpush / (pushed ? pushed : 1), t1 - t0);
     remove(path);

@@ -76,7 +76,7 @@ typedef struct hs_render_opts {
     const char *shader_dir; /* NULL: $HOOKSWIM_SHADER_DIR if set, else embedded */
     const char *font;       /* TrueType file; NULL: DejaVuSans; "": no overlay */
     int font_px;            /* text height in pixels; 0: height / 28 */
-    int tube_sides;         /* facets round the flagellum; 0: 20 */
+    int tube_sides;         /* facets round the flagellum and hook (half round the path); 0: 16 */
     hs_render_style style;
     hs_camera camera;
 } hs_render_opts;
@@ -107,6 +107,14 @@ void hs_render_camera_resolve(const hs_camera *cam, const hs_render_frame *f, do
  * hs_render_draw(r, f, cam, ...) shows it; returns 0 when p is behind the camera. */
 int hs_render_project(const hs_render *r, const hs_render_frame *f, const hs_camera *cam,
                       const double p[3], double px[2]);
+
+/* Where the last hs_render_draw spent its time, seconds: building the geometry on the
+ * CPU, drawing (submission until the GPU, here llvmpipe, has finished, glFinish), the
+ * multisample resolve, and glReadPixels with the row flip and the overlay text. */
+typedef struct hs_render_times {
+    double geometry, draw, resolve, readback;
+} hs_render_times;
+hs_render_times hs_render_last_times(const hs_render *r);
 
 /* The GL context (its back end and renderer strings). */
 const hs_gl_context *hs_render_context(const hs_render *r);

@@ -49,6 +49,9 @@ hs_status hs_video_close(hs_video *v, hs_error *err);
 /* The encoder in use ("libx264" or "mpeg4"). */
 const char *hs_video_codec(const hs_video *v);
 
+/* Seconds spent so far converting RGBA to yuv420p and encoding + muxing. */
+void hs_video_times(const hs_video *v, double *convert, double *encode);
+
 /* Frames pushed so far. */
 long hs_video_frames(const hs_video *v);
 

@@ -12,6 +12,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 struct hs_video {
     AVFormatContext *fmt;
@@ -23,8 +24,16 @@ struct hs_video {
     int header_written;
     int mpeg4;
     long n_frames;
+    double t_convert, t_encode; /* s */
     char path[512];
 };
+
+static double now(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
 
 /* Library code does not print: FFmpeg's log goes through this callback, which keeps the
  * last error-level line (added to our error messages) and drops the rest. */
@@ -211,13 +220,18 @@ hs_status hs_video_push(hs_video *v, const uint8_t *rgba, int stride, hs_error *
     if (ret < 0) return av_fail(err, HS_ENOMEM, v->path, "frame buffer", ret);
     const uint8_t *src[1] = {rgba};
     int src_stride[1] = {stride > 0 ? stride : 4 * v->enc->width};
+    double t0 = now();
     sws_scale(v->sws, src, src_stride, 0, v->enc->height, v->frame->data, v->frame->linesize);
+    double t1 = now();
+    v->t_convert += t1 - t0;
     v->frame->pts = v->n_frames;
     if (v->mpeg4) v->frame->quality = v->enc->global_quality; /* else mpeg4 ignores it */
     if ((ret = avcodec_send_frame(v->enc, v->frame)) < 0)
         return av_fail(err, HS_EFAIL, v->path, "encoding failed", ret);
     v->n_frames++;
-    return drain(v, err);
+    hs_status st = drain(v, err);
+    v->t_encode += now() - t1;
+    return st;
 }
 
 hs_status hs_video_close(hs_video *v, hs_error *err)
@@ -237,5 +251,11 @@ hs_status hs_video_close(hs_video *v, hs_error *err)
 }
 
 const char *hs_video_codec(const hs_video *v) { return v->mpeg4 ? "mpeg4" : "libx264"; }
+
+void hs_video_times(const hs_video *v, double *convert, double *encode)
+{
+    *convert = v->t_convert;
+    *encode = v->t_encode;
+}
 
 long hs_video_frames(const hs_video *v) { return v->n_frames; }

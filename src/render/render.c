@@ -12,6 +12,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 typedef struct range {
     size_t first, count; /* indices */
@@ -37,7 +38,15 @@ struct hs_render {
     size_t n_idx, cap_idx;
     uint8_t *readback; /* bottom-up rows from glReadPixels */
     hs_text *text;
+    hs_render_times times;
 };
+
+static double now(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
 
 /* Lights, world frame: unit vectors towards the key (also casting the shadow) and fill. */
 static const double KEY[3] = {-0.30, -0.45, 1.0};
@@ -51,7 +60,7 @@ hs_render_opts hs_render_opts_default(int width, int height)
     o.height = height;
     o.samples = 4;
     o.gl = HS_GL_AUTO;
-    o.tube_sides = 20;
+    o.tube_sides = 16;
     hs_render_style s = {
         .background = {0.72f, 0.78f, 0.85f},
         .body = {0.90f, 0.56f, 0.26f},
@@ -307,7 +316,7 @@ static int add_tube(hs_render *r, const double *pts, int n, double radius, int s
 /* The spheroid: rings of latitude about its axis (column 0 of R). */
 static int add_body(hs_render *r, const hs_render_frame *f, range *out)
 {
-    const int S = 48, M = 64;
+    const int S = 32, M = 48;
     out->first = r->n_idx;
     if (reserve(r, (size_t)(S + 1) * M, (size_t)S * M * 6)) return -1;
     double a = f->body_a, b = f->body_b;
@@ -564,7 +573,7 @@ hs_status hs_render_create(const hs_render_opts *opts, hs_render **out, hs_error
     if (!r) return hs_error_set(err, HS_ENOMEM, "render: out of memory");
     r->o = *opts;
     if (r->o.samples == 0) r->o.samples = 4;
-    if (r->o.tube_sides < 3) r->o.tube_sides = 20;
+    if (r->o.tube_sides < 3) r->o.tube_sides = 16;
     if (!(r->o.style.grid_spacing > 0)) r->o.style.grid_spacing = 1;
     if (!(r->o.style.path_radius > 0)) r->o.style.path_radius = 0.04;
     const char *dir = opts->shader_dir ? opts->shader_dir : getenv("HOOKSWIM_SHADER_DIR");
@@ -625,6 +634,8 @@ void hs_render_free(hs_render *r)
 
 const hs_gl_context *hs_render_context(const hs_render *r) { return r->ctx; }
 
+hs_render_times hs_render_last_times(const hs_render *r) { return r->times; }
+
 /* ---------------------------------------------------------------- drawing */
 
 static void set3(hs_render *r, GLint loc, const double v[3])
@@ -634,6 +645,13 @@ static void set3(hs_render *r, GLint loc, const double v[3])
 }
 
 static void set3f(hs_render *r, GLint loc, const float v[3]) { r->gl.Uniform3fv(loc, 1, v); }
+
+/* An sRGB colour as linear RGB (the shaders' gamma 2.2 model). */
+static void set_linear(hs_render *r, GLint loc, const float v[3])
+{
+    GLfloat f[3] = {powf(v[0], 2.2f), powf(v[1], 2.2f), powf(v[2], 2.2f)};
+    r->gl.Uniform3fv(loc, 1, f);
+}
 
 static void draw_range(hs_render *r, const range *q)
 {
@@ -687,6 +705,7 @@ hs_status hs_render_draw(hs_render *r, const hs_render_frame *f, const hs_camera
     hs_v3_normalize(fill);
 
     /* geometry */
+    double t0 = now();
     r->n_vert = r->n_idx = 0;
     range body, flag, hook, path;
     int sides = r->o.tube_sides;
@@ -696,6 +715,7 @@ hs_status hs_render_draw(hs_render *r, const hs_render_frame *f, const hs_camera
         st = hs_error_set(err, HS_ENOMEM, "render: out of memory");
         goto end;
     }
+    double t1 = now();
     g->BindVertexArray(r->vao);
     g->BindBuffer(GL_ARRAY_BUFFER, r->vbo); /* not part of the VAO's state */
     g->BufferData(GL_ARRAY_BUFFER, (GLsizeiptr)(r->n_vert * 6 * sizeof(float)), r->vert, GL_STREAM_DRAW);
@@ -721,9 +741,9 @@ hs_status hs_render_draw(hs_render *r, const hs_render_frame *f, const hs_camera
                          {(float)(cx - L), (float)(cy + L), 0, 0, 0, 1}, {(float)(cx + L), (float)(cy + L), 0, 0, 0, 1}};
         g->UseProgram(r->prog_wall);
         g->UniformMatrix4fv(r->uw.view_proj, 1, GL_FALSE, vp);
-        set3f(r, r->uw.wall, s->wall);
-        set3f(r, r->uw.grid, s->grid);
-        set3f(r, r->uw.background, s->background);
+        set_linear(r, r->uw.wall, s->wall);
+        set_linear(r, r->uw.grid, s->grid);
+        set_linear(r, r->uw.background, s->background);
         set3(r, r->uw.centre, tgt);
         g->Uniform2f(r->uw.fade, (GLfloat)(1.5 * d), (GLfloat)(4.5 * d));
         g->Uniform1f(r->uw.spacing, (GLfloat)s->grid_spacing);
@@ -776,11 +796,15 @@ hs_status hs_render_draw(hs_render *r, const hs_render_frame *f, const hs_camera
     }
     g->BindVertexArray(0);
 
+    g->Finish(); /* only to time drawing apart from the resolve */
+    double t2 = now();
     /* resolve the samples, read back (rows bottom-up) */
     g->BindFramebuffer(GL_READ_FRAMEBUFFER, r->fbo_ms);
     g->BindFramebuffer(GL_DRAW_FRAMEBUFFER, r->fbo_res);
     g->BlitFramebuffer(0, 0, r->o.width, r->o.height, 0, 0, r->o.width, r->o.height, GL_COLOR_BUFFER_BIT,
                        GL_NEAREST);
+    g->Finish();
+    double t3 = now();
     g->BindFramebuffer(GL_FRAMEBUFFER, r->fbo_res);
     g->PixelStorei(GL_PACK_ALIGNMENT, 1);
     g->ReadPixels(0, 0, r->o.width, r->o.height, GL_RGBA, GL_UNSIGNED_BYTE, r->readback);
@@ -790,6 +814,7 @@ hs_status hs_render_draw(hs_render *r, const hs_render_frame *f, const hs_camera
         memcpy(rgba + row * y, r->readback + row * (r->o.height - 1 - y), row);
     for (size_t i = 3; i < row * r->o.height; i += 4) rgba[i] = 255;
     if (r->text) overlay(r, f, rgba);
+    r->times = (hs_render_times){t1 - t0, t2 - t1, t3 - t2, now() - t3};
 end:
     hs_gl_fp_leave(&fg);
     return st;
