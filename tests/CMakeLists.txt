@@ -32,4 +32,14 @@ if(HS_RENDER)
   target_compile_definitions(test_render PRIVATE HS_SHADER_SRC_DIR="${PROJECT_SOURCE_DIR}/shaders")
   add_executable(render_demo render_demo.c)
   target_link_libraries(render_demo PRIVATE hookswim_render hookswim_media hookswim_core)
+  if(HS_SANITIZE)
+    # Mesa leaks a little: OSMesa its framebuffer (suppressed by module in lsan.supp), EGL
+    # two blocks in its driver, which it unloads before the leak check, so no suppression
+    # can name them.  test_render (both back ends) runs without leak detection; our own
+    # code is leak-checked through the OSMesa path.
+    set_tests_properties(test_render PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+    add_test(NAME render_leaks COMMAND render_demo leaks.png 320 180 osmesa)
+    set_tests_properties(render_leaks PROPERTIES LABELS render ENVIRONMENT
+                         "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+  endif()
 endif()

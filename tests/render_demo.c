@@ -1,6 +1,6 @@
 /* render_demo - writes a PNG still of the default (shape A, rigid-hook) swimmer near
  * the wall.  Usage: render_demo [out.png] [width height] [gl: auto|osmesa|egl]
- * [camera: follow|top|orbit]
+ * [camera: follow|top|orbit] [elevation in degrees]
  * The swimmer's centre is h = 1.6 abar above the wall, its axis parallel to it. */
 #include "hookswim/png.h"
 #include "hookswim/render.h"
@@ -23,6 +23,7 @@ int main(int argc, char **argv)
     }
     if (argc > 5) o.camera.mode = !strcmp(argv[5], "top") ? HS_CAMERA_TOP
                                   : !strcmp(argv[5], "orbit") ? HS_CAMERA_ORBIT : HS_CAMERA_FOLLOW;
+    if (argc > 6) o.camera.elevation = atof(argv[6]);
     static test_scene s;
     test_scene_make(&s, 1.6, 0.0, 0.0);
     /* a still of a configuration, not of a run: no path, no time, no psi */

@@ -175,13 +175,17 @@ void hs_gl_context_free(hs_gl_context *c)
     hs_fp_guard g;
     hs_gl_fp_enter(&g);
 #ifdef HS_HAVE_OSMESA
-    if (c->osmesa) OSMesaDestroyContext(c->osmesa);
+    if (c->osmesa) {
+        if (OSMesaGetCurrentContext() == c->osmesa) OSMesaMakeCurrent(NULL, NULL, 0, 0, 0);
+        OSMesaDestroyContext(c->osmesa);
+    }
 #endif
 #ifdef HS_HAVE_EGL
     if (c->dpy != EGL_NO_DISPLAY) {
         eglMakeCurrent(c->dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
         if (c->ctx != EGL_NO_CONTEXT) eglDestroyContext(c->dpy, c->ctx);
         eglTerminate(c->dpy);
+        eglReleaseThread(); /* the per-thread state EGL keeps (else it leaks) */
     }
 #endif
     hs_gl_fp_leave(&g);
