@@ -27,7 +27,7 @@ int main(int argc, char **argv)
     static test_scene s;
     test_scene_make(&s, 1.6, 0.0, 0.0);
     /* a still of a configuration, not of a run: no path, no time, no psi */
-    s.frame.n_path = 0;
+    if (!getenv("DEMO_PATH")) s.frame.n_path = s.frame.n_drops = 0; /* DEMO_PATH=1: a made-up path */
     s.frame.time = NAN;
     s.frame.psi = NAN;
     hs_render *r = NULL;

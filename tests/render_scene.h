@@ -16,6 +16,7 @@ enum { SCENE_FLAG_POINTS = 300, SCENE_HOOK_POINTS = 2, SCENE_PATH_POINTS = 200 }
 
 typedef struct test_scene {
     double flag[3 * SCENE_FLAG_POINTS], hook[3 * SCENE_HOOK_POINTS], path[3 * SCENE_PATH_POINTS];
+    double drops[3 * (SCENE_PATH_POINTS / 40 + 1)];
     hs_render_frame frame;
 } test_scene;
 
@@ -68,6 +69,10 @@ static inline void test_scene_make(test_scene *s, double h, double heading, doub
     f->hook_radius = p.flag_radius;
     f->path = s->path;
     f->n_path = SCENE_PATH_POINTS;
+    f->n_drops = 0; /* drop-lines from every 40th path point */
+    for (int i = 0; i < SCENE_PATH_POINTS; i += 40, f->n_drops++)
+        for (int k = 0; k < 3; k++) s->drops[3 * f->n_drops + k] = s->path[3 * i + k];
+    f->drops = s->drops;
     f->wall = 1;
     f->time = 12.5;
     f->hook_stiffness = NAN; /* rigid hook */

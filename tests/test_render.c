@@ -136,6 +136,38 @@ static void broken_shader(void)
     hs_render_free(NULL);
 }
 
+/* The camera modes: the eye where each one puts it. */
+static void cameras(const test_scene *s)
+{
+    const hs_render_frame *f = &s->frame;
+    hs_camera c = hs_render_opts_default(W, H).camera;
+    double eye[3], tgt[3], up[3], eye2[3];
+    hs_render_camera_resolve(&c, f, eye, tgt, up);
+    double d[3];
+    hs_v3_sub(d, eye, tgt);
+    double el = asin(d[2] / hs_v3_norm(d)) * 180 / M_PI, az = atan2(d[1], d[0]) * 180 / M_PI;
+    hs_test(fabs(el - c.elevation) < 1e-9 && fabs(az - c.azimuth) < 1e-9 && up[2] == 1,
+            "follow: eye at azimuth %.3f, elevation %.3f degrees", az, el);
+    hs_test(tgt[0] < f->body_centre[0] + 8 && tgt[0] > f->body_centre[0], "follow: target %.2f between the body "
+            "and the flagellum's end", tgt[0]);
+    c.mode = HS_CAMERA_TOP;
+    hs_render_camera_resolve(&c, f, eye, tgt, up);
+    hs_test(eye[0] == tgt[0] && eye[1] == tgt[1] && eye[2] > tgt[2] && up[1] == 1, "top: eye straight above");
+    c.mode = HS_CAMERA_ORBIT;
+    c.orbit_rate = 10;
+    hs_render_frame g = *f;
+    g.time = 0;
+    hs_render_camera_resolve(&c, &g, eye, tgt, up);
+    g.time = 9;
+    hs_render_camera_resolve(&c, &g, eye2, tgt, up);
+    double a0 = atan2(eye[1] - tgt[1], eye[0] - tgt[0]), a1 = atan2(eye2[1] - tgt[1], eye2[0] - tgt[0]);
+    hs_test(fabs((a1 - a0) * 180 / M_PI - 90) < 1e-9, "orbit: 10 degrees per tau-bar, 9 tau-bar: %.3f degrees",
+            (a1 - a0) * 180 / M_PI);
+    c = (hs_camera){.mode = HS_CAMERA_FIXED, .eye = {1, 2, 3}, .target = {0, 0, 1}};
+    hs_render_camera_resolve(&c, f, eye, tgt, up);
+    hs_test(eye[1] == 2 && tgt[2] == 1 && up[2] == 1, "fixed: as given, up defaults to +z");
+}
+
 int main(void)
 {
     /* llvmpipe raises FP exceptions internally: the renderer must mask them */
@@ -161,6 +193,7 @@ int main(void)
     hs_test(fl == 0, "no FP exception flags left by GL (invalid %d, div-by-zero %d, overflow %d, underflow %d)",
             !!(fl & FE_INVALID), !!(fl & FE_DIVBYZERO), !!(fl & FE_OVERFLOW), !!(fl & FE_UNDERFLOW));
     broken_shader();
+    cameras(&s);
     free(a);
     free(b);
     return hs_test_summary();

@@ -36,6 +36,9 @@ typedef struct hs_render_frame {
     double hook_radius;
     const double *path;    /* path of x^B so far, may be empty; drawn with style.path_radius */
     int n_path;
+    const double *drops;   /* points (e.g. of the path at regular times) from which a
+                            * vertical drop-line goes down to the wall; may be empty */
+    int n_drops;
     int wall;              /* non-zero: draw the wall z = 0 and the shadow on it */
     /* overlay values; NAN hides one */
     double time;           /* tau-bar */
@@ -63,9 +66,9 @@ typedef struct hs_camera {
 
 /* Colours are sRGB, components 0..1. */
 typedef struct hs_render_style {
-    float background[3], body[3], flagellum[3], hook[3], path[3], wall[3], grid[3], text[3];
+    float background[3], body[3], flagellum[3], hook[3], path[3], drop[3], wall[3], grid[3], text[3];
     double grid_spacing;  /* abar between minor grid lines (major: every 5th); 0: 1 */
-    double path_radius;   /* abar; 0: 0.04 */
+    double path_radius;   /* abar; 0: 0.04 (drop-lines: half of it) */
     double shadow_alpha;  /* opacity of the shadow, 0..1 */
 } hs_render_style;
 

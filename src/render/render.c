@@ -67,6 +67,7 @@ hs_render_opts hs_render_opts_default(int width, int height)
         .flagellum = {0.16f, 0.42f, 0.82f},
         .hook = {0.82f, 0.18f, 0.30f},
         .path = {0.20f, 0.58f, 0.32f},
+        .drop = {0.45f, 0.50f, 0.56f},
         .wall = {0.88f, 0.89f, 0.90f},
         .grid = {0.42f, 0.46f, 0.52f},
         .text = {0.08f, 0.10f, 0.14f},
@@ -683,7 +684,8 @@ hs_status hs_render_draw(hs_render *r, const hs_render_frame *f, const hs_camera
 {
     if (!cam) cam = &r->o.camera;
     if (!(f->body_a > 0) || !(f->body_b > 0) || f->n_flag < 0 || f->n_hook < 0 || f->n_path < 0 ||
-        (f->n_flag > 0 && !f->flag) || (f->n_hook > 0 && !f->hook) || (f->n_path > 0 && !f->path))
+        f->n_drops < 0 || (f->n_flag > 0 && !f->flag) || (f->n_hook > 0 && !f->hook) ||
+        (f->n_path > 0 && !f->path) || (f->n_drops > 0 && !f->drops))
         return hs_error_set(err, HS_EINPUT,
                             "render: bad frame (body semi-axes %g, %g; %d flagellum, %d hook, %d path "
                             "points): expected positive semi-axes and point arrays for the counts",
@@ -707,11 +709,20 @@ hs_status hs_render_draw(hs_render *r, const hs_render_frame *f, const hs_camera
     /* geometry */
     double t0 = now();
     r->n_vert = r->n_idx = 0;
-    range body, flag, hook, path;
-    int sides = r->o.tube_sides;
-    if (add_body(r, f, &body) || add_tube(r, f->flag, f->n_flag, f->flag_radius, sides, &flag) ||
-        add_tube(r, f->hook, f->n_hook, f->hook_radius, sides, &hook) ||
-        add_tube(r, f->path, f->n_path, s->path_radius, sides / 2 > 6 ? sides / 2 : 6, &path)) {
+    range body, flag, hook, path, drops = {r->n_idx, 0};
+    int sides = r->o.tube_sides, thin = sides / 2 > 6 ? sides / 2 : 6;
+    int bad = add_body(r, f, &body) || add_tube(r, f->flag, f->n_flag, f->flag_radius, sides, &flag) ||
+              add_tube(r, f->hook, f->n_hook, f->hook_radius, sides, &hook) ||
+              add_tube(r, f->path, f->n_path, s->path_radius, thin, &path);
+    drops.first = r->n_idx;
+    for (int i = 0; i < f->n_drops && !bad; i++) {
+        const double *p = f->drops + 3 * i;
+        double seg[6] = {p[0], p[1], p[2], p[0], p[1], 0}, r2 = 0.5 * s->path_radius;
+        range q;
+        if (p[2] > 2 * r2) bad = add_tube(r, seg, 2, r2, thin, &q);
+    }
+    drops.count = r->n_idx - drops.first;
+    if (bad) {
         st = hs_error_set(err, HS_ENOMEM, "render: out of memory");
         goto end;
     }
@@ -788,8 +799,9 @@ hs_status hs_render_draw(hs_render *r, const hs_render_frame *f, const hs_camera
         const range *q;
         const float *colour;
         float shininess;
-    } parts[4] = {{&body, s->body, 24}, {&flag, s->flagellum, 64}, {&hook, s->hook, 48}, {&path, s->path, 16}};
-    for (int i = 0; i < 4; i++) {
+    } parts[5] = {{&body, s->body, 24}, {&flag, s->flagellum, 64}, {&hook, s->hook, 48}, {&path, s->path, 16},
+                  {&drops, s->drop, 16}};
+    for (int i = 0; i < 5; i++) {
         set3f(r, r->us.colour, parts[i].colour);
         g->Uniform1f(r->us.shininess, parts[i].shininess);
         draw_range(r, parts[i].q);
