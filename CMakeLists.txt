@@ -54,8 +54,54 @@ add_executable(hookswim src/cli/main.c src/cli/cli.c src/cli/cmd_resistance.c sr
 target_link_libraries(hookswim PRIVATE hookswim_scene hookswim_core PkgConfig::CJSON ${CMAKE_DL_LIBS})
 target_compile_definitions(hookswim PRIVATE HS_VERSION="${PROJECT_VERSION}")
 
+# Off-screen renderer and media (PNG, MP4): everything that knows GL, FFmpeg, libpng or
+# FreeType lives here, above the core.  -DHS_RENDER=OFF builds the simulator alone.
+option(HS_RENDER "Build the off-screen renderer and the media layer" ON)
+if(HS_RENDER)
+  pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
+  pkg_check_modules(AV REQUIRED IMPORTED_TARGET libavcodec libavformat libswscale libavutil)
+
+  # PNG stills and MP4 movies; no GL.
+  add_library(hookswim_media STATIC src/media/png.c src/media/video.c)
+  target_link_libraries(hookswim_media PUBLIC hookswim_core PkgConfig::PNG PkgConfig::AV)
+
+  # GL context (OSMesa and/or EGL surfaceless: at least one), drawing, overlay text.
+  pkg_check_modules(FREETYPE REQUIRED IMPORTED_TARGET freetype2)
+  pkg_check_modules(OSMESA IMPORTED_TARGET osmesa)
+  pkg_check_modules(EGL IMPORTED_TARGET egl)
+  if(NOT OSMESA_FOUND AND NOT EGL_FOUND)
+    message(FATAL_ERROR "the renderer needs OSMesa (libosmesa6-dev) or EGL (libegl-dev libegl-mesa0); "
+                        "-DHS_RENDER=OFF builds without it")
+  endif()
+  # shaders/*.vert|frag -> one generated C file of arrays, rebuilt when a shader changes
+  set(HS_SHADERS ${PROJECT_SOURCE_DIR}/shaders/scene.vert ${PROJECT_SOURCE_DIR}/shaders/scene.frag
+                 ${PROJECT_SOURCE_DIR}/shaders/wall.vert ${PROJECT_SOURCE_DIR}/shaders/wall.frag)
+  string(REPLACE ";" "," HS_SHADER_LIST "${HS_SHADERS}") # a list would split into arguments
+  add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/generated/shaders.c
+    COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_BINARY_DIR}/generated/shaders.c "-DFILES=${HS_SHADER_LIST}"
+            -P ${PROJECT_SOURCE_DIR}/cmake/embed_shaders.cmake
+    DEPENDS ${HS_SHADERS} ${PROJECT_SOURCE_DIR}/cmake/embed_shaders.cmake
+    COMMENT "Embedding shaders" VERBATIM)
+  add_library(hookswim_render STATIC src/render/gl_context.c src/render/render.c src/render/text.c
+              ${CMAKE_BINARY_DIR}/generated/shaders.c)
+  target_include_directories(hookswim_render PRIVATE src/render)
+  target_link_libraries(hookswim_render PUBLIC hookswim_core PkgConfig::FREETYPE)
+  if(OSMESA_FOUND)
+    target_compile_definitions(hookswim_render PRIVATE HS_HAVE_OSMESA)
+    target_link_libraries(hookswim_render PUBLIC PkgConfig::OSMESA)
+  endif()
+  if(EGL_FOUND)
+    target_compile_definitions(hookswim_render PRIVATE HS_HAVE_EGL)
+    target_link_libraries(hookswim_render PUBLIC PkgConfig::EGL)
+  endif()
+endif()
+
 add_executable(bench_bem tests/bench/bench_bem.c)
 target_link_libraries(bench_bem PRIVATE hookswim_core ${CMAKE_DL_LIBS})
+if(HS_RENDER)
+  add_executable(bench_render tests/bench/bench_render.c)
+  target_link_libraries(bench_render PRIVATE hookswim_render hookswim_media hookswim_core)
+endif()
 
 enable_testing()
 add_subdirectory(tests)
