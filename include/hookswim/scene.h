@@ -30,6 +30,7 @@ typedef struct hs_scene {
     struct {
         double duration;       /* tau-bar */
         double dt;             /* tau-bar */
+        int scheme;            /* hs_scheme */
     } time;
     struct {
         int hook;              /* hs_initial_hook */

@@ -143,6 +143,7 @@ int hs_cmd_run(int argc, char **argv)
     hs_stepper_opts so = hs_stepper_opts_default();
     so.dt = sc.time.dt;
     so.duration = sc.time.duration;
+    so.scheme = (hs_scheme)sc.time.scheme;
     double c0 = (double)clock() / CLOCKS_PER_SEC;
     const double x0[3] = {state.x[0], state.x[1], state.x[2]};
     hs_status st = hs_run(d, &state, &so, observe, &log, &err);

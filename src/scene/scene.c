@@ -79,6 +79,9 @@ static const key keys[] = {
      "length of a run"},
     {"time.dt", K_DOUBLE, offsetof(hs_scene, time.dt), 0, 10, 1, NULL, "tau",
      "time step (cut where Newton needs it, then grown back)"},
+    {"time.scheme", K_ENUM, offsetof(hs_scene, time.scheme), 0, 0, 0, "bdf2|paper", "-",
+     "how the hook state advances: bdf2 (second order, L-stable) or paper (backward Euler for "
+     "n^B, trapezoidal for m^B, as Sec. II F: first order)"},
     {"initial.hook", K_ENUM, offsetof(hs_scene, initial.hook), 0, 0, 0, "straight|steady|given", "-",
      "the hook at t = 0: straight and at rest (n = 0, m = -tau^M d3, and a bend m_1 = 1e-3 tau^M: "
      "the exactly straight inextensible rod leaves its axial force undetermined), at its steady "
@@ -335,6 +338,7 @@ static void format_value(const key *k, const hs_scene *sc, char *buf, size_t n)
         if (k->type == K_VEC2) snprintf(buf, n, "%.17g, %.17g", x[0], x[1]);
         else snprintf(buf, n, "%.17g, %.17g, %.17g", x[0], x[1], x[2]);
     } else if (k->type == K_INT) {
+        snprintf(buf, n, "%d", *(const int *)base);
     } else {
         snprintf(buf, n, "%.17g", *(const double *)base);
     }
