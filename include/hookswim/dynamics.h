@@ -93,6 +93,9 @@ hs_status hs_dynamics_set_hook(hs_dynamics *d, double length, double stiffness, 
 double hs_dynamics_hook_length(const hs_dynamics *d);
 double hs_dynamics_hook_stiffness(const hs_dynamics *d);
 
+/* Sums of those timings over every call so far; returns the number of calls. */
+long hs_dynamics_totals(const hs_dynamics *d, double t[3]);
+
 /* The swimmer it was built for. */
 const hs_swimmer *hs_dynamics_swimmer(const hs_dynamics *d);
 

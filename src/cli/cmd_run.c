@@ -172,6 +172,14 @@ int hs_cmd_run(int argc, char **argv)
     cJSON_AddNumberToObject(root, "wall_seconds", wall);
     cJSON_AddNumberToObject(root, "wall_seconds_per_revolution", revs > 0 ? wall / revs : 0);
     cJSON_AddNumberToObject(root, "nodes", s->body.n_nodes + s->flag.n_nodes);
+    double tt[3];
+    long calls = hs_dynamics_totals(d, tt);
+    cJSON *tm = cJSON_AddObjectToObject(root, "timing");
+    cJSON_AddNumberToObject(tm, "bem_solves", (double)calls);
+    cJSON_AddNumberToObject(tm, "rod_seconds", tt[0]);
+    cJSON_AddNumberToObject(tm, "assembly_seconds", tt[1]);
+    cJSON_AddNumberToObject(tm, "lu_solve_seconds", tt[2]);
+    cJSON_AddNumberToObject(tm, "solves_per_step", state.step ? (double)calls / state.step : 0);
     char *json = cJSON_Print(root);
     cJSON_Delete(root);
     if (!json || hs_cli_write_file(dir, "summary.json", json)) {

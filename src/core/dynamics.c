@@ -24,6 +24,8 @@ struct hs_dynamics {
     double *w, *mom; /* node weights, first moments (body frame) */
     double c0[3], U[9]; /* helix start point and start frame (rows u1, u2, u3 = tangent) */
     double timing[3];
+    double total[3]; /* sums of timing over all calls */
+    long calls;
 };
 
 static double now(void)
@@ -71,6 +73,12 @@ int hs_dynamics_hook_steps(const hs_dynamics *d) { return d->rod.steps; }
 void hs_dynamics_timings(const hs_dynamics *d, double t[3])
 {
     for (int k = 0; k < 3; k++) t[k] = d->timing[k];
+}
+
+long hs_dynamics_totals(const hs_dynamics *d, double t[3])
+{
+    for (int k = 0; k < 3; k++) t[k] = d->total[k];
+    return d->calls;
 }
 
 /* The single-layer matrix of one rigid part in its own frame, deflated. */
@@ -305,5 +313,7 @@ hs_status hs_dynamics_rates(hs_dynamics *d, const hs_hook_state *h, hs_rates *r,
     d->timing[0] = t1 - t0;
     d->timing[1] = t2 - t1;
     d->timing[2] = now() - t2;
+    for (int k = 0; k < 3; k++) d->total[k] += d->timing[k];
+    d->calls++;
     return HS_OK;
 }

@@ -112,7 +112,8 @@ hs_status hs_run(hs_dynamics *d, hs_state *s, const hs_stepper_opts *o, hs_obser
     double h = o->dt; /* the step: o->dt, cut by 4 where Newton fails, doubled back after */
     if (obs && obs(s, user)) return HS_OK;
     while (s->t < o->duration - 1e-12 * o->duration) {
-        const double dt = fmin(h, o->duration - s->t);
+        double dt = fmin(h, o->duration - s->t);
+        if (o->duration - s->t - dt < 0.01 * dt) dt = o->duration - s->t; /* no sliver at the end */
         const double z0[5] = {s->h.n[0], s->h.n[1], s->h.n[2], s->h.m[0], s->h.m[1]};
         double f0[5], z[5], f[5], G[5], sc[5];
         rates5(&s->r, f0);
