@@ -98,6 +98,8 @@ endif()
 
 add_executable(bench_bem tests/bench/bench_bem.c)
 target_link_libraries(bench_bem PRIVATE hookswim_core ${CMAKE_DL_LIBS})
+add_executable(bench_run tests/bench/bench_run.c)
+target_link_libraries(bench_run PRIVATE hookswim_core ${CMAKE_DL_LIBS})
 if(HS_RENDER)
   add_executable(bench_render tests/bench/bench_render.c)
   target_link_libraries(bench_render PRIVATE hookswim_render hookswim_media hookswim_core)

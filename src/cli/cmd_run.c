@@ -112,7 +112,7 @@ int hs_cmd_run(int argc, char **argv)
     } else if (sc.initial.hook == HS_INITIAL_STEADY) {
         hs_steady res;
         hs_steady_opts so = hs_steady_opts_default();
-        const hs_hook_state guess = {{0.1587, 0.3026, -0.1737}, {0.6761, -0.2882, -1.0}, 0};
+        const hs_hook_state guess = {{0.1369, 0.2635, -0.2144}, {0.6785, -0.2532, -1.0}, 0};
         if (hs_steady_solve(d, &guess, &so, &res, &err)) {
             rc = hs_cli_fail(&sc, &err);
             goto end;

@@ -11,8 +11,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* Shape A's steady hook at k^H = 1: the start of every continuation. */
-static const hs_hook_state default_guess = {{0.1587, 0.3026, -0.1737}, {0.6761, -0.2882, -1.0}, 0};
+/* Shape A's steady hook at k^H = 1 (550 nodes): the start of every continuation. */
+static const hs_hook_state default_guess = {{0.1369, 0.2635, -0.2144}, {0.6785, -0.2532, -1.0}, 0};
 
 /* Newton at the hook of d, from guess (a steady state at stiffness k_from); where Newton
  * fails from there, k^H is walked from k_from in steps that halve on failure. */

@@ -13,7 +13,7 @@ void hs_swimmer_params_preset(hs_swimmer_params *p, char shape)
     *p = (hs_swimmer_params){
         .body_aspect = 2.0, .hook_model = HS_HOOK_KIRCHHOFF, .hook_length = 0.2,
         .hook_stiffness = 1.0, .hook_gamma = 1.0, .flag_length = 10.0,
-        .flag_length_measure = HS_LENGTH_AXIAL, .flag_radius = 0.05, .flag_pitch = 2.0,
+        .flag_length_measure = HS_LENGTH_CONTOUR, .flag_radius = 0.05, .flag_pitch = 2.0,
         .flag_amplitude = 0.318, .flag_hand = -1, .flag_phase = 0.0, .envelope_k = 0.0,
         .motor_torque = 1.0, .mesh_nodes = 550, .mesh_body_fraction = 0.3, .mesh_around = 0};
     if (shape == 'B' || shape == 'b') {
