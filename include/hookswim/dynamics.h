@@ -96,6 +96,11 @@ double hs_dynamics_hook_stiffness(const hs_dynamics *d);
 /* Sums of those timings over every call so far; returns the number of calls. */
 long hs_dynamics_totals(const hs_dynamics *d, double t[3]);
 
+/* Scales of the hook unknowns z = (n_1, n_2, n_3, m_1, m_2) for steps and tolerances: a
+ * moment S = max(|n| L^H, |m|, EI/L^H) (EI/L^H bends the hook by a radian) for m, S/L^H
+ * for n, so that equal scaled changes move the hook alike. */
+void hs_dynamics_scales(const hs_dynamics *d, const double z[5], double sc[5]);
+
 /* The swimmer it was built for. */
 const hs_swimmer *hs_dynamics_swimmer(const hs_dynamics *d);
 

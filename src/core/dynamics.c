@@ -67,6 +67,15 @@ hs_status hs_dynamics_set_hook(hs_dynamics *d, double length, double stiffness, 
 }
 
 double hs_dynamics_hook_length(const hs_dynamics *d) { return d->hook_length; }
+
+void hs_dynamics_scales(const hs_dynamics *d, const double z[5], double sc[5])
+{
+    double L = d->hook_length, EI = d->rod.EI, tau = d->s->p.motor_torque;
+    double nn = sqrt(z[0] * z[0] + z[1] * z[1] + z[2] * z[2]);
+    double mm = sqrt(z[3] * z[3] + z[4] * z[4] + tau * tau);
+    double S = fmax(nn * L, fmax(mm, EI / L));
+    for (int k = 0; k < 5; k++) sc[k] = k < 3 ? S / L : S;
+}
 double hs_dynamics_hook_stiffness(const hs_dynamics *d) { return d->hook_stiffness; }
 int hs_dynamics_hook_steps(const hs_dynamics *d) { return d->rod.steps; }
 

@@ -36,18 +36,6 @@ static hs_status eval(hs_dynamics *d, const double z[5], double m3, double F[5],
     return st;
 }
 
-/* Scales of the five unknowns: a moment scale S = max(|n| L, |m|, EI/L) (EI/L bends the
- * hook by a radian) for m, S/L for n, so that equal scaled changes move the hook alike. */
-static void scales(const hs_dynamics *d, const double z[5], double m3, double sc[5])
-{
-    const hs_swimmer_params *p = &hs_dynamics_swimmer(d)->p;
-    double L = hs_dynamics_hook_length(d), EI = hs_dynamics_hook_stiffness(d) * p->motor_torque * L;
-    double nn = sqrt(z[0] * z[0] + z[1] * z[1] + z[2] * z[2]);
-    double mm = sqrt(z[3] * z[3] + z[4] * z[4] + m3 * m3);
-    double S = fmax(nn * L, fmax(mm, EI / L));
-    for (int k = 0; k < 5; k++) sc[k] = k < 3 ? S / L : S;
-}
-
 /* The merit function of the line search: the 2-norm of the load rates over their scales,
  * per motor radian (Newton's direction descends it). */
 static double merit(const double F[5], const double sc[5], double omega_M)
@@ -97,11 +85,11 @@ hs_status hs_steady_solve(hs_dynamics *d, const hs_hook_state *guess, const hs_s
     if (st) return st;
     double sc[5];
     const double L = hs_dynamics_hook_length(d);
-    scales(d, z, m3, sc);
+    hs_dynamics_scales(d, z, sc);
     double res = shape_rate(&r, L), mer = merit(F, sc, r.omega_M);
     int it = 0;
     for (; it < o->max_iter && res >= o->tol; it++) {
-        scales(d, z, m3, sc);
+        hs_dynamics_scales(d, z, sc);
         if ((st = jacobian(d, z, m3, sc, o->fd_rel, Jm, &out->evaluations, err))) return st;
         double M[25], dz[5];
         lapack_int ipiv[5];
@@ -136,7 +124,7 @@ hs_status hs_steady_solve(hs_dynamics *d, const hs_hook_state *guess, const hs_s
     const double eB[3] = {1, 0, 0};
     out->U_star = hs_mean_speed(r.U, r.Omega, r.omega_M, eB);
     /* stability: eigenvalues of the Jacobian at the last iterate */
-    scales(d, z, m3, sc);
+    hs_dynamics_scales(d, z, sc);
     if ((st = jacobian(d, z, m3, sc, o->fd_rel, Jm, &out->evaluations, err))) return st;
     double wr[5], wi[5], vl[1], vr[1];
     if (LAPACKE_dgeev(LAPACK_ROW_MAJOR, 'N', 'N', 5, Jm, 5, wr, wi, vl, 1, vr, 1))

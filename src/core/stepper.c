@@ -56,16 +56,6 @@ static double implicit_weight(int k, int mode)
     return (k < 3 || mode == STEP_EULER) ? 1.0 : 0.5;
 }
 
-static void scales(const hs_dynamics *d, const double z[5], double sc[5])
-{
-    const hs_swimmer_params *p = &hs_dynamics_swimmer(d)->p;
-    double L = hs_dynamics_hook_length(d), EI = hs_dynamics_hook_stiffness(d) * p->motor_torque * L;
-    double nn = sqrt(z[0] * z[0] + z[1] * z[1] + z[2] * z[2]);
-    double mm = sqrt(z[3] * z[3] + z[4] * z[4] + p->motor_torque * p->motor_torque);
-    double S = fmax(nn * L, fmax(mm, EI / L));
-    for (int k = 0; k < 5; k++) sc[k] = k < 3 ? S / L : S;
-}
-
 static hs_status eval(hs_dynamics *d, const double z[5], double phi, hs_rates *r, hs_error *err)
 {
     hs_hook_state h = {{z[0], z[1], z[2]}, {z[3], z[4], -hs_dynamics_swimmer(d)->p.motor_torque}, phi};
@@ -76,7 +66,7 @@ static hs_status eval(hs_dynamics *d, const double z[5], double phi, hs_rates *r
 static hs_status rate_jacobian(hs_dynamics *d, const double z[5], double phi, double J[25], hs_error *err)
 {
     double sc[5];
-    scales(d, z, sc);
+    hs_dynamics_scales(d, z, sc);
     for (int c = 0; c < 5; c++) {
         double zp[5], zm[5], fp[5], fm[5];
         hs_rates r;
@@ -148,7 +138,7 @@ hs_status hs_run(hs_dynamics *d, hs_state *s, const hs_stepper_opts *o, hs_obser
             for (int k = 0; k < 5; k++) dz[k] = -G[k];
             if (LAPACKE_dgesv(LAPACK_ROW_MAJOR, 5, 1, M, 5, ipiv, dz, 1))
                 return hs_error_set(err, HS_ESING, "stepper: singular Newton matrix at t = %g", s->t);
-            scales(d, z, sc);
+            hs_dynamics_scales(d, z, sc);
             double upd = 0;
             for (int k = 0; k < 5; k++) upd = fmax(upd, fabs(dz[k]) / sc[k]);
             /* damping: a far start (a hook out of its quasi-static balance) makes the
