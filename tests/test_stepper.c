@@ -52,7 +52,7 @@ int main(void)
     hs_bem_opts o = hs_bem_opts_default();
     hs_steady ss;
     hs_steady_opts so = hs_steady_opts_default();
-    const hs_hook_state guess = {{0.1369, 0.2635, -0.2144}, {0.6785, -0.2532, -1.0}, 0};
+    const hs_hook_state guess = hs_steady_default_guess();
     if (hs_swimmer_create(&p, &s, &err) || hs_dynamics_create(s, &o, &d, &err) ||
         hs_steady_solve(d, &guess, &so, &ss, &err)) {
         printf("error: %s\n", err.msg);

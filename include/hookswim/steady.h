@@ -41,4 +41,14 @@ typedef struct hs_steady {
 hs_status hs_steady_solve(hs_dynamics *d, const hs_hook_state *guess, const hs_steady_opts *o,
                           hs_steady *out, hs_error *err);
 
+/* Shape A's steady hook at k^H = 1 (550 nodes, contour length): a start for Newton. */
+hs_hook_state hs_steady_default_guess(void);
+
+/* Newton at hook length `length`, stiffness k_to and gamma, from guess (a steady state at
+ * stiffness k_from); where Newton fails from there, k^H is walked from k_from to k_to in
+ * steps of at most 0.1 that halve on failure.  *newton adds up the iterations. */
+hs_status hs_steady_continue(hs_dynamics *d, double gamma, double length, double k_to,
+                             double k_from, const hs_hook_state *guess, hs_steady *out,
+                             int *newton, hs_error *err);
+
 #endif

@@ -111,9 +111,11 @@ int hs_cmd_run(int argc, char **argv)
         h.m[1] = sc.initial.moment[1];
     } else if (sc.initial.hook == HS_INITIAL_STEADY) {
         hs_steady res;
-        hs_steady_opts so = hs_steady_opts_default();
-        const hs_hook_state guess = {{0.1369, 0.2635, -0.2144}, {0.6785, -0.2532, -1.0}, 0};
-        if (hs_steady_solve(d, &guess, &so, &res, &err)) {
+        int newton = 0;
+        const hs_hook_state guess = hs_steady_default_guess();
+        const hs_swimmer_params *p = &sc.swimmer;
+        if (hs_steady_continue(d, p->hook_gamma, p->hook_length, p->hook_stiffness, 1.0, &guess, &res,
+                               &newton, &err)) {
             rc = hs_cli_fail(&sc, &err);
             goto end;
         }

@@ -11,40 +11,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* Shape A's steady hook at k^H = 1 (550 nodes): the start of every continuation. */
-static const hs_hook_state default_guess = {{0.1369, 0.2635, -0.2144}, {0.6785, -0.2532, -1.0}, 0};
-
-/* Newton at the hook of d, from guess (a steady state at stiffness k_from); where Newton
- * fails from there, k^H is walked from k_from in steps that halve on failure. */
-static hs_status steady_continued(hs_dynamics *d, double gamma, double length, double k_to,
-                                  double k_from, const hs_hook_state *guess, hs_steady *out,
-                                  int *newton, hs_error *err)
-{
-    hs_steady_opts so = hs_steady_opts_default();
-    hs_status st = hs_dynamics_set_hook(d, length, k_to, gamma, err);
-    if (st) return st;
-    st = hs_steady_solve(d, guess, &so, out, err);
-    *newton += out->iterations;
-    if (st != HS_EMAXITER || k_from == k_to) return st;
-    hs_hook_state g = *guess;
-    double k = k_from, step = (k_to - k_from) / ceil(fabs(k_to - k_from) / 0.1);
-    while (k != k_to) {
-        double kn = (fabs(k_to - k) <= fabs(step)) ? k_to : k + step;
-        if ((st = hs_dynamics_set_hook(d, length, kn, gamma, err))) return st;
-        st = hs_steady_solve(d, &g, &so, out, err);
-        *newton += out->iterations;
-        if (st == HS_OK) {
-            g = out->h;
-            k = kn;
-        } else if (st == HS_EMAXITER && fabs(step) > 0.004) {
-            step *= 0.5;
-        } else {
-            return st;
-        }
-    }
-    return HS_OK;
-}
-
 static hs_status rigid_speed(const hs_swimmer_params *p0, const hs_layer_opts *q, double *U_R,
                              hs_error *err)
 {
@@ -100,12 +66,13 @@ static int elastic_steady(const hs_scene *sc)
     o.layer = sc->quad;
     hs_steady res;
     int newton = 0, rc;
+    const hs_hook_state guess0 = hs_steady_default_guess();
     double U_R;
     const hs_swimmer_params *p = &sc->swimmer;
     hs_status st = hs_swimmer_create(p, &s, &err);
     if (!st) st = hs_dynamics_create(s, &o, &d, &err);
-    if (!st) st = steady_continued(d, p->hook_gamma, p->hook_length, p->hook_stiffness, 1.0,
-                                   &default_guess, &res, &newton, &err);
+    if (!st) st = hs_steady_continue(d, p->hook_gamma, p->hook_length, p->hook_stiffness, 1.0,
+                                   &guess0, &res, &newton, &err);
     if (!st) st = rigid_speed(p, &sc->quad, &U_R, &err);
     if (st) {
         rc = hs_cli_fail(sc, &err);
@@ -177,7 +144,7 @@ static int sweep(const hs_args *a, const hs_scene *base)
     fprintf(f, "%s,psi_star,Lambda,U_star,U_star/U_R,converged,omega_M,n1,n2,n3,m1,m2,iterations\n", key);
     hs_swimmer *s = NULL;
     hs_dynamics *d = NULL;
-    hs_hook_state guess = default_guess;
+    hs_hook_state guess = hs_steady_default_guess();
     double k_from = 1.0, U_R = NAN;
     hs_scene sc = *base;
     for (int i = 0; i < npts && !rc; i++) {
@@ -210,7 +177,7 @@ static int sweep(const hs_args *a, const hs_scene *base)
             st = rigid_speed(p, &sc.quad, &U_R, &err);
         hs_steady res;
         int newton = 0;
-        if (!st) st = steady_continued(d, p->hook_gamma, p->hook_length, p->hook_stiffness, k_from,
+        if (!st) st = hs_steady_continue(d, p->hook_gamma, p->hook_length, p->hook_stiffness, k_from,
                                        &guess, &res, &newton, &err);
         if (st && st != HS_EMAXITER) {
             rc = hs_cli_fail(&sc, &err);

@@ -140,3 +140,39 @@ hs_status hs_steady_solve(hs_dynamics *d, const hs_hook_state *guess, const hs_s
                             res, it);
     return HS_OK;
 }
+
+hs_hook_state hs_steady_default_guess(void)
+{
+    return (hs_hook_state){{0.1369, 0.2635, -0.2144}, {0.6785, -0.2532, -1.0}, 0};
+}
+
+/* Newton at the hook of d, from guess (a steady state at stiffness k_from); where Newton
+ * fails from there, k^H is walked from k_from in steps that halve on failure. */
+hs_status hs_steady_continue(hs_dynamics *d, double gamma, double length, double k_to,
+                             double k_from, const hs_hook_state *guess, hs_steady *out,
+                             int *newton, hs_error *err)
+{
+    hs_steady_opts so = hs_steady_opts_default();
+    hs_status st = hs_dynamics_set_hook(d, length, k_to, gamma, err);
+    if (st) return st;
+    st = hs_steady_solve(d, guess, &so, out, err);
+    *newton += out->iterations;
+    if (st != HS_EMAXITER || k_from == k_to) return st;
+    hs_hook_state g = *guess;
+    double k = k_from, step = (k_to - k_from) / ceil(fabs(k_to - k_from) / 0.1);
+    while (k != k_to) {
+        double kn = (fabs(k_to - k) <= fabs(step)) ? k_to : k + step;
+        if ((st = hs_dynamics_set_hook(d, length, kn, gamma, err))) return st;
+        st = hs_steady_solve(d, &g, &so, out, err);
+        *newton += out->iterations;
+        if (st == HS_OK) {
+            g = out->h;
+            k = kn;
+        } else if (st == HS_EMAXITER && fabs(step) > 0.004) {
+            step *= 0.5;
+        } else {
+            return st;
+        }
+    }
+    return HS_OK;
+}
