@@ -52,6 +52,14 @@ check "unknown option" 2 "unknown option: --frobnicate" \
     "$exe" steady --frobnicate
 check "unknown command" 2 "unknown command: fly" \
     "$exe" fly
+check "malformed sweep" 2 "--sweep: expected KEY=START:STOP:STEP" \
+    "$exe" steady --sweep hook.stiffness=1:2
+check "sweep of an unknown key" 2 "unknown key 'hook.colour'" \
+    "$exe" steady --sweep hook.colour=1:2:0.5
+check "run of the rigid hook" 2 "the time stepper is for hook.model = kirchhoff" \
+    "$exe" run --set hook.model=rigid --out "${TMPDIR:-/tmp}/hs_cli_run_rigid"
+check "bad vector value" 2 "initial.force = '1, 2': expected 3 numbers" \
+    "$exe" run --set "initial.force=1, 2"
 # and good input works
 if "$exe" steady --set mesh.nodes=300 | grep -q '"U_star"'; then
     echo "PASS: steady prints U_star"; pass=$((pass + 1))
