@@ -38,6 +38,17 @@ typedef struct hs_scene {
         double moment[2];      /* m_1^B, m_2^B, tau^M (m_3^B = -tau^M) */
         double position[3];    /* x^B, abar */
     } initial;
+    struct {                   /* the movie and stills (src/movie; the core ignores them) */
+        int movie;             /* 0/1: hookswim run writes DIR/movie.mp4 while it runs */
+        int width, height;     /* pixels, both even (yuv420p) */
+        int fps;               /* movie frames per second */
+        double time_per_second;/* tau-bar of simulated time per second of movie */
+        int camera;            /* hs_camera_mode: follow, fixed, top, orbit */
+        int gl;                /* hs_gl_backend: auto, osmesa, egl */
+        double png_every;      /* tau-bar between PNG stills in DIR/frames/; 0: none */
+        int path;              /* 0/1: draw the path of x^B */
+        int overlay;           /* 0/1: the line of text (t, k^H, psi) */
+    } render;
     char source[512];          /* file the scene came from, or "(built-in default)" */
 } hs_scene;
 

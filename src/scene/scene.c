@@ -12,7 +12,7 @@
 #include <string.h>
 #include <strings.h>
 
-typedef enum { K_DOUBLE, K_INT, K_ENUM, K_VEC2, K_VEC3 } key_type;
+typedef enum { K_DOUBLE, K_INT, K_BOOL, K_ENUM, K_VEC2, K_VEC3 } key_type;
 
 typedef struct key {
     const char *name;   /* section.key */
@@ -27,6 +27,7 @@ typedef struct key {
 
 #define SW(f) (offsetof(hs_scene, swimmer) + offsetof(hs_swimmer_params, f))
 #define QD(f) (offsetof(hs_scene, quad) + offsetof(hs_layer_opts, f))
+#define RD(f) (offsetof(hs_scene, render.f))
 
 /* The one table of scene keys.  Ranges here are the per-key checks; checks that join
  * several keys (the tube against the body, pitch against radius) are the swimmer's. */
@@ -92,8 +93,29 @@ static const key keys[] = {
      "m_1^B, m_2^B at t = 0 (initial.hook = given); m_3^B = -tau^M always"},
     {"initial.position", K_VEC3, offsetof(hs_scene, initial.position), -1e6, 1e6, 0, NULL, "abar",
      "x^B at t = 0: three numbers"},
+    {"render.movie", K_BOOL, RD(movie), 0, 1, 0, NULL, "-",
+     "hookswim run also writes DIR/movie.mp4 while it runs (H.264, or mpeg4 without libx264)"},
+    {"render.width", K_INT, RD(width), 16, 7680, 0, NULL, "pixels", "frame width (even)"},
+    {"render.height", K_INT, RD(height), 16, 4320, 0, NULL, "pixels", "frame height (even)"},
+    {"render.fps", K_INT, RD(fps), 1, 240, 0, NULL, "1/s", "movie frames per second"},
+    {"render.time_per_second", K_DOUBLE, RD(time_per_second), 0, 1e6, 1, NULL, "tau",
+     "simulated time per second of movie; frames are at even times tau/fps apart, the state "
+     "interpolated between solver steps"},
+    {"render.camera", K_ENUM, RD(camera), 0, 0, 0, "follow|fixed|top|orbit", "-",
+     "follow: keeps the swimmer in view; fixed: the follow view of the first frame, kept; top: "
+     "looking down the z axis; orbit: follow, the view turning about the vertical 30 degrees per second of movie"},
+    {"render.gl", K_ENUM, RD(gl), 0, 0, 0, "auto|osmesa|egl", "-",
+     "off-screen OpenGL back end (auto: OSMesa, then EGL surfaceless)"},
+    {"render.png_every", K_DOUBLE, RD(png_every), 0, 1e6, 0, NULL, "tau",
+     "time between PNG stills DIR/frames/still_NNNNN.png (at t = N png_every); 0: none"},
+    {"render.path", K_BOOL, RD(path), 0, 1, 0, NULL, "-", "draw the path of x^B so far"},
+    {"render.overlay", K_BOOL, RD(overlay), 0, 1, 0, NULL, "-",
+     "draw the line of text: t, k^H, psi"},
 };
 #define N_KEYS ((int)(sizeof keys / sizeof keys[0]))
+
+/* Frame sizes must be even (yuv420p movies). */
+static int must_be_even(const key *k) { return k->off == RD(width) || k->off == RD(height); }
 
 static const key *find_key(const char *name)
 {
@@ -111,6 +133,16 @@ void hs_scene_default(hs_scene *sc)
     sc->time.duration = 2.0;
     sc->time.dt = 0.01;
     sc->initial.hook = HS_INITIAL_STRAIGHT;
+    sc->render.movie = 0;
+    sc->render.width = 1280;
+    sc->render.height = 720;
+    sc->render.fps = 30;
+    sc->render.time_per_second = 0.5;
+    sc->render.camera = 0; /* follow */
+    sc->render.gl = 0;     /* auto */
+    sc->render.png_every = 0;
+    sc->render.path = 1;
+    sc->render.overlay = 1;
     snprintf(sc->source, sizeof sc->source, "(built-in default)");
 }
 
@@ -204,6 +236,16 @@ static hs_status parse_value(const key *k, const entry *e, hs_scene *sc, hs_erro
         return hs_error_set(err, HS_EINPUT, "%s: %s = '%s': expected one of %s", e->where, e->name, v,
                             k->values);
     }
+    if (k->type == K_BOOL) {
+        static const char *const no[] = {"0", "off", "false", "no"}, *const yes[] = {"1", "on", "true", "yes"};
+        for (int i = 0; i < 4; i++)
+            if (!strcasecmp(v, no[i]) || !strcasecmp(v, yes[i])) {
+                *(int *)base = !strcasecmp(v, yes[i]);
+                return HS_OK;
+            }
+        return hs_error_set(err, HS_EINPUT, "%s: %s = '%s': expected 0 or 1 (off/on, false/true)", e->where,
+                            e->name, v);
+    }
     char *end;
     errno = 0;
     if (k->type == K_VEC2 || k->type == K_VEC3) {
@@ -232,6 +274,9 @@ static hs_status parse_value(const key *k, const entry *e, hs_scene *sc, hs_erro
         if (x < k->lo || x > k->hi || (k->lo_open && x <= k->lo))
             return hs_error_set(err, HS_EINPUT, "%s: %s = %ld: expected an integer in %c%g, %g]",
                                 e->where, e->name, x, k->lo_open ? '(' : '[', k->lo, k->hi);
+        if (must_be_even(k) && x % 2)
+            return hs_error_set(err, HS_EINPUT, "%s: %s = %ld: expected an even number (yuv420p movies)",
+                                e->where, e->name, x);
         *(int *)base = (int)x;
         return HS_OK;
     }
@@ -337,7 +382,7 @@ static void format_value(const key *k, const hs_scene *sc, char *buf, size_t n)
         const double *x = (const double *)base;
         if (k->type == K_VEC2) snprintf(buf, n, "%.17g, %.17g", x[0], x[1]);
         else snprintf(buf, n, "%.17g, %.17g, %.17g", x[0], x[1], x[2]);
-    } else if (k->type == K_INT) {
+    } else if (k->type == K_INT || k->type == K_BOOL) {
         snprintf(buf, n, "%d", *(const int *)base);
     } else {
         snprintf(buf, n, "%.17g", *(const double *)base);
@@ -376,6 +421,10 @@ int hs_scene_write_keys(FILE *f)
             snprintf(range, sizeof range, "%s", k->values);
             for (char *c = range; *c; c++)
                 if (*c == '|') *c = '/'; /* a bar would split the Markdown cell */
+        } else if (k->type == K_BOOL) {
+            snprintf(range, sizeof range, "0/1 (or off/on, false/true)");
+        } else if (must_be_even(k)) {
+            snprintf(range, sizeof range, "even integer [%g, %g]", k->lo, k->hi);
         }
         else snprintf(range, sizeof range, "%s %c%g, %g]", k->type == K_INT ? "integer" : "number",
                       k->lo_open ? '(' : '[', k->lo, k->hi);
