@@ -94,6 +94,14 @@ if(HS_RENDER)
     target_compile_definitions(hookswim_render PRIVATE HS_HAVE_EGL)
     target_link_libraries(hookswim_render PUBLIC PkgConfig::EGL)
   endif()
+
+  # Movies and stills of a run: states in, frames out (pose, interpolation, drawing,
+  # encoding).  Joins the core to the renderer and media; the core does not know it.
+  add_library(hookswim_movie STATIC src/movie/movie.c)
+  target_link_libraries(hookswim_movie PUBLIC hookswim_render hookswim_media hookswim_core)
+  target_sources(hookswim PRIVATE src/cli/cmd_render.c)
+  target_link_libraries(hookswim PRIVATE hookswim_movie)
+  target_compile_definitions(hookswim PRIVATE HS_HAVE_RENDER)
 endif()
 
 add_executable(bench_bem tests/bench/bench_bem.c)

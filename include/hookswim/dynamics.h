@@ -69,6 +69,12 @@ hs_status hs_dynamics_create(const hs_swimmer *s, const hs_bem_opts *o, hs_dynam
                              hs_error *err);
 void hs_dynamics_free(hs_dynamics *d);
 
+/* Only what hs_dynamics_pose (and the hook getters) need: the rod and the flagellum's
+ * start frame, no meshes or matrix blocks (microseconds instead of the assembly), for
+ * redrawing a saved run.  hs_dynamics_rates refuses it (HS_EINPUT).  Freed with
+ * hs_dynamics_free. */
+hs_status hs_dynamics_create_pose_only(const hs_swimmer *s, hs_dynamics **out, hs_error *err);
+
 /* Solves the hook for state h and places the flagellum.  xs (3 (steps + 1) doubles, or
  * NULL) receives the hook centreline in the body frame. */
 hs_status hs_dynamics_pose(const hs_dynamics *d, const hs_hook_state *h, hs_hook_pose *pose,

@@ -10,6 +10,10 @@
 
 #include <cjson/cJSON.h>
 
+#ifdef HS_HAVE_RENDER
+#include "hookswim/movie.h"
+#endif
+
 enum { HS_EXIT_COMPUTE = 1, HS_EXIT_INPUT = 2, HS_MAX_SETS = 256 };
 
 typedef struct hs_args {
@@ -55,5 +59,12 @@ int hs_cli_make_dir(const char *dir);
 int hs_cmd_resistance(int argc, char **argv);
 int hs_cmd_steady(int argc, char **argv);
 int hs_cmd_run(int argc, char **argv);
+#ifdef HS_HAVE_RENDER
+int hs_cmd_render(int argc, char **argv);
+
+/* The movie options the scene's render.* keys give (size, fps, time_per_second, camera,
+ * gl, path, overlay); the outputs (paths, t_end, stills) left empty. */
+void hs_cli_movie_opts(const hs_scene *sc, hs_movie_opts *mo);
+#endif
 
 #endif

@@ -1,17 +1,25 @@
 /* cmd_run.c - `hookswim run`: time stepping of the elastic-hook swimmer, streamed to
  * DIR/trajectory.csv through the stepper's observer, with DIR/scene.ini (the resolved
- * scene, written first) and DIR/summary.json (written last, whole). */
+ * scene, written first) and DIR/summary.json (written last, whole).  With
+ * render.movie = 1 the same observer feeds DIR/movie.mp4 (and render.png_every the
+ * stills in DIR/frames/) while the run goes on. */
 #include "cli.h"
+
+#ifdef HS_HAVE_RENDER
+#include "hookswim/movie.h"
+#endif
 
 #include "hookswim/steady.h"
 #include "hookswim/stepper.h"
 #include "hookswim/vec3.h"
 
+#include <errno.h>
 #include <math.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -37,6 +45,11 @@ typedef struct run_log {
     int io_error;
     double newton_total;
     double timing[3];
+#ifdef HS_HAVE_RENDER
+    hs_movie *movie;    /* NULL: no movie or stills */
+    hs_status movie_st; /* the movie's first failure */
+    hs_error movie_err;
+#endif
 } run_log;
 
 static void write_header(FILE *f)
@@ -64,6 +77,17 @@ static int observe(const hs_state *s, void *user)
                     s->dt, s->newton);
     if (n < 0 || fflush(log->csv)) log->io_error = 1;
     log->newton_total += s->newton;
+#ifdef HS_HAVE_RENDER
+    if (log->movie && !log->movie_st) {
+        hs_movie_sample ms = {.t = s->t, .h = s->h};
+        memcpy(ms.x, s->x, sizeof ms.x);
+        memcpy(ms.Q, s->Q, sizeof ms.Q);
+        log->movie_st = hs_movie_feed(log->movie, &ms, &log->movie_err);
+    }
+    int movie_failed = log->movie_st != HS_OK;
+#else
+    int movie_failed = 0;
+#endif
     double now = wall_now();
     if (log->progress && (now - log->last_report > 1.0 || s->t >= log->duration)) {
         double frac = s->t / log->duration, el = now - log->t_start;
@@ -72,8 +96,30 @@ static int observe(const hs_state *s, void *user)
                 s->t, log->duration, 100 * frac, s->step, s->step / fmax(el, 1e-9), eta);
         log->last_report = now;
     }
-    return stop_requested || log->io_error;
+    return stop_requested || log->io_error || movie_failed;
 }
+
+/* The movie's options from the scene's render.* keys (cmd_render.c shares it). */
+#ifdef HS_HAVE_RENDER
+static hs_status open_movie(const hs_scene *sc, const char *dir, const hs_dynamics *d, hs_movie **m,
+                            hs_error *err)
+{
+    char mp4[4096], frames[4096];
+    snprintf(mp4, sizeof mp4, "%s/movie.mp4", dir);
+    snprintf(frames, sizeof frames, "%s/frames", dir);
+    hs_movie_opts mo;
+    hs_cli_movie_opts(sc, &mo);
+    mo.t_end = sc->time.duration;
+    mo.movie_path = sc->render.movie ? mp4 : NULL;
+    if (sc->render.png_every > 0) {
+        if (mkdir(frames, 0777) && errno != EEXIST)
+            return hs_error_set(err, HS_EIO, "%s: cannot create: %s", frames, strerror(errno));
+        mo.still_dir = frames;
+        mo.png_every = sc->render.png_every;
+    }
+    return hs_movie_create(&mo, d, m, err);
+}
+#endif
 
 int hs_cmd_run(int argc, char **argv)
 {
@@ -136,6 +182,19 @@ int hs_cmd_run(int argc, char **argv)
         goto end;
     }
     write_header(log.csv);
+#ifdef HS_HAVE_RENDER
+    if ((sc.render.movie || sc.render.png_every > 0) && open_movie(&sc, dir, d, &log.movie, &err)) {
+        fclose(log.csv);
+        rc = hs_cli_fail(&sc, &err);
+        goto end;
+    }
+#else
+    if (sc.render.movie || sc.render.png_every > 0) {
+        fclose(log.csv);
+        rc = hs_cli_bad("run: render.movie and render.png_every need the renderer (built with -DHS_RENDER=OFF)", NULL);
+        goto end;
+    }
+#endif
     struct sigaction sa = {0}, old_int, old_term;
     sa.sa_handler = on_signal;
     sigaction(SIGINT, &sa, &old_int);
@@ -152,6 +211,31 @@ int hs_cmd_run(int argc, char **argv)
     sigaction(SIGTERM, &old_term, NULL);
     if (log.progress) fputc('\n', stderr);
     if (fclose(log.csv)) log.io_error = 1;
+#ifdef HS_HAVE_RENDER
+    /* closed before the summary: the movie of the frames so far plays after an interruption */
+    long movie_frames = 0, movie_stills = 0;
+    hs_movie_times mt = {0, 0, 0};
+    char codec[32] = "";
+    if (log.movie) {
+        movie_frames = hs_movie_frames(log.movie);
+        movie_stills = hs_movie_stills(log.movie);
+        snprintf(codec, sizeof codec, "%s", hs_movie_codec(log.movie));
+        hs_error cerr;
+        double t0 = wall_now();
+        mt = hs_movie_timings(log.movie);
+        hs_status cst = hs_movie_close(log.movie, 1, &cerr); /* flushes the encoder */
+        mt.encode += wall_now() - t0;
+        log.movie = NULL;
+        if (cst && !log.movie_st) {
+            log.movie_st = cst;
+            log.movie_err = cerr;
+        }
+    }
+    if (!st && log.movie_st) {
+        st = log.movie_st;
+        err = log.movie_err;
+    }
+#endif
     const char *outcome = st ? "failed" : log.io_error ? "io-error" : stop_requested ? "interrupted" : "completed";
     cJSON *root = cJSON_CreateObject();
     cJSON_AddStringToObject(root, "status", outcome);
@@ -180,6 +264,25 @@ int hs_cmd_run(int argc, char **argv)
     cJSON_AddNumberToObject(tm, "assembly_seconds", tt[1]);
     cJSON_AddNumberToObject(tm, "lu_solve_seconds", tt[2]);
     cJSON_AddNumberToObject(tm, "solves_per_step", state.step ? (double)calls / state.step : 0);
+#ifdef HS_HAVE_RENDER
+    if (sc.render.movie || sc.render.png_every > 0) {
+        cJSON *mv = cJSON_AddObjectToObject(root, "movie");
+        if (sc.render.movie) {
+            cJSON_AddStringToObject(mv, "file", "movie.mp4");
+            cJSON_AddStringToObject(mv, "codec", codec);
+        }
+        cJSON_AddNumberToObject(mv, "frames", (double)movie_frames);
+        cJSON_AddNumberToObject(mv, "frames_expected", sc.render.movie ? (double)hs_movie_frame_total(
+            &(hs_movie_opts){.fps = sc.render.fps, .time_per_second = sc.render.time_per_second,
+                             .t_end = sc.time.duration}, 0) : 0);
+        cJSON_AddNumberToObject(mv, "fps", sc.render.fps);
+        cJSON_AddNumberToObject(mv, "seconds", sc.render.fps > 0 ? (double)movie_frames / sc.render.fps : 0);
+        cJSON_AddNumberToObject(mv, "stills", (double)movie_stills);
+        cJSON_AddNumberToObject(mv, "draw_seconds", mt.draw);
+        cJSON_AddNumberToObject(mv, "encode_seconds", mt.encode);
+        cJSON_AddNumberToObject(mv, "png_seconds", mt.png);
+    }
+#endif
     char *json = cJSON_Print(root);
     cJSON_Delete(root);
     if (!json || hs_cli_write_file(dir, "summary.json", json)) {

@@ -20,7 +20,11 @@ static const char usage[] =
     "        --sweep: one CSV row per value, continued from the previous point\n"
     "  run [SCENE] [--set K=V]... [--out DIR] [--progress]\n"
     "        time stepping: DIR/trajectory.csv, DIR/summary.json, DIR/scene.ini\n"
-    "        (DIR defaults to hookswim-run)\n"
+    "        (DIR defaults to hookswim-run); with render.movie = 1 also DIR/movie.mp4,\n"
+    "        with render.png_every > 0 stills in DIR/frames/\n"
+    "  render DIR [--set render.KEY=VALUE]... [--frame T OUT.png] [--progress]\n"
+    "        re-renders a saved run (DIR/scene.ini, DIR/trajectory.csv) without\n"
+    "        simulating: DIR/movie.mp4, or with --frame the still at time T (tau)\n"
     "  resistance [SCENE] [--set K=V]... [--height H]\n"
     "        6x6 resistance matrix of the scene's cell body about its centre, body axis\n"
     "        along x (JSON); --height H puts a no-slip wall at z = 0, centre at z = H\n"
@@ -53,6 +57,11 @@ int main(int argc, char **argv)
     if (!strcmp(cmd, "resistance")) return hs_cmd_resistance(argc, argv);
     if (!strcmp(cmd, "steady")) return hs_cmd_steady(argc, argv);
     if (!strcmp(cmd, "run")) return hs_cmd_run(argc, argv);
+#ifdef HS_HAVE_RENDER
+    if (!strcmp(cmd, "render")) return hs_cmd_render(argc, argv);
+#else
+    if (!strcmp(cmd, "render")) return hs_cli_bad("render: built without the renderer (-DHS_RENDER=OFF)", NULL);
+#endif
     if (!strcmp(cmd, "keys")) {
         if (argc > 2) return hs_cli_bad("keys takes no arguments, got", argv[2]);
         return hs_scene_write_keys(stdout) ? HS_EXIT_COMPUTE : 0;

@@ -92,6 +92,44 @@ static hs_status self_block(const hs_mesh *part_mesh, const hs_bem_opts *o, doub
     return st;
 }
 
+/* What the pose needs: the rod and the helix's frame at its start (radial direction,
+ * binormal, tangent).  NULL when out of memory. */
+static hs_dynamics *new_dynamics(const hs_swimmer *s)
+{
+    hs_dynamics *d = calloc(1, sizeof *d);
+    if (!d) return NULL;
+    d->s = s;
+    d->rod = hs_rod_params_default();
+    d->rod.EI = s->p.hook_stiffness * s->p.motor_torque * s->p.hook_length;
+    d->rod.gamma = s->p.hook_gamma;
+    d->rod.length = s->p.hook_length;
+    d->hook_length = s->p.hook_length;
+    d->hook_stiffness = s->p.hook_stiffness;
+    double c0[3], t0[3], u1[3], u2[3];
+    hs_helix_eval(&s->helix, 0, c0, t0, NULL);
+    hs_v3_normalize(t0);
+    hs_v3_set(u1, 0, c0[1], c0[2]);
+    if (hs_v3_normalize(u1) < 1e-12) hs_v3_perp(u1, t0);
+    hs_v3_axpy(u1, -hs_v3_dot(u1, t0), t0);
+    hs_v3_normalize(u1);
+    hs_v3_cross(u2, t0, u1);
+    hs_v3_copy(d->c0, c0);
+    hs_v3_copy(d->U, u1);
+    hs_v3_copy(d->U + 3, u2);
+    hs_v3_copy(d->U + 6, t0);
+    return d;
+}
+
+hs_status hs_dynamics_create_pose_only(const hs_swimmer *s, hs_dynamics **out, hs_error *err)
+{
+    *out = NULL;
+    if (s->p.hook_model != HS_HOOK_KIRCHHOFF)
+        return hs_error_set(err, HS_EINPUT, "hook.model = rigid: the elastic-hook pose needs "
+                                            "hook.model = kirchhoff");
+    if (!(*out = new_dynamics(s))) return hs_error_set(err, HS_ENOMEM, "dynamics: out of memory");
+    return HS_OK;
+}
+
 hs_status hs_dynamics_create(const hs_swimmer *s, const hs_bem_opts *o, hs_dynamics **out,
                              hs_error *err)
 {
@@ -101,16 +139,9 @@ hs_status hs_dynamics_create(const hs_swimmer *s, const hs_bem_opts *o, hs_dynam
                                             "hook.model = kirchhoff");
     if (o->wall)
         return hs_error_set(err, HS_EINPUT, "dynamics: the wall is not supported here yet");
-    hs_dynamics *d = calloc(1, sizeof *d);
+    hs_dynamics *d = new_dynamics(s);
     if (!d) return hs_error_set(err, HS_ENOMEM, "dynamics: out of memory");
-    d->s = s;
     d->o = *o;
-    d->rod = hs_rod_params_default();
-    d->rod.EI = s->p.hook_stiffness * s->p.motor_torque * s->p.hook_length;
-    d->rod.gamma = s->p.hook_gamma;
-    d->rod.length = s->p.hook_length;
-    d->hook_length = s->p.hook_length;
-    d->hook_stiffness = s->p.hook_stiffness;
     d->nb = s->body.n_nodes;
     d->nt = s->flag.n_nodes;
     hs_status st;
@@ -131,19 +162,6 @@ hs_status hs_dynamics_create(const hs_swimmer *s, const hs_bem_opts *o, hs_dynam
     memcpy(d->cflag, s->flag.centre, sizeof(double) * 3 * d->nt);
     if ((st = self_block(&s->body, o, &d->Abb, err)) || (st = self_block(&s->flag, o, &d->Att, err)))
         goto fail;
-    /* the helix's frame at its start: radial direction, binormal, tangent */
-    double c0[3], t0[3], u1[3], u2[3];
-    hs_helix_eval(&s->helix, 0, c0, t0, NULL);
-    hs_v3_normalize(t0);
-    hs_v3_set(u1, 0, c0[1], c0[2]);
-    if (hs_v3_normalize(u1) < 1e-12) hs_v3_perp(u1, t0);
-    hs_v3_axpy(u1, -hs_v3_dot(u1, t0), t0);
-    hs_v3_normalize(u1);
-    hs_v3_cross(u2, t0, u1);
-    hs_v3_copy(d->c0, c0);
-    hs_v3_copy(d->U, u1);
-    hs_v3_copy(d->U + 3, u2);
-    hs_v3_copy(d->U + 6, t0);
     *out = d;
     return HS_OK;
 fail:
@@ -210,6 +228,7 @@ static hs_status place_flagellum(hs_dynamics *d, const hs_hook_pose *p, hs_error
 
 hs_status hs_dynamics_rates(hs_dynamics *d, const hs_hook_state *h, hs_rates *r, hs_error *err)
 {
+    if (!d->A) return hs_error_set(err, HS_EINPUT, "dynamics: built for poses only (no matrices)");
     double t0 = now();
     hs_hook_pose p;
     hs_status st = hs_dynamics_pose(d, h, &p, NULL, err);

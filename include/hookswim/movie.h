@@ -1,0 +1,96 @@
+/* movie.h - movies and stills of a run: a stream of states in, MP4 frames and PNG stills
+ * out, at even times.
+ *
+ * The states come one after another in increasing time (the stepper's accepted steps
+ * through hookswim run's observer, or the rows of a saved trajectory.csv) at whatever
+ * spacing the solver took.  Movie frame k shows time k dt_f, dt_f = time_per_second /
+ * fps; still j (png_every > 0) shows j png_every.  Between two states the state is
+ * interpolated (hs_movie_interpolate) and the hook's centreline is recomputed from the
+ * interpolated hook state by hs_dynamics_pose, so the hook and flagellum bend as the
+ * model says, not as straight lines between frames.
+ *
+ * This module joins the core (the pose), the renderer and the media layer; the core knows
+ * nothing of it.  Lab frame, abar; the frame drawn has no wall (the stepper's fluid is
+ * unbounded).
+ */
+#ifndef HOOKSWIM_MOVIE_H
+#define HOOKSWIM_MOVIE_H
+
+#include "hookswim/dynamics.h"
+#include "hookswim/error.h"
+#include "hookswim/gl_context.h"
+#include "hookswim/render.h"
+
+/* What a frame is drawn from: the state the stepper keeps (stepper.h's hs_state), the
+ * rates and pose left out (the pose follows from h). */
+typedef struct hs_movie_sample {
+    double t;        /* tau-bar */
+    double x[3];     /* x^B, lab frame, abar */
+    double Q[9];     /* body orientation, row-major; columns e^B, e^perp, e^B x e^perp */
+    hs_hook_state h; /* hook state (n^B, m^B in the frame d_i^B; phi^H) */
+} hs_movie_sample;
+
+/* The state at time t between a (t = a->t) and b (t = b->t), t clamped to [a->t, b->t]:
+ * linear in x^B, n^B, m^B and phi^H; the orientation turns from Q_a towards Q_b about the
+ * fixed axis of Q_a^T Q_b at a constant rate (quaternion slerp), so it stays a rotation.
+ * out may alias neither a nor b. */
+void hs_movie_interpolate(const hs_movie_sample *a, const hs_movie_sample *b, double t,
+                          hs_movie_sample *out);
+
+/* Zero fields mean "none" or "off" unless said otherwise. */
+typedef struct hs_movie_opts {
+    int width, height;       /* pixels, both even; required */
+    int fps;                 /* movie frames per second; 0: 30 */
+    double time_per_second;  /* tau-bar per second of movie; required when movie_path is set */
+    hs_camera_mode camera;   /* fixed: the follow view of the first frame, kept */
+    hs_gl_backend gl;
+    int path;                /* draw the path of x^B so far */
+    int overlay;             /* the line of text: t, k^H, psi */
+    double t_end;            /* > 0: no movie frame at or after t_end (the run's duration,
+                              * so that the movie lasts t_end / time_per_second seconds) */
+    const char *movie_path;  /* MP4 to write, or NULL; written as movie_path.part and renamed
+                              * onto movie_path by hs_movie_close(keep = 1) */
+    const char *still_dir;   /* directory (existing) for still_NNNNN.png, still N at time
+                              * N png_every; NULL: none */
+    double png_every;        /* tau-bar; used with still_dir */
+    const char *still_path;  /* one still at still_time into this PNG, or NULL */
+    double still_time;       /* tau-bar */
+} hs_movie_opts;
+
+typedef struct hs_movie hs_movie;
+
+/* Creates the renderer (a GL context) and opens the movie.  d gives the swimmer and the
+ * hook's pose (hs_dynamics_create_pose_only is enough); it is borrowed and must outlive
+ * the movie.  Errors: HS_EINPUT (bad options), those of hs_render_create and
+ * hs_video_open.  Release with hs_movie_close. */
+hs_status hs_movie_create(const hs_movie_opts *o, const hs_dynamics *d, hs_movie **out,
+                          hs_error *err);
+
+/* The next state (time not before the last one's): draws and writes every movie frame
+ * and still whose time has come (at or before s->t).  On failure the movie stays
+ * closable. */
+hs_status hs_movie_feed(hs_movie *m, const hs_movie_sample *s, hs_error *err);
+
+/* Flushes and closes the MP4 (NULL-safe).  keep: rename the .part file onto movie_path
+ * (a movie of the frames so far, playable, also after an interruption); 0: remove it.
+ * Frees m in every case; returns the first error of the flush, trailer or rename. */
+hs_status hs_movie_close(hs_movie *m, int keep, hs_error *err);
+
+/* Movie frames written so far; PNG stills written so far (the still_path one included). */
+long hs_movie_frames(const hs_movie *m);
+long hs_movie_stills(const hs_movie *m);
+
+/* Movie frames a stream from time 0 to t_end makes (o->t_end > 0), or to t. */
+long hs_movie_frame_total(const hs_movie_opts *o, double t);
+
+/* Seconds spent so far: building frames and drawing (pose included), RGBA -> yuv420p and
+ * encoding, writing PNGs. */
+typedef struct hs_movie_times {
+    double draw, encode, png;
+} hs_movie_times;
+hs_movie_times hs_movie_timings(const hs_movie *m);
+
+/* The encoder in use ("libx264", "mpeg4") or "" without a movie. */
+const char *hs_movie_codec(const hs_movie *m);
+
+#endif

@@ -1,0 +1,318 @@
+/* cmd_render.c - `hookswim render DIR`: re-renders a saved run without simulating.
+ *
+ * The swimmer comes from DIR/scene.ini (with --set overrides, e.g. another camera, size
+ * or frame rate), the states from DIR/trajectory.csv (the columns cmd_run.c writes; this
+ * reads them by name: t, x, y, z, eB_*, eP_*, n1..n3, m1..m3, phi_H).  The hook's shape
+ * follows from (n, m, phi) by hs_dynamics_pose, so the trajectory holds all a frame needs.
+ * Output: DIR/movie.mp4 (through DIR/movie.mp4.part, renamed when complete or
+ * interrupted), or with --frame T OUT.png the still at time T.  Everything about the
+ * input is checked before anything is written. */
+#include "cli.h"
+
+#include "hookswim/movie.h"
+#include "hookswim/vec3.h"
+
+#include <errno.h>
+#include <math.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+void hs_cli_movie_opts(const hs_scene *sc, hs_movie_opts *mo)
+{
+    memset(mo, 0, sizeof *mo);
+    mo->width = sc->render.width;
+    mo->height = sc->render.height;
+    mo->fps = sc->render.fps;
+    mo->time_per_second = sc->render.time_per_second;
+    mo->camera = (hs_camera_mode)sc->render.camera;
+    mo->gl = (hs_gl_backend)sc->render.gl;
+    mo->path = sc->render.path;
+    mo->overlay = sc->render.overlay;
+}
+
+static volatile sig_atomic_t stop_signal;
+
+static void on_signal(int sig) { stop_signal = sig; }
+
+static double wall_now(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+
+/* The columns a frame needs, in the order of a row of `traj`. */
+static const char *const need[] = {"t", "x", "y", "z", "eB_x", "eB_y", "eB_z", "eP_x", "eP_y", "eP_z",
+                                   "n1", "n2", "n3", "m1", "m2", "m3", "phi_H"};
+enum { NEED = (int)(sizeof need / sizeof need[0]) };
+
+typedef struct traj {
+    double *v; /* NEED doubles per row */
+    long rows, cap;
+} traj;
+
+/* Reads path into *tr; on bad input prints "path:line: what" and returns HS_EXIT_INPUT. */
+static int read_trajectory(const char *path, traj *tr)
+{
+    FILE *f = fopen(path, "r");
+    if (!f) {
+        fprintf(stderr, "hookswim: %s: cannot open: %s (is the directory a `hookswim run --out` one?)\n",
+                path, strerror(errno));
+        return HS_EXIT_INPUT;
+    }
+    int rc = HS_EXIT_INPUT, col[NEED], ncol = 0;
+    char *line = NULL;
+    size_t len = 0;
+    long lineno = 1;
+    if (getline(&line, &len, f) < 0) {
+        fprintf(stderr, "hookswim: %s:1: empty file (expected the header line)\n", path);
+        goto end;
+    }
+    for (int k = 0; k < NEED; k++) col[k] = -1;
+    for (char *save = NULL, *tok = strtok_r(line, ",\r\n", &save); tok; tok = strtok_r(NULL, ",\r\n", &save), ncol++)
+        for (int k = 0; k < NEED; k++)
+            if (!strcmp(tok, need[k])) col[k] = ncol;
+    for (int k = 0; k < NEED; k++)
+        if (col[k] < 0) {
+            fprintf(stderr, "hookswim: %s:1: no column '%s' in the header\n", path, need[k]);
+            goto end;
+        }
+    double *row = malloc(sizeof(double) * (size_t)ncol);
+    if (!row) goto oom;
+    while (getline(&line, &len, f) >= 0) {
+        lineno++;
+        if (line[0] == '\n' || line[0] == '\0') continue;
+        char *p = line, *endp;
+        for (int c = 0; c < ncol; c++) {
+            errno = 0;
+            row[c] = strtod(p, &endp);
+            if (endp == p || errno || !isfinite(row[c]) || (c + 1 < ncol && *endp != ',') ||
+                (c + 1 == ncol && *endp != '\n' && *endp != '\r' && *endp)) {
+                fprintf(stderr, "hookswim: %s:%ld: field %d: expected %d comma-separated numbers\n", path,
+                        lineno, c + 1, ncol);
+                free(row);
+                goto end;
+            }
+            p = endp + 1;
+        }
+        if (tr->rows && row[col[0]] < tr->v[NEED * (tr->rows - 1)]) {
+            fprintf(stderr, "hookswim: %s:%ld: t = %g goes back in time\n", path, lineno, row[col[0]]);
+            free(row);
+            goto end;
+        }
+        if (tr->rows == tr->cap) {
+            long cap = tr->cap ? 2 * tr->cap : 1024;
+            double *v = realloc(tr->v, sizeof(double) * NEED * (size_t)cap);
+            if (!v) {
+                free(row);
+                goto oom;
+            }
+            tr->v = v;
+            tr->cap = cap;
+        }
+        for (int k = 0; k < NEED; k++) tr->v[NEED * tr->rows + k] = row[col[k]];
+        tr->rows++;
+    }
+    free(row);
+    if (ferror(f)) {
+        fprintf(stderr, "hookswim: %s: read error\n", path);
+        goto end;
+    }
+    if (!tr->rows) {
+        fprintf(stderr, "hookswim: %s:%ld: no rows after the header\n", path, lineno);
+        goto end;
+    }
+    rc = 0;
+    goto end;
+oom:
+    fprintf(stderr, "hookswim: %s: out of memory\n", path);
+    rc = HS_EXIT_COMPUTE;
+end:
+    free(line);
+    fclose(f);
+    return rc;
+}
+
+/* Row i as a sample; the axes re-orthonormalised (the CSV keeps 12 digits). */
+static void row_sample(const traj *tr, long i, hs_movie_sample *s)
+{
+    const double *r = tr->v + NEED * i;
+    memset(s, 0, sizeof *s);
+    s->t = r[0];
+    hs_v3_set(s->x, r[1], r[2], r[3]);
+    double e1[3] = {r[4], r[5], r[6]}, e2[3] = {r[7], r[8], r[9]}, e3[3];
+    hs_v3_normalize(e1);
+    hs_v3_axpy(e2, -hs_v3_dot(e1, e2), e1);
+    hs_v3_normalize(e2);
+    hs_v3_cross(e3, e1, e2);
+    for (int k = 0; k < 3; k++) {
+        s->Q[3 * k] = e1[k];
+        s->Q[3 * k + 1] = e2[k];
+        s->Q[3 * k + 2] = e3[k];
+    }
+    hs_v3_set(s->h.n, r[10], r[11], r[12]);
+    hs_v3_set(s->h.m, r[13], r[14], r[15]);
+    s->h.phi = r[16];
+}
+
+static void progress(long done, long total, double t0, int final)
+{
+    double el = wall_now() - t0, rate = el > 0 ? done / el : 0;
+    double eta = rate > 0 ? (total - done) / rate : 0;
+    char bar[31];
+    int fill = total > 0 ? (int)(30.0 * done / total) : 30;
+    for (int i = 0; i < 30; i++) bar[i] = i < fill ? '#' : '.';
+    bar[30] = '\0';
+    fprintf(stderr, "\rhookswim render: [%s] %ld/%ld frames, %.1f fps, ETA %.0f s   %s", bar, done, total,
+            rate, eta, final ? "\n" : "");
+}
+
+int hs_cmd_render(int argc, char **argv)
+{
+    /* --frame T OUT takes two values: pulled out before the shared parser */
+    char *args[HS_MAX_SETS * 2 + 8];
+    int n = 0;
+    const char *frame_t = NULL, *frame_out = NULL;
+    for (int i = 0; i < argc; i++) {
+        if (!strcmp(argv[i], "--frame")) {
+            if (i + 2 >= argc) return hs_cli_bad("--frame needs a time T (tau) and an output PNG", NULL);
+            frame_t = argv[++i];
+            frame_out = argv[++i];
+        } else if (n < (int)(sizeof args / sizeof args[0])) {
+            args[n++] = argv[i];
+        } else {
+            return hs_cli_bad("too many arguments", NULL);
+        }
+    }
+    hs_args a;
+    int rc = hs_cli_parse(n, args, HS_OPT_PROGRESS, &a);
+    if (rc) return rc;
+    const char *dir = a.scene;
+    if (!dir) return hs_cli_bad("render needs the directory of a run (hookswim render DIR)", NULL);
+    struct stat sb;
+    if (stat(dir, &sb) || !S_ISDIR(sb.st_mode)) {
+        fprintf(stderr, "hookswim: render %s: %s\n", dir, stat(dir, &sb) ? strerror(errno) : "not a directory");
+        return HS_EXIT_INPUT;
+    }
+    double T = 0;
+    if (frame_t) {
+        char *end;
+        T = strtod(frame_t, &end);
+        if (end == frame_t || *end || !isfinite(T))
+            return hs_cli_bad("--frame: expected a time in tau, got", frame_t);
+        size_t l = strlen(frame_out);
+        if (l < 5 || strcmp(frame_out + l - 4, ".png"))
+            return hs_cli_bad("--frame: the output must be a .png file, got", frame_out);
+    }
+    char scene_path[4096], csv_path[4096], mp4[4096];
+    snprintf(scene_path, sizeof scene_path, "%s/scene.ini", dir);
+    snprintf(csv_path, sizeof csv_path, "%s/trajectory.csv", dir);
+    snprintf(mp4, sizeof mp4, "%s/movie.mp4", dir);
+    hs_scene sc;
+    hs_error err;
+    if (hs_scene_load(&sc, scene_path, a.sets, a.n_sets, &err)) {
+        fprintf(stderr, "hookswim: %s\n", err.msg);
+        return err.status == HS_EINPUT ? HS_EXIT_INPUT : HS_EXIT_COMPUTE;
+    }
+    if (sc.swimmer.hook_model != HS_HOOK_KIRCHHOFF) {
+        fprintf(stderr, "hookswim: %s: hook.model = rigid: runs are of the kirchhoff hook\n", scene_path);
+        return HS_EXIT_INPUT;
+    }
+    traj tr = {0};
+    hs_swimmer *s = NULL;
+    hs_dynamics *d = NULL;
+    hs_movie *m = NULL;
+    if ((rc = read_trajectory(csv_path, &tr))) goto end;
+    double t_first = tr.v[0], t_last = tr.v[NEED * (tr.rows - 1)];
+    if (frame_t && (T < t_first - 1e-12 || T > t_last + 1e-12)) {
+        fprintf(stderr, "hookswim: --frame %s: outside the run's times [%g, %g] tau (%s)\n", frame_t, t_first,
+                t_last, csv_path);
+        rc = HS_EXIT_INPUT;
+        goto end;
+    }
+    if (hs_swimmer_create(&sc.swimmer, &s, &err) || hs_dynamics_create_pose_only(s, &d, &err)) {
+        rc = hs_cli_fail(&sc, &err);
+        goto end;
+    }
+    hs_movie_opts mo;
+    hs_cli_movie_opts(&sc, &mo);
+    char frames[4096];
+    if (frame_t) {
+        mo.still_path = frame_out;
+        mo.still_time = fmin(fmax(T, t_first), t_last);
+    } else {
+        mo.movie_path = mp4;
+        mo.t_end = t_last;
+        if (sc.render.png_every > 0) {
+            snprintf(frames, sizeof frames, "%s/frames", dir);
+            if (mkdir(frames, 0777) && errno != EEXIST) {
+                fprintf(stderr, "hookswim: %s: cannot create: %s\n", frames, strerror(errno));
+                rc = HS_EXIT_COMPUTE;
+                goto end;
+            }
+            mo.still_dir = frames;
+            mo.png_every = sc.render.png_every;
+        }
+    }
+    if (hs_movie_create(&mo, d, &m, &err)) {
+        rc = hs_cli_fail(&sc, &err);
+        goto end;
+    }
+    long total = frame_t ? 0 : hs_movie_frame_total(&mo, t_last);
+    int show = !frame_t && (a.progress || isatty(STDERR_FILENO));
+    struct sigaction sa = {0}, old_int, old_term;
+    sa.sa_handler = on_signal;
+    sigaction(SIGINT, &sa, &old_int);
+    sigaction(SIGTERM, &sa, &old_term);
+    double t0 = wall_now(), last = 0;
+    hs_status st = HS_OK;
+    for (long i = 0; i < tr.rows && !st && !stop_signal; i++) {
+        hs_movie_sample smp;
+        row_sample(&tr, i, &smp);
+        st = hs_movie_feed(m, &smp, &err);
+        if (frame_t && hs_movie_stills(m) > 0) break; /* the still is written: no need to read on */
+        double now = wall_now();
+        if (show && now - last > 0.25) {
+            progress(hs_movie_frames(m), total, t0, 0);
+            last = now;
+        }
+    }
+    sigaction(SIGINT, &old_int, NULL);
+    sigaction(SIGTERM, &old_term, NULL);
+    long done = hs_movie_frames(m);
+    if (show) progress(done, total, t0, 1);
+    double wall = wall_now() - t0;
+    char codec[32];
+    snprintf(codec, sizeof codec, "%s", hs_movie_codec(m));
+    /* kept when complete or interrupted (the frames so far play); removed after a failure */
+    hs_error cerr;
+    hs_status cst = hs_movie_close(m, !st, &cerr);
+    m = NULL;
+    if (st) {
+        rc = hs_cli_fail(&sc, &err);
+    } else if (cst) {
+        rc = hs_cli_fail(&sc, &cerr);
+    } else if (frame_t) {
+        fprintf(stderr, "hookswim: %s: t = %g tau, %dx%d\n", frame_out, mo.still_time, mo.width, mo.height);
+    } else if (stop_signal) {
+        fprintf(stderr, "hookswim: %s: interrupted (%s) after %ld of %ld frames; the movie plays them\n", mp4,
+                stop_signal == SIGINT ? "SIGINT" : "SIGTERM", done, total);
+        rc = 128 + stop_signal;
+    } else {
+        fprintf(stderr, "hookswim: %s: %ld frames, %dx%d at %d fps (%s), %.2f s of movie for %g tau, "
+                        "rendered in %.1f s (%.1f fps)\n",
+                mp4, done, mo.width, mo.height, mo.fps, codec, (double)done / mo.fps, t_last - t_first, wall,
+                wall > 0 ? done / wall : 0);
+    }
+end:
+    hs_movie_close(m, 0, NULL);
+    hs_dynamics_free(d);
+    hs_swimmer_free(s);
+    free(tr.v);
+    return rc;
+}

@@ -1,0 +1,381 @@
+/* movie.c - states to frames: interpolation, the frame's geometry, MP4 and PNG output. */
+#include "hookswim/movie.h"
+
+#include "hookswim/helix.h"
+#include "hookswim/png.h"
+#include "hookswim/swimmer.h"
+#include "hookswim/vec3.h"
+#include "hookswim/video.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+/* Points per pitch along the drawn flagellum centreline. */
+enum { FLAG_POINTS_PER_PITCH = 48 };
+/* The path gets a new point once x^B has moved this far (abar): long runs stay cheap to draw. */
+#define PATH_SPACING 0.01
+/* orbit camera: degrees of azimuth per second of movie */
+#define ORBIT_DEG_PER_SECOND 30.0
+
+struct hs_movie {
+    hs_movie_opts o;
+    const hs_dynamics *d;
+    const hs_swimmer *s;
+    hs_render *r;
+    hs_video *v;
+    hs_camera cam;
+    int cam_fixed;           /* the fixed/follow camera's view has been taken from a frame */
+    char movie_path[4096], part_path[4200];
+    uint8_t *rgba;
+    double *flag, *hook, *hook_body; /* centrelines: lab, lab, body frame */
+    int n_flag, n_hook;
+    double *path;            /* x^B so far, lab frame */
+    int n_path, cap_path;
+    hs_movie_sample prev;
+    int have_prev;
+    double dt_frame;
+    long next_frame, next_still, frames, stills;
+    int still_done;
+    hs_movie_times times;
+};
+
+static double now(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+
+/* ---- rotations as unit quaternions (w, x, y, z) ----------------------------------- */
+
+static void quat_from_matrix(const double R[9], double q[4])
+{
+    double tr = R[0] + R[4] + R[8];
+    if (tr > 0) {
+        double s = 2 * sqrt(1 + tr);
+        q[0] = 0.25 * s;
+        q[1] = (R[7] - R[5]) / s;
+        q[2] = (R[2] - R[6]) / s;
+        q[3] = (R[3] - R[1]) / s;
+    } else if (R[0] > R[4] && R[0] > R[8]) {
+        double s = 2 * sqrt(1 + R[0] - R[4] - R[8]);
+        q[0] = (R[7] - R[5]) / s;
+        q[1] = 0.25 * s;
+        q[2] = (R[1] + R[3]) / s;
+        q[3] = (R[2] + R[6]) / s;
+    } else if (R[4] > R[8]) {
+        double s = 2 * sqrt(1 + R[4] - R[0] - R[8]);
+        q[0] = (R[2] - R[6]) / s;
+        q[1] = (R[1] + R[3]) / s;
+        q[2] = 0.25 * s;
+        q[3] = (R[5] + R[7]) / s;
+    } else {
+        double s = 2 * sqrt(1 + R[8] - R[0] - R[4]);
+        q[0] = (R[3] - R[1]) / s;
+        q[1] = (R[2] + R[6]) / s;
+        q[2] = (R[5] + R[7]) / s;
+        q[3] = 0.25 * s;
+    }
+    double n = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    for (int k = 0; k < 4; k++) q[k] /= n;
+}
+
+static void matrix_from_quat(const double q[4], double R[9])
+{
+    double w = q[0], x = q[1], y = q[2], z = q[3];
+    R[0] = 1 - 2 * (y * y + z * z);
+    R[1] = 2 * (x * y - w * z);
+    R[2] = 2 * (x * z + w * y);
+    R[3] = 2 * (x * y + w * z);
+    R[4] = 1 - 2 * (x * x + z * z);
+    R[5] = 2 * (y * z - w * x);
+    R[6] = 2 * (x * z - w * y);
+    R[7] = 2 * (y * z + w * x);
+    R[8] = 1 - 2 * (x * x + y * y);
+}
+
+static void slerp(const double a[4], const double b_in[4], double s, double q[4])
+{
+    double b[4], c = 0;
+    for (int k = 0; k < 4; k++) c += a[k] * b_in[k];
+    double sign = c < 0 ? -1 : 1; /* the shorter way round */
+    for (int k = 0; k < 4; k++) b[k] = sign * b_in[k];
+    c = fabs(c);
+    double wa, wb;
+    if (c > 1 - 1e-12) { /* nearly equal: linear, then normalised */
+        wa = 1 - s;
+        wb = s;
+    } else {
+        double th = acos(c), sn = sin(th);
+        wa = sin((1 - s) * th) / sn;
+        wb = sin(s * th) / sn;
+    }
+    double n = 0;
+    for (int k = 0; k < 4; k++) {
+        q[k] = wa * a[k] + wb * b[k];
+        n += q[k] * q[k];
+    }
+    n = sqrt(n);
+    for (int k = 0; k < 4; k++) q[k] /= n;
+}
+
+void hs_movie_interpolate(const hs_movie_sample *a, const hs_movie_sample *b, double t,
+                          hs_movie_sample *out)
+{
+    double span = b->t - a->t;
+    double s = span > 0 ? (t - a->t) / span : 1;
+    s = fmin(1, fmax(0, s));
+    out->t = a->t + s * span;
+    for (int k = 0; k < 3; k++) {
+        out->x[k] = a->x[k] + s * (b->x[k] - a->x[k]);
+        out->h.n[k] = a->h.n[k] + s * (b->h.n[k] - a->h.n[k]);
+        out->h.m[k] = a->h.m[k] + s * (b->h.m[k] - a->h.m[k]);
+    }
+    out->h.phi = a->h.phi + s * (b->h.phi - a->h.phi);
+    double qa[4], qb[4], q[4];
+    quat_from_matrix(a->Q, qa);
+    quat_from_matrix(b->Q, qb);
+    slerp(qa, qb, s, q);
+    matrix_from_quat(q, out->Q);
+}
+
+/* ---- life cycle -------------------------------------------------------------------- */
+
+long hs_movie_frame_total(const hs_movie_opts *o, double t)
+{
+    if (!(o->time_per_second > 0)) return 0;
+    double dtf = o->time_per_second / (o->fps > 0 ? o->fps : 30);
+    if (o->t_end > 0) return (long)ceil(o->t_end / dtf - 1e-6);
+    return (long)floor(t / dtf + 1e-6) + 1;
+}
+
+hs_status hs_movie_create(const hs_movie_opts *o, const hs_dynamics *d, hs_movie **out,
+                          hs_error *err)
+{
+    *out = NULL;
+    if (o->width <= 0 || o->height <= 0 || o->width % 2 || o->height % 2)
+        return hs_error_set(err, HS_EINPUT, "movie: size %dx%d: expected positive even numbers", o->width,
+                            o->height);
+    if (o->movie_path && !(o->time_per_second > 0))
+        return hs_error_set(err, HS_EINPUT, "movie: time_per_second = %g: expected > 0", o->time_per_second);
+    if (o->still_dir && !(o->png_every > 0))
+        return hs_error_set(err, HS_EINPUT, "movie: png_every = %g: expected > 0", o->png_every);
+    hs_movie *m = calloc(1, sizeof *m);
+    if (!m) return hs_error_set(err, HS_ENOMEM, "movie: out of memory");
+    m->o = *o;
+    if (m->o.fps <= 0) m->o.fps = 30;
+    m->d = d;
+    m->s = hs_dynamics_swimmer(d);
+    m->dt_frame = m->o.time_per_second / m->o.fps;
+    hs_status st = HS_OK;
+    const hs_helix *hx = &m->s->helix;
+    m->n_flag = (int)ceil(hx->z_end / hx->pitch * FLAG_POINTS_PER_PITCH) + 1;
+    if (m->n_flag < 2) m->n_flag = 2;
+    m->n_hook = hs_dynamics_hook_steps(d) + 1;
+    m->rgba = malloc((size_t)4 * o->width * o->height);
+    m->flag = malloc(sizeof(double) * 3 * (size_t)m->n_flag);
+    m->hook = malloc(sizeof(double) * 3 * (size_t)m->n_hook);
+    m->hook_body = malloc(sizeof(double) * 3 * (size_t)m->n_hook);
+    m->cap_path = 1024;
+    m->path = malloc(sizeof(double) * 3 * (size_t)m->cap_path);
+    if (!m->rgba || !m->flag || !m->hook || !m->hook_body || !m->path) {
+        st = hs_error_set(err, HS_ENOMEM, "movie: out of memory for %dx%d frames", o->width, o->height);
+        goto fail;
+    }
+    hs_render_opts ro = hs_render_opts_default(o->width, o->height);
+    ro.gl = o->gl;
+    if (!o->overlay) ro.font = ""; /* no overlay */
+    ro.camera.mode = o->camera == HS_CAMERA_FIXED ? HS_CAMERA_FOLLOW : o->camera;
+    if (o->camera == HS_CAMERA_ORBIT && m->o.time_per_second > 0)
+        ro.camera.orbit_rate = ORBIT_DEG_PER_SECOND / m->o.time_per_second;
+    m->cam = ro.camera;
+    if ((st = hs_render_create(&ro, &m->r, err))) goto fail;
+    if (o->movie_path) {
+        snprintf(m->movie_path, sizeof m->movie_path, "%s", o->movie_path);
+        snprintf(m->part_path, sizeof m->part_path, "%s.part", o->movie_path);
+        hs_video_opts vo = {.width = o->width, .height = o->height, .fps = m->o.fps};
+        if ((st = hs_video_open(m->part_path, &vo, &m->v, err))) goto fail;
+    }
+    *out = m;
+    return HS_OK;
+fail:
+    hs_movie_close(m, 0, NULL);
+    return st;
+}
+
+hs_status hs_movie_close(hs_movie *m, int keep, hs_error *err)
+{
+    if (!m) return HS_OK;
+    hs_status st = HS_OK;
+    if (m->v) {
+        double t0 = now();
+        st = hs_video_close(m->v, err);
+        m->times.encode += now() - t0;
+        if (!st && keep) {
+            if (rename(m->part_path, m->movie_path))
+                st = hs_error_set(err, HS_EIO, "%s: cannot rename onto %s: %s", m->part_path, m->movie_path,
+                                  strerror(errno));
+        } else {
+            remove(m->part_path);
+        }
+    }
+    hs_render_free(m->r);
+    free(m->rgba);
+    free(m->flag);
+    free(m->hook);
+    free(m->hook_body);
+    free(m->path);
+    free(m);
+    return st;
+}
+
+long hs_movie_frames(const hs_movie *m) { return m->frames; }
+long hs_movie_stills(const hs_movie *m) { return m->stills; }
+hs_movie_times hs_movie_timings(const hs_movie *m) { return m->times; }
+const char *hs_movie_codec(const hs_movie *m) { return m->v ? hs_video_codec(m->v) : ""; }
+
+/* ---- frames ------------------------------------------------------------------------ */
+
+/* lab = Q p + x^B */
+static void to_lab(const hs_movie_sample *s, const double p[3], double out[3])
+{
+    hs_m3_apply(out, s->Q, p);
+    hs_v3_add(out, out, s->x);
+}
+
+static hs_status add_path_point(hs_movie *m, const double x[3], hs_error *err)
+{
+    if (m->n_path && hs_v3_dist(m->path + 3 * (m->n_path - 1), x) < PATH_SPACING) return HS_OK;
+    if (m->n_path + 2 > m->cap_path) { /* room for this point and a frame's current one */
+        int cap = 2 * m->cap_path;
+        double *p = realloc(m->path, sizeof(double) * 3 * (size_t)cap);
+        if (!p) return hs_error_set(err, HS_ENOMEM, "movie: out of memory for the path");
+        m->path = p;
+        m->cap_path = cap;
+    }
+    hs_v3_copy(m->path + 3 * m->n_path++, x);
+    return HS_OK;
+}
+
+/* Draws state s into m->rgba. */
+static hs_status draw(hs_movie *m, const hs_movie_sample *s, hs_error *err)
+{
+    double t0 = now();
+    hs_hook_pose pose;
+    hs_status st = hs_dynamics_pose(m->d, &s->h, &pose, m->hook_body, err);
+    if (st) return st;
+    for (int j = 0; j < m->n_hook; j++) to_lab(s, m->hook_body + 3 * j, m->hook + 3 * j);
+    const hs_helix *hx = &m->s->helix;
+    for (int i = 0; i < m->n_flag; i++) {
+        double c[3], b[3];
+        hs_helix_eval(hx, hx->z_end * i / (m->n_flag - 1), c, NULL, NULL);
+        hs_m3_apply(b, pose.R, c); /* flagellum frame -> body frame */
+        hs_v3_add(b, b, pose.t);
+        to_lab(s, b, m->flag + 3 * i);
+    }
+    hs_render_frame f = {0};
+    const double centre[3] = {-m->s->a, 0, 0};
+    to_lab(s, centre, f.body_centre);
+    f.body_a = m->s->a;
+    f.body_b = m->s->b;
+    memcpy(f.body_R, s->Q, sizeof f.body_R);
+    f.flag = m->flag;
+    f.n_flag = m->n_flag;
+    f.flag_radius = m->s->p.flag_radius;
+    f.hook = m->hook;
+    f.n_hook = m->n_hook;
+    f.hook_radius = m->s->p.flag_radius;
+    if (m->o.path) { /* the path so far, ending at the current x^B */
+        hs_v3_copy(m->path + 3 * m->n_path, s->x);
+        f.path = m->path;
+        f.n_path = m->n_path + 1;
+    }
+    f.wall = 0;
+    f.time = s->t;
+    f.hook_stiffness = hs_dynamics_hook_stiffness(m->d);
+    f.psi = pose.psi;
+    f.height = NAN; /* unbounded fluid */
+    if (!m->cam_fixed) {
+        /* the first frame sets the distance (no zoom pumping as the flagellum turns), and
+         * for the fixed camera the whole view */
+        double eye[3], target[3], up[3];
+        hs_render_camera_resolve(&m->cam, &f, eye, target, up);
+        if (m->o.camera == HS_CAMERA_FIXED) {
+            m->cam.mode = HS_CAMERA_FIXED;
+            hs_v3_copy(m->cam.eye, eye);
+            hs_v3_copy(m->cam.target, target);
+            hs_v3_copy(m->cam.up, up);
+        } else if (m->cam.distance <= 0) {
+            m->cam.distance = hs_v3_dist(eye, target);
+        }
+        m->cam_fixed = 1;
+    }
+    st = hs_render_draw(m->r, &f, &m->cam, m->rgba, err);
+    m->times.draw += now() - t0;
+    return st;
+}
+
+static hs_status write_png(hs_movie *m, const char *path, hs_error *err)
+{
+    double t0 = now();
+    hs_status st = hs_png_write(path, m->rgba, m->o.width, m->o.height, 4, 0, 6, err);
+    m->times.png += now() - t0;
+    if (!st) m->stills++;
+    return st;
+}
+
+/* Every frame and still due in (prev.t, s.t], or at s.t for the first sample. */
+hs_status hs_movie_feed(hs_movie *m, const hs_movie_sample *s, hs_error *err)
+{
+    const hs_movie_sample *a = m->have_prev ? &m->prev : s;
+    hs_movie_sample cur;
+    hs_status st;
+    if (!m->have_prev) { /* a stream starting after t = 0 starts with the frames due then */
+        double eps = 1e-6;
+        if (m->v) m->next_frame = (long)ceil(s->t / m->dt_frame - eps);
+        if (m->o.still_dir) m->next_still = (long)ceil(s->t / m->o.png_every - eps);
+    }
+    if (m->v) {
+        long total = m->o.t_end > 0 ? hs_movie_frame_total(&m->o, 0) : -1;
+        for (;;) {
+            double tf = m->next_frame * m->dt_frame;
+            if (tf > s->t + 1e-6 * m->dt_frame || (total >= 0 && m->next_frame >= total)) break;
+            hs_movie_interpolate(a, s, tf, &cur);
+            cur.t = tf;
+            if ((st = draw(m, &cur, err))) return st;
+            double t0 = now();
+            st = hs_video_push(m->v, m->rgba, 0, err);
+            m->times.encode += now() - t0;
+            if (st) return st;
+            m->frames++;
+            m->next_frame++;
+        }
+    }
+    if (m->o.still_dir) {
+        for (;;) {
+            double ts = m->next_still * m->o.png_every;
+            if (ts > s->t + 1e-6 * m->o.png_every) break;
+            hs_movie_interpolate(a, s, ts, &cur);
+            cur.t = ts;
+            char path[4200];
+            snprintf(path, sizeof path, "%s/still_%05ld.png", m->o.still_dir, m->next_still);
+            if ((st = draw(m, &cur, err)) || (st = write_png(m, path, err))) return st;
+            m->next_still++;
+        }
+    }
+    if (m->o.still_path && !m->still_done && m->o.still_time <= s->t + 1e-9 * fmax(1, fabs(s->t))) {
+        hs_movie_interpolate(a, s, m->o.still_time, &cur);
+        cur.t = m->o.still_time;
+        if ((st = draw(m, &cur, err)) || (st = write_png(m, m->o.still_path, err))) return st;
+        m->still_done = 1;
+    }
+    if ((st = add_path_point(m, s->x, err))) return st;
+    m->prev = *s;
+    m->have_prev = 1;
+    return HS_OK;
+}
