@@ -92,8 +92,12 @@ static int observe(const hs_state *s, void *user)
     if (log->progress && (now - log->last_report > 1.0 || s->t >= log->duration)) {
         double frac = s->t / log->duration, el = now - log->t_start;
         double eta = frac > 0 ? el * (1 - frac) / frac : 0;
-        fprintf(stderr, "\rhookswim run: t = %.4f / %.4f tau (%3.0f%%), %d steps, %.2f steps/s, ETA %.0f s   ",
-                s->t, log->duration, 100 * frac, s->step, s->step / fmax(el, 1e-9), eta);
+        char frames[48] = "";
+#ifdef HS_HAVE_RENDER
+        if (log->movie) snprintf(frames, sizeof frames, ", %ld frames", hs_movie_frames(log->movie));
+#endif
+        fprintf(stderr, "\rhookswim run: t = %.4f / %.4f tau (%3.0f%%), %d steps%s, %.2f steps/s, ETA %.0f s   ",
+                s->t, log->duration, 100 * frac, s->step, frames, s->step / fmax(el, 1e-9), eta);
         log->last_report = now;
     }
     return stop_requested || log->io_error || movie_failed;
