@@ -37,7 +37,8 @@ typedef struct hs_movie_sample {
 void hs_movie_interpolate(const hs_movie_sample *a, const hs_movie_sample *b, double t,
                           hs_movie_sample *out);
 
-/* Zero fields mean "none" or "off" unless said otherwise. */
+/* Zero fields mean "none" or "off" unless said otherwise.  The strings are copied by
+ * hs_movie_create. */
 typedef struct hs_movie_opts {
     int width, height;       /* pixels, both even; required */
     int fps;                 /* movie frames per second; 0: 30 */

@@ -103,7 +103,7 @@ static int observe(const hs_state *s, void *user)
     return stop_requested || log->io_error || movie_failed;
 }
 
-/* The movie's options from the scene's render.* keys (cmd_render.c shares it). */
+/* Opens the movie (DIR/movie.mp4) and stills (DIR/frames/) the render.* keys ask for. */
 #ifdef HS_HAVE_RENDER
 static hs_status open_movie(const hs_scene *sc, const char *dir, const hs_dynamics *d, hs_movie **m,
                             hs_error *err)
@@ -133,14 +133,32 @@ int hs_cmd_run(int argc, char **argv)
     if (rc || (rc = hs_cli_load(&a, &sc))) return rc;
     if (sc.swimmer.hook_model != HS_HOOK_KIRCHHOFF)
         return hs_cli_bad("run: the time stepper is for hook.model = kirchhoff; set it", NULL);
+#ifndef HS_HAVE_RENDER
+    if (sc.render.movie || sc.render.png_every > 0)
+        return hs_cli_bad("run: render.movie and render.png_every need the renderer (built with -DHS_RENDER=OFF)",
+                          NULL);
+#endif
     const char *dir = a.out ? a.out : "hookswim-run";
     hs_error err;
     hs_swimmer *s = NULL;
     hs_dynamics *d = NULL;
+#ifdef HS_HAVE_RENDER
+    hs_dynamics *pose_d = NULL;
+    hs_movie *movie = NULL;
+#endif
     hs_bem_opts o = hs_bem_opts_default();
     o.layer = sc.quad;
     if (hs_swimmer_create(&sc.swimmer, &s, &err)) return hs_cli_fail(&sc, &err);
     if ((rc = hs_cli_make_dir(dir))) goto end;
+#ifdef HS_HAVE_RENDER
+    /* the movie first: a GL or encoder failure stops the run before any work; it draws
+     * with a pose-only dynamics of its own */
+    if ((sc.render.movie || sc.render.png_every > 0) &&
+        (hs_dynamics_create_pose_only(s, &pose_d, &err) || open_movie(&sc, dir, pose_d, &movie, &err))) {
+        rc = hs_cli_fail(&sc, &err);
+        goto end;
+    }
+#endif
     char *text = hs_cli_scene_text(&sc);
     if (!text || hs_cli_write_file(dir, "scene.ini", text)) {
         free(text);
@@ -187,17 +205,7 @@ int hs_cmd_run(int argc, char **argv)
     }
     write_header(log.csv);
 #ifdef HS_HAVE_RENDER
-    if ((sc.render.movie || sc.render.png_every > 0) && open_movie(&sc, dir, d, &log.movie, &err)) {
-        fclose(log.csv);
-        rc = hs_cli_fail(&sc, &err);
-        goto end;
-    }
-#else
-    if (sc.render.movie || sc.render.png_every > 0) {
-        fclose(log.csv);
-        rc = hs_cli_bad("run: render.movie and render.png_every need the renderer (built with -DHS_RENDER=OFF)", NULL);
-        goto end;
-    }
+    log.movie = movie;
 #endif
     struct sigaction sa = {0}, old_int, old_term;
     sa.sa_handler = on_signal;
@@ -229,7 +237,7 @@ int hs_cmd_run(int argc, char **argv)
         mt = hs_movie_timings(log.movie);
         hs_status cst = hs_movie_close(log.movie, 1, &cerr); /* flushes the encoder */
         mt.encode += wall_now() - t0;
-        log.movie = NULL;
+        log.movie = movie = NULL;
         if (cst && !log.movie_st) {
             log.movie_st = cst;
             log.movie_err = cerr;
@@ -303,6 +311,10 @@ int hs_cmd_run(int argc, char **argv)
     }
     free(json);
 end:
+#ifdef HS_HAVE_RENDER
+    hs_movie_close(movie, 0, NULL); /* only on the early failures: NULL after a run */
+    hs_dynamics_free(pose_d);
+#endif
     hs_dynamics_free(d);
     hs_swimmer_free(s);
     return rc;

@@ -30,7 +30,8 @@ struct hs_movie {
     hs_video *v;
     hs_camera cam;
     int cam_fixed;           /* the fixed/follow camera's view has been taken from a frame */
-    char movie_path[4096], part_path[4200];
+    char movie_path[4096], part_path[4200]; /* copies: the options' strings are borrowed */
+    char still_dir[4096], still_path[4096];
     uint8_t *rgba;
     double *flag, *hook, *hook_body; /* centrelines: lab, lab, body frame */
     int n_flag, n_hook;
@@ -168,6 +169,15 @@ hs_status hs_movie_create(const hs_movie_opts *o, const hs_dynamics *d, hs_movie
     hs_movie *m = calloc(1, sizeof *m);
     if (!m) return hs_error_set(err, HS_ENOMEM, "movie: out of memory");
     m->o = *o;
+    if (o->still_dir) {
+        snprintf(m->still_dir, sizeof m->still_dir, "%s", o->still_dir);
+        m->o.still_dir = m->still_dir;
+    }
+    if (o->still_path) {
+        snprintf(m->still_path, sizeof m->still_path, "%s", o->still_path);
+        m->o.still_path = m->still_path;
+    }
+    m->o.movie_path = NULL; /* m->movie_path from here on */
     if (m->o.fps <= 0) m->o.fps = 30;
     m->d = d;
     m->s = hs_dynamics_swimmer(d);
