@@ -289,10 +289,14 @@ int hs_cmd_render(int argc, char **argv)
     double wall = wall_now() - t0;
     char codec[32];
     snprintf(codec, sizeof codec, "%s", hs_movie_codec(m));
+    hs_movie_times mt = hs_movie_timings(m);
+    double tc = wall_now();
     /* kept when complete or interrupted (the frames so far play); removed after a failure */
     hs_error cerr;
     hs_status cst = hs_movie_close(m, !st, &cerr);
     m = NULL;
+    mt.encode += wall_now() - tc; /* the encoder's flush */
+    wall += wall_now() - tc;
     if (st) {
         rc = hs_cli_fail(&sc, &err);
     } else if (cst) {
@@ -305,9 +309,9 @@ int hs_cmd_render(int argc, char **argv)
         rc = 128 + stop_signal;
     } else {
         fprintf(stderr, "hookswim: %s: %ld frames, %dx%d at %d fps (%s), %.2f s of movie for %g tau, "
-                        "rendered in %.1f s (%.1f fps)\n",
+                        "rendered in %.1f s (%.1f fps; drawing %.1f s, encoding %.1f s)\n",
                 mp4, done, mo.width, mo.height, mo.fps, codec, (double)done / mo.fps, t_last - t_first, wall,
-                wall > 0 ? done / wall : 0);
+                wall > 0 ? done / wall : 0, mt.draw, mt.encode);
     }
 end:
     hs_movie_close(m, 0, NULL);
