@@ -12,7 +12,7 @@
 hs_layer_opts hs_layer_opts_default(void)
 {
     return (hs_layer_opts){
-        .eta_far = 6.0, .eta_near = 1.0, .max_aspect = 2.5, .max_depth = 24, .n_duffy = 8};
+        .eta_far = 30.0, .eta_near = 1.0, .max_aspect = 3.5, .max_depth = 24, .n_duffy = 8};
 }
 
 /* Shape functions at the points of the two cached rules (the same for every element). */
