@@ -124,7 +124,7 @@ hs_status hs_run(hs_dynamics *d, hs_state *s, const hs_stepper_opts *o, hs_obser
             hs_status st = HS_OK;
             rates5(&r, f);
             residual(z, z0, zprev, mode, f0, f, dt, G);
-            if (!have_jacobian || (it >= 5 && !fresh)) { /* slow convergence: renew J */
+            if (!have_jacobian || (it >= 8 && !fresh)) { /* slow convergence: renew J */
                 if ((st = rate_jacobian(d, z, phi, J, err))) return st;
                 have_jacobian = 1;
                 fresh = 1;
