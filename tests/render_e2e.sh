@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # End to end: `hookswim run` with render.movie = 1 writes DIR/movie.mp4 of
 # fps * duration / time_per_second frames while it runs, and stills every png_every;
-# `hookswim render DIR` re-renders it (another fps, camera); `--frame T OUT.png` writes a
+# `hookswim render DIR` re-renders it (another fps, camera; the same stills as the run's,
+# byte for byte, from the saved trajectory); `--frame T OUT.png` writes a
 # still of the size asked; bad input exits 2 with a message and writes nothing; SIGINT
 # during render and during run leaves a movie that plays the frames so far.
 # Frame counts are decoded by ffprobe (-count_frames); without ffprobe the test is
@@ -39,10 +40,11 @@ n=$(ls "$dir"/frames/still_*.png 2>/dev/null | wc -l)
 [ "$n" -eq 3 ] && ok "3 stills at t = 0, 0.025, 0.05 (png_every = 0.025)" || bad "$n stills (expected 3)"
 s=$(png_size "$dir/frames/still_00001.png")
 [ "$s" = "160,90" ] && ok "still is 160x90" || bad "still size '$s'"
+rm -rf run_stills && mkdir run_stills && cp "$dir"/frames/still_*.png run_stills/ # for 2b
 f=$(python3 -c "import json;m=json.load(open('$dir/summary.json'))['movie'];print(m['frames'],m['frames_expected'],m['stills'])")
 [ "$f" = "10 10 3" ] && ok "summary.json movie: frames, frames_expected, stills = $f" || bad "summary.json movie: '$f'"
 
-# 2. render re-renders without simulating: 20 fps from above = 20 frames
+# 2. render re-renders without simulating (the stills too: png_every is in scene.ini): 20 fps from above = 20 frames
 before=$(stat -c %Y "$dir/trajectory.csv")
 "$exe" render "$dir" --set render.fps=20 --set render.camera=top 2>render.err
 rc=$?
@@ -50,6 +52,14 @@ p=$(probe "$dir/movie.mp4")
 [ $rc -eq 0 ] && [ "$p" = "160,90,20" ] && ok "render --set render.fps=20: 20 frames ($p)" \
                                        || bad "render: exit $rc, '$p' (expected 160,90,20): $(cat render.err)"
 [ "$(stat -c %Y "$dir/trajectory.csv")" = "$before" ] && ok "render leaves the trajectory alone" || bad "trajectory touched"
+
+# 2b. the trajectory holds all a frame needs: re-rendered from the CSV (12 digits), the
+# stills equal the run's (drawn from the stepper's states) byte for byte
+"$exe" render "$dir" --set render.fps=10 2>/dev/null
+same=0
+for f in run_stills/still_*.png; do cmp -s "$f" "$dir/frames/${f##*/}" && same=$((same + 1)); done
+[ "$same" -eq 3 ] && ok "render's stills from trajectory.csv equal the run's: $same of 3 identical" \
+                  || bad "render's stills differ from the run's: $same of 3 identical"
 
 # 3. a still at an interpolated time, another size
 rm -f still.png
