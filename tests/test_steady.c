@@ -26,7 +26,7 @@ static hs_swimmer *make(double kH, double gamma, int nodes)
 }
 
 /* The rigid-swimmer system on the posed geometry of a steady state. */
-static void rigid_check(hs_dynamics *d, const hs_swimmer *s, const hs_steady *st)
+static void rigid_check(const hs_swimmer *s, const hs_steady *st)
 {
     hs_mesh m = {0};
     hs_error err;
@@ -50,7 +50,6 @@ static void rigid_check(hs_dynamics *d, const hs_swimmer *s, const hs_steady *st
     hs_test(du < 1e-6 * hs_v3_norm(r.U) && dw < 1e-6 * hs_v3_norm(r.Omega),
             "steady state = rigid swimmer of the same shape: |dU| %.1e, |dOmega| %.1e", du, dw);
     hs_test_rel(st->r.omega_M, r.omega_M, 1e-6, "steady omega_M against the rigid solve");
-    (void)d;
     free(A);
     free(x);
     hs_mesh_clear(&m);
@@ -102,7 +101,7 @@ int main(void)
     hs_test(rc == HS_OK && st.converged, "Newton converges at k^H = 1 (%s)", rc ? err.msg : "ok");
     hs_test(st.Lambda < 0, "k^H = 1 is stable: Lambda = %.3f < 0", st.Lambda);
     hs_test(fabs(st.h.m[2] + 1.0) < 1e-15, "motor condition m3 = -tau^M exact");
-    rigid_check(d, s, &st);
+    rigid_check(s, &st);
 
     /* Gamma: the paper finds no more than 0.002 % change from 0.5 to 32 (measured here:
      * 8e-6 in psi*, 1.3e-5 in U* from 1 to 32) */

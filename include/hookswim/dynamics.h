@@ -87,9 +87,6 @@ int hs_dynamics_hook_steps(const hs_dynamics *d);
  * when the flagellum would reach into the body. */
 hs_status hs_dynamics_rates(hs_dynamics *d, const hs_hook_state *h, hs_rates *r, hs_error *err);
 
-/* Timings of the last hs_dynamics_rates, seconds: rod, assembly, LU + solve. */
-void hs_dynamics_timings(const hs_dynamics *d, double t[3]);
-
 /* Changes the hook's length (abar), relative stiffness k^H and Gamma without rebuilding
  * the meshes: the flagellum and body do not depend on them. */
 hs_status hs_dynamics_set_hook(hs_dynamics *d, double length, double stiffness, double gamma,
@@ -99,7 +96,8 @@ hs_status hs_dynamics_set_hook(hs_dynamics *d, double length, double stiffness, 
 double hs_dynamics_hook_length(const hs_dynamics *d);
 double hs_dynamics_hook_stiffness(const hs_dynamics *d);
 
-/* Sums of those timings over every call so far; returns the number of calls. */
+/* Seconds spent in hs_dynamics_rates so far, t = (rod, assembly, LU + solve); returns the
+ * number of calls. */
 long hs_dynamics_totals(const hs_dynamics *d, double t[3]);
 
 /* Scales of the hook unknowns z = (n_1, n_2, n_3, m_1, m_2) for steps and tolerances: a

@@ -79,11 +79,6 @@ void hs_dynamics_scales(const hs_dynamics *d, const double z[5], double sc[5])
 double hs_dynamics_hook_stiffness(const hs_dynamics *d) { return d->hook_stiffness; }
 int hs_dynamics_hook_steps(const hs_dynamics *d) { return d->rod.steps; }
 
-void hs_dynamics_timings(const hs_dynamics *d, double t[3])
-{
-    for (int k = 0; k < 3; k++) t[k] = d->timing[k];
-}
-
 long hs_dynamics_totals(const hs_dynamics *d, double t[3])
 {
     for (int k = 0; k < 3; k++) t[k] = d->total[k];
