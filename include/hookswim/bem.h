@@ -40,6 +40,12 @@ hs_status hs_bem_assemble(const hs_mesh *m, const hs_bem_opts *o, double *A, int
 hs_status hs_bem_assemble_parts(const hs_mesh *m, const hs_bem_opts *o, int row_part,
                                 int elem_part, double *A, int lda, hs_error *err);
 
+/* Adds to A (layout as above) only the wall-image part of Blake's tensor (wall z = 0 of
+ * m's frame), every node against every element: the part of the matrix that changes
+ * when the mesh moves relative to the wall while its free-space part stays. */
+hs_status hs_bem_assemble_image(const hs_mesh *m, const hs_layer_opts *lo, double *A, int lda,
+                                hs_error *err);
+
 /* Adds the deflation term of part `part` (-1: every part) to A. */
 hs_status hs_bem_deflate(const hs_mesh *m, int part, double *A, int lda, hs_error *err);
 

@@ -20,9 +20,22 @@
  * would turn the flagellum about x^T instead of x^B under the motor; we follow the
  * kinematics: Omega^H in its place.)
  *
- * Cost: the matrix blocks within the body and within the flagellum do not change in
- * their own frames (G(Qx, Qy) = Q G Q^T); they are assembled once and only rotated;
- * the body-flagellum blocks are assembled at every evaluation.
+ * The rigid-hook model (hook.model = rigid) runs through the same code: the flagellum
+ * (with the amplitude envelope) is the body frame turned by phi about e^B and moved by
+ * L^H along it, the unknowns are U^B, Omega^B and omega_M only (3N + 7), and ndot = mdot
+ * = 0.
+ *
+ * Cost: the free-space matrix blocks within the body and within the flagellum do not
+ * change in their own frames (G(Qx, Qy) = Q G Q^T); they are assembled once and only
+ * rotated; the body-flagellum blocks are assembled at every evaluation.
+ *
+ * The wall (opts.wall: the plane z = 0 of the lab frame, fluid above).  Blake's tensor
+ * is the Stokeslet plus an image part; the image part depends on the swimmer's pose
+ * relative to the wall, so it is assembled in the lab frame for a placed pose
+ * (hs_dynamics_set_wall_pose), turned into the body frame block by block, and added to
+ * every later evaluation until the pose is set again.  The stepper sets it once per
+ * step, at the step's predicted end: the hook moves the flagellum during Newton's
+ * iterations only by the small correction to that prediction.
  */
 #ifndef HOOKSWIM_DYNAMICS_H
 #define HOOKSWIM_DYNAMICS_H
@@ -86,6 +99,28 @@ int hs_dynamics_hook_steps(const hs_dynamics *d);
 /* The rates at hook state h: one solve of the 3N + 12 system.  Fails with HS_EINPUT
  * when the flagellum would reach into the body. */
 hs_status hs_dynamics_rates(hs_dynamics *d, const hs_hook_state *h, hs_rates *r, hs_error *err);
+
+/* With a wall: places the swimmer at x^B = xB with orientation Q (lab frame, columns
+ * e^B, e^perp, e^B x e^perp) and hook state h, and assembles the image part of the
+ * matrix there; later hs_dynamics_rates use it.  HS_EINPUT when a node is on or below
+ * the wall.  Without a wall it does nothing. */
+hs_status hs_dynamics_set_wall_pose(hs_dynamics *d, const double xB[3], const double Q[9],
+                                    const hs_hook_state *h, hs_error *err);
+
+/* Smallest distance between the swimmer's surfaces (the spheroid exactly; the flagellum
+ * tube as the union of balls along its centreline, 2000 samples) and the wall z = 0,
+ * for x^B, Q and the placed flagellum p (abar). */
+double hs_dynamics_wall_gap(const hs_dynamics *d, const double xB[3], const double Q[9],
+                            const hs_hook_pose *p);
+
+/* 1 with a wall. */
+int hs_dynamics_wall(const hs_dynamics *d);
+
+/* 5 for the Kirchhoff hook (n_1..3, m_1, m_2), 0 for the rigid hook. */
+int hs_dynamics_hook_unknowns(const hs_dynamics *d);
+
+/* Seconds spent on the image part so far; returns the number of its assemblies. */
+long hs_dynamics_wall_totals(const hs_dynamics *d, double *seconds);
 
 /* Changes the hook's length (abar), relative stiffness k^H and Gamma without rebuilding
  * the meshes: the flagellum and body do not depend on them. */

@@ -36,8 +36,23 @@ typedef struct hs_scene {
         int hook;              /* hs_initial_hook */
         double force[3];       /* n^B in the hook frame, tau^M/abar */
         double moment[2];      /* m_1^B, m_2^B, tau^M (m_3^B = -tau^M) */
-        double position[3];    /* x^B, abar */
+        double position[3];    /* x^B, abar (with a wall its z is initial.height) */
+        double height;         /* x^B above the wall, abar */
+        double angle;          /* e^B above the wall plane, degrees */
+        double azimuth;        /* e^B's projection on the wall from the x axis, degrees */
     } initial;
+    struct {
+        int enabled;           /* 0/1: no-slip wall z = 0, fluid above */
+    } wall;
+    struct {                   /* how a run ends and survives interruption */
+        double checkpoint_every; /* seconds of wall time between checkpoints; 0: none */
+        double collide_gap;    /* collided when the gap falls below, abar */
+        double escape_height;  /* escaped when x^B rises above, abar */
+        int settle_windows;    /* accumulating when this many periods agree */
+        double settle_h;       /* ... within this in h, abar */
+        double settle_psi;     /* ... and this in psi, rad */
+        double settle_after;   /* no accumulating verdict before, tau-bar */
+    } run;
     struct {                   /* the movie and stills (src/movie; the core ignores them) */
         int movie;             /* 0/1: hookswim run writes DIR/movie.mp4 while it runs */
         int width, height;     /* pixels, both even (yuv420p) */

@@ -15,12 +15,38 @@
  * the rotation R[dt (Omega(t) + Omega(t+dt))/2] of the body-frame rates (Eq. 20, its
  * body-frame form; the two agree to second order).  m3 = -tau^M stays exact.
  *
+ * Above a wall the rates depend on the body's pose too.  Each step first predicts the
+ * pose at t + dt by the second-order Adams-Bashforth rule from the last two states'
+ * velocities (Euler on the first step), sets the wall's image part there
+ * (hs_dynamics_set_wall_pose), solves for the hook as above, and then corrects the pose
+ * with the trapezoidal rule: a predictor-corrector, second order, with one assembly of
+ * the image part per step.  The rigid-hook model has no hook unknowns: one solve per
+ * step at the predicted pose and phase.
+ *
+ * Everything the loop carries from step to step is in hs_state (its `mem`), so a run
+ * stopped after any step and continued from a saved copy of the state gives the same
+ * numbers bit for bit.
+ *
  * The stepper hands every accepted step to an observer, which may stop the run.
  */
 #ifndef HOOKSWIM_STEPPER_H
 #define HOOKSWIM_STEPPER_H
 
 #include "hookswim/dynamics.h"
+
+/* What the loop carries between steps (for exact resumption; zero at the start). */
+typedef struct hs_stepper_memory {
+    double J[25];       /* the hook rates' Jacobian (row-major), valid when have_jacobian */
+    int have_jacobian;
+    int have_prev;      /* zprev, dtprev hold the step before (BDF2, extrapolation) */
+    double zprev[5];
+    double dtprev;
+    double h;           /* the step size to try next (0: the options' dt) */
+    int have_vprev;     /* u_prev, W_prev hold the velocities one step back */
+    double u_prev[3];   /* lab-frame velocity of x^B one step back */
+    double W_prev[3];   /* body-frame Omega^B one step back */
+    double dt_vprev;    /* the step since then */
+} hs_stepper_memory;
 
 typedef struct hs_state {
     double t;         /* time, tau-bar */
@@ -34,10 +60,13 @@ typedef struct hs_state {
     int cuts;         /* step cuts so far */
     int newton;       /* Newton iterations of the last step */
     int jacobians;    /* Jacobians computed so far */
+    double roll;      /* the flagellum's turn about e^B in the lab frame: the integral of
+                       * omega_M + Omega^B . e^B, rad (the period of the motion near a wall) */
+    hs_stepper_memory mem;
 } hs_state;
 
-/* Called after the initial state and after every step; a non-zero return stops the
- * run (hs_run then returns HS_OK). */
+/* Called after the initial state (when s->step is 0) and after every step; a non-zero
+ * return stops the run (hs_run then returns HS_OK). */
 typedef int (*hs_observer)(const hs_state *s, void *user);
 
 /* How the hook state is advanced.  HS_SCHEME_EULER is the paper's: backward Euler for
@@ -59,11 +88,12 @@ typedef struct hs_stepper_opts {
 hs_stepper_opts hs_stepper_opts_default(void);
 
 /* Fills s for time 0 at x^B = x0, orientation Q0 and hook state h (rates and pose
- * computed). */
+ * computed; with a wall, the image part is set at that pose). */
 hs_status hs_state_init(hs_dynamics *d, const double x0[3], const double Q0[9],
                         const hs_hook_state *h, hs_state *s, hs_error *err);
 
-/* Advances s to o->duration (from s->t), calling obs (may be NULL) after every step. */
+/* Advances s to o->duration (from s->t, which may be a state saved part-way), calling obs
+ * (may be NULL) after every step. */
 hs_status hs_run(hs_dynamics *d, hs_state *s, const hs_stepper_opts *o, hs_observer obs,
                  void *user, hs_error *err);
 

@@ -51,6 +51,9 @@ int hs_cli_parse(int argc, char **argv, int allowed, hs_args *a)
         } else if ((allowed & HS_OPT_SWEEP) && is_opt(s, "--sweep")) {
             if (!(a->sweep = option_value(argc, argv, &i, "--sweep")))
                 return hs_cli_bad("--sweep needs KEY=START:STOP:STEP", NULL);
+        } else if ((allowed & HS_OPT_RESUME) && is_opt(s, "--resume")) {
+            if (!(a->resume = option_value(argc, argv, &i, "--resume")) || !*a->resume)
+                return hs_cli_bad("--resume needs the directory of a run", NULL);
         } else if ((allowed & HS_OPT_PROGRESS) && !strcmp(s, "--progress")) {
             a->progress = 1;
         } else if (s[0] == '-' && s[1]) {

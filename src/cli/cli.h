@@ -25,10 +25,11 @@ typedef struct hs_args {
     int has_height;
     double height;                    /* --height H */
     int progress;                     /* --progress: progress line even when not a tty */
+    const char *resume;               /* --resume DIR */
 } hs_args;
 
 /* Which options a command takes. */
-enum { HS_OPT_HEIGHT = 1, HS_OPT_OUT = 2, HS_OPT_SWEEP = 4, HS_OPT_PROGRESS = 8 };
+enum { HS_OPT_HEIGHT = 1, HS_OPT_OUT = 2, HS_OPT_SWEEP = 4, HS_OPT_PROGRESS = 8, HS_OPT_RESUME = 16 };
 
 /* Reports a bad command line on stderr; returns HS_EXIT_INPUT. */
 int hs_cli_bad(const char *what, const char *arg);

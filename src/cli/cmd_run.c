@@ -1,19 +1,29 @@
-/* cmd_run.c - `hookswim run`: time stepping of the elastic-hook swimmer, streamed to
- * DIR/trajectory.csv through the stepper's observer, with DIR/scene.ini (the resolved
- * scene, written first) and DIR/summary.json (written last, whole).  With
- * render.movie = 1 the same observer feeds DIR/movie.mp4 (and render.png_every the
- * stills in DIR/frames/) while the run goes on. */
+/* cmd_run.c - `hookswim run`: time stepping of the swimmer (elastic or rigid hook, free
+ * or above a wall), streamed to DIR/trajectory.csv through the stepper's observer, with
+ * DIR/scene.ini (the resolved scene, written first) and DIR/summary.json (written last,
+ * whole).  With render.movie = 1 the same observer feeds DIR/movie.mp4 (and
+ * render.png_every the stills in DIR/frames/) while the run goes on.
+ *
+ * Above a wall the observer also feeds the outcome detector (outcome.h), which ends the
+ * run as collided, escaped or accumulating.  Every run.checkpoint_every seconds, when a
+ * signal stops it, and at its end, the observer's last state goes to DIR/checkpoint
+ * (checkpoint.h) with the length of the trajectory written so far; `run --resume DIR`
+ * cuts the trajectory back to that length and continues from the state, which gives the
+ * uninterrupted run's rows bit for bit. */
 #include "cli.h"
 
 #ifdef HS_HAVE_RENDER
 #include "hookswim/movie.h"
 #endif
 
+#include "hookswim/checkpoint.h"
+#include "hookswim/outcome.h"
 #include "hookswim/steady.h"
 #include "hookswim/stepper.h"
 #include "hookswim/vec3.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <signal.h>
 #include <stdio.h>
@@ -40,11 +50,24 @@ static double wall_now(void)
 
 typedef struct run_log {
     FILE *csv;
+    long csv_bytes;     /* bytes written up to the last row */
     double duration, t_start, last_report;
     int progress;
     int io_error;
     double newton_total;
-    double timing[3];
+    const hs_dynamics *d;
+    const char *dir;
+    int wall;
+    double gap;         /* the last state's gap to the wall */
+    int detect;         /* feed the outcome detector */
+    hs_outcome outcome;
+    hs_outcome_kind verdict;
+    hs_state last;      /* the last state observed: what a checkpoint saves */
+    int have_last;
+    double checkpoint_every, last_checkpoint, wall_before;
+    int checkpoints;
+    hs_status ckpt_st;  /* the first checkpoint failure */
+    hs_error ckpt_err;
 #ifdef HS_HAVE_RENDER
     hs_movie *movie;    /* NULL: no movie or stills */
     hs_status movie_st; /* the movie's first failure */
@@ -55,7 +78,35 @@ typedef struct run_log {
 static void write_header(FILE *f)
 {
     fputs("t,x,y,z,eB_x,eB_y,eB_z,eP_x,eP_y,eP_z,psi,U_x,U_y,U_z,Omega_x,Omega_y,Omega_z,omega_M,"
-          "n1,n2,n3,m1,m2,m3,phi_H,revolutions,eT_x,eT_y,eT_z,dt,newton\n", f);
+          "n1,n2,n3,m1,m2,m3,phi_H,revolutions,eT_x,eT_y,eT_z,dt,newton,h,gap,roll\n", f);
+}
+
+/* DIR/checkpoint from the last state observed. */
+static void write_checkpoint(run_log *log)
+{
+    if (!log->have_last) return;
+    char path[4096];
+    snprintf(path, sizeof path, "%s/checkpoint", log->dir);
+    int n = hs_outcome_state_size();
+    double *extra = malloc(sizeof(double) * (size_t)n);
+    hs_checkpoint c = {.state = log->last, .csv_bytes = log->csv_bytes,
+                       .wall_seconds = log->wall_before + wall_now() - log->t_start,
+                       .newton_total = log->newton_total, .n_extra = n, .extra = extra};
+    hs_error e;
+    hs_status st;
+    if (!extra) {
+        st = hs_error_set(&e, HS_ENOMEM, "checkpoint: out of memory");
+    } else {
+        hs_outcome_save(&log->outcome, extra);
+        st = hs_checkpoint_write(path, &c, &e);
+    }
+    free(extra);
+    if (st && !log->ckpt_st) {
+        log->ckpt_st = st;
+        log->ckpt_err = e;
+    }
+    if (!st) log->checkpoints++;
+    log->last_checkpoint = wall_now();
 }
 
 /* One row per state: lab-frame position, axes and velocities; hook state; flagellum axis. */
@@ -67,16 +118,26 @@ static int observe(const hs_state *s, void *user)
     hs_m3_apply(U, s->Q, s->r.U);
     hs_m3_apply(W, s->Q, s->r.Omega);
     hs_m3_apply(eT, s->Q, s->pose.eT);
+    log->gap = log->wall ? hs_dynamics_wall_gap(log->d, s->x, s->Q, &s->pose) : NAN;
     int n = fprintf(log->csv,
                     "%.10g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.10g,%.10g,%.10g,%.10g,"
                     "%.10g,%.10g,%.10g,%.10g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.10g,%.10g,%.10g,"
-                    "%.10g,%.6g,%d\n",
+                    "%.10g,%.6g,%d,%.12g,%.12g,%.12g\n",
                     s->t, s->x[0], s->x[1], s->x[2], eB[0], eB[1], eB[2], eP[0], eP[1], eP[2], s->pose.psi,
                     U[0], U[1], U[2], W[0], W[1], W[2], s->r.omega_M, s->h.n[0], s->h.n[1], s->h.n[2],
                     s->h.m[0], s->h.m[1], s->h.m[2], s->h.phi, s->h.phi / (2 * M_PI), eT[0], eT[1], eT[2],
-                    s->dt, s->newton);
-    if (n < 0 || fflush(log->csv)) log->io_error = 1;
+                    s->dt, s->newton, log->wall ? s->x[2] : NAN, log->gap, s->roll);
+    long pos = -1;
+    if (n < 0 || fflush(log->csv) || (pos = ftell(log->csv)) < 0) log->io_error = 1;
+    else log->csv_bytes = pos;
     log->newton_total += s->newton;
+    if (log->detect && log->verdict == HS_OUTCOME_RUNNING) {
+        const hs_outcome_sample smp = {.t = s->t, .h = s->x[2], .gap = log->gap, .psi = s->pose.psi,
+                                       .x = s->x[0], .y = s->x[1], .phase = s->roll};
+        log->verdict = hs_outcome_feed(&log->outcome, &smp);
+    }
+    log->last = *s;
+    log->have_last = !log->io_error;
 #ifdef HS_HAVE_RENDER
     if (log->movie && !log->movie_st) {
         hs_movie_sample ms = {.t = s->t, .h = s->h};
@@ -96,11 +157,14 @@ static int observe(const hs_state *s, void *user)
 #ifdef HS_HAVE_RENDER
         if (log->movie) snprintf(frames, sizeof frames, ", %ld frames", hs_movie_frames(log->movie));
 #endif
-        fprintf(stderr, "\rhookswim run: t = %.4f / %.4f tau (%3.0f%%), %d steps%s, %.2f steps/s, ETA %.0f s   ",
-                s->t, log->duration, 100 * frac, s->step, frames, s->step / fmax(el, 1e-9), eta);
+        char wall[64] = "";
+        if (log->wall) snprintf(wall, sizeof wall, ", h = %.3f, gap = %.3f", s->x[2], log->gap);
+        fprintf(stderr, "\rhookswim run: t = %.4f / %.4f tau (%3.0f%%), %d steps%s%s, ETA %.0f s   ",
+                s->t, log->duration, 100 * frac, s->step, frames, wall, eta);
         log->last_report = now;
     }
-    return stop_requested || log->io_error || movie_failed;
+    if (log->checkpoint_every > 0 && now - log->last_checkpoint >= log->checkpoint_every) write_checkpoint(log);
+    return stop_requested || log->io_error || movie_failed || log->verdict != HS_OUTCOME_RUNNING;
 }
 
 /* Opens the movie (DIR/movie.mp4) and stills (DIR/frames/) the render.* keys ask for. */
@@ -125,14 +189,112 @@ static hs_status open_movie(const hs_scene *sc, const char *dir, const hs_dynami
 }
 #endif
 
+/* The body orientation of initial.angle and initial.azimuth: columns e^B, e^perp (level),
+ * e^B x e^perp. */
+static void initial_orientation(const hs_scene *sc, double Q[9])
+{
+    double al = sc->initial.angle * M_PI / 180, az = sc->initial.azimuth * M_PI / 180;
+    double eB[3] = {cos(al) * cos(az), cos(al) * sin(az), sin(al)}, eP[3] = {-sin(az), cos(az), 0}, e3[3];
+    hs_v3_cross(e3, eB, eP);
+    for (int a = 0; a < 3; a++) {
+        Q[3 * a] = eB[a];
+        Q[3 * a + 1] = eP[a];
+        Q[3 * a + 2] = e3[a];
+    }
+}
+
+/* The hook at t = 0 as initial.hook says (the steady state of the free swimmer). */
+static hs_status initial_hook(const hs_scene *sc, const hs_swimmer *s, const hs_bem_opts *o,
+                              hs_hook_state *h, hs_error *err)
+{
+    *h = (hs_hook_state){{0, 0, 0}, {1e-3, 0, -sc->swimmer.motor_torque}, 0};
+    if (sc->swimmer.hook_model == HS_HOOK_RIGID) {
+        h->m[0] = 0;
+        return HS_OK;
+    }
+    if (sc->initial.hook == HS_INITIAL_GIVEN) {
+        memcpy(h->n, sc->initial.force, sizeof h->n);
+        h->m[0] = sc->initial.moment[0];
+        h->m[1] = sc->initial.moment[1];
+    } else if (sc->initial.hook == HS_INITIAL_STEADY) {
+        hs_dynamics *fd = NULL; /* the steady state is the free swimmer's */
+        hs_bem_opts fo = *o;
+        fo.wall = 0;
+        hs_steady res;
+        int newton = 0;
+        const hs_hook_state guess = hs_steady_default_guess();
+        const hs_swimmer_params *p = &sc->swimmer;
+        hs_status st = hs_dynamics_create(s, &fo, &fd, err);
+        if (!st) st = hs_steady_continue(fd, p->hook_gamma, p->hook_length, p->hook_stiffness, 1.0, &guess,
+                                         &res, &newton, err);
+        hs_dynamics_free(fd);
+        if (st) return st;
+        *h = res.h;
+    }
+    return HS_OK;
+}
+
+/* Cuts DIR/trajectory.csv back to the checkpoint's length and opens it for appending. */
+static FILE *reopen_trajectory(const char *path, long bytes)
+{
+    struct stat sb;
+    if (stat(path, &sb)) {
+        fprintf(stderr, "hookswim: --resume: %s: %s\n", path, strerror(errno));
+        return NULL;
+    }
+    if (sb.st_size < bytes) {
+        fprintf(stderr, "hookswim: --resume: %s has %lld bytes, fewer than the %ld of the checkpoint\n", path,
+                (long long)sb.st_size, bytes);
+        return NULL;
+    }
+    FILE *f = fopen(path, "r+");
+    if (!f || ftruncate(fileno(f), bytes) || fseek(f, 0, SEEK_END)) {
+        fprintf(stderr, "hookswim: --resume: %s: %s\n", path, strerror(errno));
+        if (f) fclose(f);
+        return NULL;
+    }
+    return f;
+}
+
+static void add_outcome(cJSON *root, const run_log *log)
+{
+    hs_outcome_summary os;
+    hs_outcome_summarize(&log->outcome, &os);
+    cJSON_AddStringToObject(root, "outcome", hs_outcome_name(log->verdict));
+    cJSON *o = cJSON_AddObjectToObject(root, "near_wall");
+    cJSON_AddNumberToObject(o, "t_decided", os.t_decided);
+    cJSON_AddNumberToObject(o, "periods", os.windows);
+    cJSON_AddNumberToObject(o, "period", os.period);
+    cJSON_AddNumberToObject(o, "h_min", os.h_min);
+    cJSON_AddNumberToObject(o, "h_max", os.h_max);
+    cJSON_AddNumberToObject(o, "h_mean", os.h_mean);
+    cJSON_AddNumberToObject(o, "psi_min", os.psi_min);
+    cJSON_AddNumberToObject(o, "psi_max", os.psi_max);
+    cJSON_AddNumberToObject(o, "gap_min", os.gap_min);
+    if (isfinite(os.orbit_radius)) cJSON_AddNumberToObject(o, "orbit_radius", os.orbit_radius);
+    else cJSON_AddNullToObject(o, "orbit_radius");
+    cJSON_AddNumberToObject(o, "h_end", log->last.x[2]);
+    cJSON_AddNumberToObject(o, "gap_end", log->gap);
+    cJSON_AddStringToObject(o, "over", "the last run.settle_windows periods (turns of the flagellum in the lab "
+                                       "frame) before the verdict or the end");
+}
+
 int hs_cmd_run(int argc, char **argv)
 {
     hs_args a;
     hs_scene sc;
-    int rc = hs_cli_parse(argc, argv, HS_OPT_OUT | HS_OPT_PROGRESS, &a);
-    if (rc || (rc = hs_cli_load(&a, &sc))) return rc;
-    if (sc.swimmer.hook_model != HS_HOOK_KIRCHHOFF)
-        return hs_cli_bad("run: the time stepper is for hook.model = kirchhoff; set it", NULL);
+    int rc = hs_cli_parse(argc, argv, HS_OPT_OUT | HS_OPT_PROGRESS | HS_OPT_RESUME, &a);
+    if (rc) return rc;
+    char scene_path[4096], ckpt_path[4096];
+    if (a.resume) {
+        if (a.scene) return hs_cli_bad("run --resume DIR continues DIR/scene.ini; no scene file is taken, got", a.scene);
+        if (a.out) return hs_cli_bad("run --resume DIR writes into DIR; --out is not taken", NULL);
+        snprintf(scene_path, sizeof scene_path, "%s/scene.ini", a.resume);
+        snprintf(ckpt_path, sizeof ckpt_path, "%s/checkpoint", a.resume);
+        a.scene = scene_path;
+        a.out = a.resume;
+    }
+    if ((rc = hs_cli_load(&a, &sc))) return rc;
 #ifndef HS_HAVE_RENDER
     if (sc.render.movie || sc.render.png_every > 0)
         return hs_cli_bad("run: render.movie and render.png_every need the renderer (built with -DHS_RENDER=OFF)",
@@ -142,18 +304,54 @@ int hs_cmd_run(int argc, char **argv)
     hs_error err;
     hs_swimmer *s = NULL;
     hs_dynamics *d = NULL;
+    hs_checkpoint ck = {0};
+    FILE *csv = NULL;
 #ifdef HS_HAVE_RENDER
     hs_dynamics *pose_d = NULL;
     hs_movie *movie = NULL;
 #endif
     hs_bem_opts o = hs_bem_opts_default();
     o.layer = sc.quad;
-    if (hs_swimmer_create(&sc.swimmer, &s, &err)) return hs_cli_fail(&sc, &err);
+    o.wall = sc.wall.enabled;
+    hs_outcome_opts oo = hs_outcome_opts_default();
+    oo.collide_gap = sc.run.collide_gap;
+    oo.escape_height = sc.run.escape_height;
+    oo.settle_windows = sc.run.settle_windows;
+    oo.settle_h = sc.run.settle_h;
+    oo.settle_psi = sc.run.settle_psi;
+    oo.min_time = sc.run.settle_after;
+    run_log log = {.duration = sc.time.duration, .t_start = wall_now(), .dir = dir, .wall = o.wall,
+                   .detect = o.wall, .checkpoint_every = sc.run.checkpoint_every,
+                   .progress = a.progress || isatty(STDERR_FILENO)};
+    log.last_checkpoint = log.t_start;
+    if (hs_outcome_init(&log.outcome, &oo, &err)) return hs_cli_fail(&sc, &err);
+    if (a.resume) {
+        hs_status cst = hs_checkpoint_read(ckpt_path, &ck, &err);
+        if (cst) {
+            fprintf(stderr, "hookswim: --resume: %s\n", err.msg);
+            return cst == HS_EINPUT || cst == HS_EIO ? HS_EXIT_INPUT : HS_EXIT_COMPUTE;
+        }
+        if (ck.n_extra != hs_outcome_state_size() || hs_outcome_load(&log.outcome, ck.extra, &err)) {
+            fprintf(stderr, "hookswim: --resume: %s: the outcome detector's state does not fit this build\n",
+                    ckpt_path);
+            hs_checkpoint_clear(&ck);
+            return HS_EXIT_INPUT;
+        }
+        /* the verdict so far (a run that ended decided stays decided) */
+        hs_outcome_summary os;
+        hs_outcome_summarize(&log.outcome, &os);
+        log.verdict = os.kind == HS_OUTCOME_UNDECIDED ? HS_OUTCOME_RUNNING : os.kind;
+    }
+    if (hs_swimmer_create(&sc.swimmer, &s, &err)) {
+        hs_checkpoint_clear(&ck);
+        return hs_cli_fail(&sc, &err);
+    }
     if ((rc = hs_cli_make_dir(dir))) goto end;
 #ifdef HS_HAVE_RENDER
     /* the movie first: a GL or encoder failure stops the run before any work; it draws
-     * with a pose-only dynamics of its own */
-    if ((sc.render.movie || sc.render.png_every > 0) &&
+     * with a pose-only dynamics of its own.  A resumed run does not continue the movie
+     * (an MP4 cannot be appended to): `hookswim render DIR` redraws the whole run. */
+    if (!a.resume && (sc.render.movie || sc.render.png_every > 0) &&
         (hs_dynamics_create_pose_only(s, &pose_d, &err) || open_movie(&sc, dir, pose_d, &movie, &err))) {
         rc = hs_cli_fail(&sc, &err);
         goto end;
@@ -171,41 +369,38 @@ int hs_cmd_run(int argc, char **argv)
         rc = hs_cli_fail(&sc, &err);
         goto end;
     }
-    /* the initial hook */
-    hs_hook_state h = {{0, 0, 0}, {1e-3, 0, -sc.swimmer.motor_torque}, 0};
-    if (sc.initial.hook == HS_INITIAL_GIVEN) {
-        memcpy(h.n, sc.initial.force, sizeof h.n);
-        h.m[0] = sc.initial.moment[0];
-        h.m[1] = sc.initial.moment[1];
-    } else if (sc.initial.hook == HS_INITIAL_STEADY) {
-        hs_steady res;
-        int newton = 0;
-        const hs_hook_state guess = hs_steady_default_guess();
-        const hs_swimmer_params *p = &sc.swimmer;
-        if (hs_steady_continue(d, p->hook_gamma, p->hook_length, p->hook_stiffness, 1.0, &guess, &res,
-                               &newton, &err)) {
+    log.d = d;
+    hs_state state;
+    char path[4096];
+    snprintf(path, sizeof path, "%s/trajectory.csv", dir);
+    if (a.resume) {
+        state = ck.state;
+        log.csv_bytes = ck.csv_bytes;
+        log.wall_before = ck.wall_seconds;
+        log.newton_total = ck.newton_total;
+        log.last = state;
+        log.have_last = 1;
+        if (!(csv = reopen_trajectory(path, ck.csv_bytes))) {
+            rc = HS_EXIT_INPUT;
+            goto end;
+        }
+    } else {
+        hs_hook_state h;
+        double x0[3] = {sc.initial.position[0], sc.initial.position[1], sc.initial.position[2]}, Q0[9];
+        if (o.wall) x0[2] = sc.initial.height;
+        initial_orientation(&sc, Q0);
+        if (initial_hook(&sc, s, &o, &h, &err) || hs_state_init(d, x0, Q0, &h, &state, &err)) {
             rc = hs_cli_fail(&sc, &err);
             goto end;
         }
-        h = res.h;
+        if (!(csv = fopen(path, "w"))) {
+            fprintf(stderr, "hookswim: cannot write %s\n", path);
+            rc = HS_EXIT_COMPUTE;
+            goto end;
+        }
+        write_header(csv);
     }
-    const double Q0[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-    hs_state state;
-    if (hs_state_init(d, sc.initial.position, Q0, &h, &state, &err)) {
-        rc = hs_cli_fail(&sc, &err);
-        goto end;
-    }
-    char path[4096];
-    snprintf(path, sizeof path, "%s/trajectory.csv", dir);
-    run_log log = {.duration = sc.time.duration, .t_start = wall_now(),
-                   .progress = a.progress || isatty(STDERR_FILENO)};
-    log.csv = fopen(path, "w");
-    if (!log.csv) {
-        fprintf(stderr, "hookswim: cannot write %s\n", path);
-        rc = HS_EXIT_COMPUTE;
-        goto end;
-    }
-    write_header(log.csv);
+    log.csv = csv;
 #ifdef HS_HAVE_RENDER
     log.movie = movie;
 #endif
@@ -219,12 +414,23 @@ int hs_cmd_run(int argc, char **argv)
     so.scheme = (hs_scheme)sc.time.scheme;
     double c0 = (double)clock() / CLOCKS_PER_SEC;
     const double x0[3] = {state.x[0], state.x[1], state.x[2]};
-    hs_status st = hs_run(d, &state, &so, observe, &log, &err);
+    hs_status st = log.verdict == HS_OUTCOME_RUNNING ? hs_run(d, &state, &so, observe, &log, &err) : HS_OK;
+    if (!st && log.detect && log.verdict == HS_OUTCOME_RUNNING && !stop_requested && !log.io_error &&
+        state.t >= so.duration * (1 - 1e-12))
+        log.verdict = hs_outcome_finish(&log.outcome);
+    /* a step whose predicted pose reached through the wall: the swimmer hit it */
+    int hit = st == HS_EINPUT && log.wall && log.gap < 0.1;
+    if (hit) {
+        log.verdict = HS_OUTCOME_COLLIDED;
+        st = HS_OK;
+    }
+    write_checkpoint(&log); /* the last state, whatever ended the run */
     double cpu = (double)clock() / CLOCKS_PER_SEC - c0, wall = wall_now() - log.t_start;
     sigaction(SIGINT, &old_int, NULL);
     sigaction(SIGTERM, &old_term, NULL);
     if (log.progress) fputc('\n', stderr);
-    if (fclose(log.csv)) log.io_error = 1;
+    if (fclose(csv)) log.io_error = 1;
+    csv = NULL;
 #ifdef HS_HAVE_RENDER
     /* closed before the summary: the movie of the frames so far plays after an interruption */
     long movie_frames = 0, movie_stills = 0;
@@ -250,10 +456,12 @@ int hs_cmd_run(int argc, char **argv)
         err = log.movie_err;
     }
 #endif
-    const char *outcome = st ? "failed" : log.io_error ? "io-error" : stop_requested ? "interrupted" : "completed";
+    const char *status = st ? "failed" : log.io_error ? "io-error" : stop_requested ? "interrupted" : "completed";
     cJSON *root = cJSON_CreateObject();
-    cJSON_AddStringToObject(root, "status", outcome);
+    cJSON_AddStringToObject(root, "status", status);
     if (st) cJSON_AddStringToObject(root, "error", err.msg);
+    if (log.detect) add_outcome(root, &log);
+    if (hit) cJSON_AddStringToObject(root, "collision", "a step's predicted pose reached through the wall");
     cJSON_AddNumberToObject(root, "t_end", state.t);
     cJSON_AddNumberToObject(root, "steps", state.step);
     cJSON_AddNumberToObject(root, "step_cuts", state.cuts);
@@ -262,24 +470,35 @@ int hs_cmd_run(int argc, char **argv)
     cJSON_AddNumberToObject(root, "psi_end", state.pose.psi);
     double disp[3];
     hs_v3_sub(disp, state.x, x0);
-    cJSON_AddItemToObject(root, "displacement", cJSON_CreateDoubleArray(disp, 3));
-    cJSON_AddNumberToObject(root, "mean_speed", state.t > 0 ? hs_v3_norm(disp) / state.t : 0);
-    double revs = state.h.phi / (2 * M_PI);
+    if (!a.resume) {
+        cJSON_AddItemToObject(root, "displacement", cJSON_CreateDoubleArray(disp, 3));
+        cJSON_AddNumberToObject(root, "mean_speed", state.t > 0 ? hs_v3_norm(disp) / state.t : 0);
+    }
+    double revs = state.h.phi / (2 * M_PI), wall_total = log.wall_before + wall;
     cJSON_AddNumberToObject(root, "motor_revolutions", revs);
     cJSON_AddNumberToObject(root, "cpu_seconds", cpu);
-    cJSON_AddNumberToObject(root, "wall_seconds", wall);
-    cJSON_AddNumberToObject(root, "wall_seconds_per_revolution", revs > 0 ? wall / revs : 0);
+    cJSON_AddNumberToObject(root, "wall_seconds", wall_total);
+    cJSON_AddNumberToObject(root, "wall_seconds_per_revolution", revs > 0 ? wall_total / revs : 0);
     cJSON_AddNumberToObject(root, "nodes", s->body.n_nodes + s->flag.n_nodes);
-    double tt[3];
-    long calls = hs_dynamics_totals(d, tt);
+    cJSON_AddNumberToObject(root, "checkpoints", log.checkpoints);
+    if (log.ckpt_st) cJSON_AddStringToObject(root, "checkpoint_error", log.ckpt_err.msg);
+    if (a.resume) cJSON_AddNumberToObject(root, "resumed_at", ck.state.t);
+    double tt[3], img_s;
+    long calls = hs_dynamics_totals(d, tt), img = hs_dynamics_wall_totals(d, &img_s);
     cJSON *tm = cJSON_AddObjectToObject(root, "timing");
+    cJSON_AddStringToObject(tm, "over", a.resume ? "this resumed part" : "the run");
     cJSON_AddNumberToObject(tm, "bem_solves", (double)calls);
     cJSON_AddNumberToObject(tm, "rod_seconds", tt[0]);
     cJSON_AddNumberToObject(tm, "assembly_seconds", tt[1]);
     cJSON_AddNumberToObject(tm, "lu_solve_seconds", tt[2]);
-    cJSON_AddNumberToObject(tm, "solves_per_step", state.step ? (double)calls / state.step : 0);
+    cJSON_AddNumberToObject(tm, "wall_image_assemblies", (double)img);
+    cJSON_AddNumberToObject(tm, "wall_image_seconds", img_s);
+    int steps_here = state.step - (a.resume ? ck.state.step : 0);
+    cJSON_AddNumberToObject(tm, "solves_per_step", steps_here > 0 ? (double)calls / steps_here : 0);
 #ifdef HS_HAVE_RENDER
-    if (sc.render.movie || sc.render.png_every > 0) {
+    if (a.resume && (sc.render.movie || sc.render.png_every > 0))
+        cJSON_AddStringToObject(root, "movie_note", "not continued by --resume; hookswim render DIR redraws the run");
+    if (!a.resume && (sc.render.movie || sc.render.png_every > 0)) {
         cJSON *mv = cJSON_AddObjectToObject(root, "movie");
         if (sc.render.movie) {
             cJSON_AddStringToObject(mv, "file", "movie.mp4");
@@ -308,11 +527,16 @@ int hs_cmd_run(int argc, char **argv)
         fprintf(stderr, "hookswim: writing %s failed\n", path);
         rc = HS_EXIT_COMPUTE;
     } else {
-        fprintf(stderr, "hookswim: %s: %d steps to t = %.4g tau, %.2f motor revolutions, psi = %.4f, %s\n",
-                dir, state.step, state.t, revs, state.pose.psi, outcome);
+        char verdict[48] = "";
+        if (log.detect) snprintf(verdict, sizeof verdict, ", %s", hs_outcome_name(log.verdict));
+        fprintf(stderr, "hookswim: %s: %d steps to t = %.4g tau, %.2f motor revolutions, psi = %.4f, %s%s\n",
+                dir, state.step, state.t, revs, state.pose.psi, status, verdict);
+        if (log.ckpt_st) fprintf(stderr, "hookswim: warning: %s\n", log.ckpt_err.msg);
     }
     free(json);
 end:
+    if (csv) fclose(csv);
+    hs_checkpoint_clear(&ck);
 #ifdef HS_HAVE_RENDER
     hs_movie_close(movie, 0, NULL); /* only on the early failures: NULL after a run */
     hs_dynamics_free(pose_d);

@@ -31,14 +31,14 @@ static hs_status check_wall(const hs_mesh *m, const hs_bem_opts *o, hs_error *er
     return HS_OK;
 }
 
-hs_status hs_bem_assemble_parts(const hs_mesh *m, const hs_bem_opts *o, int row_part,
-                                int elem_part, double *A, int lda, hs_error *err)
+/* The free-space and/or wall-image integrals of the row_part nodes against the elem_part
+ * elements, added to A. */
+static hs_status assemble(const hs_mesh *m, const hs_layer_opts *lo, int row_part, int elem_part,
+                          int free_part, int image_part, double *A, int lda, hs_error *err)
 {
     const int N = m->n_nodes;
     const double c = 1.0 / (8.0 * M_PI);
     if (lda < 3 * N) return hs_error_set(err, HS_EFAIL, "bem: leading dimension too small");
-    hs_status st = check_wall(m, o, err);
-    if (st) return st;
     for (int e = 0; e < m->n_elems; e++) {
         if (elem_part >= 0 && m->elem_part[e] != elem_part) continue;
         const int *el = m->elem + 6 * e;
@@ -50,8 +50,8 @@ hs_status hs_bem_assemble_parts(const hs_mesh *m, const hs_bem_opts *o, int row_
             if (row_part >= 0 && m->node_part[i] != row_part) continue;
             double B[54] = {0};
             const double *x0 = m->x + 3 * i;
-            hs_layer_integrate(&E, x0, local_index(el, i), HS_KERNEL_FREE, &o->layer, B);
-            if (o->wall) hs_layer_integrate(&E, x0, -1, HS_KERNEL_IMAGE, &o->layer, B);
+            if (free_part) hs_layer_integrate(&E, x0, local_index(el, i), HS_KERNEL_FREE, lo, B);
+            if (image_part) hs_layer_integrate(&E, x0, -1, HS_KERNEL_IMAGE, lo, B);
             for (int k = 0; k < 6; k++) {
                 int j = el[k];
                 for (int b = 0; b < 3; b++) {
@@ -62,6 +62,23 @@ hs_status hs_bem_assemble_parts(const hs_mesh *m, const hs_bem_opts *o, int row_
         }
     }
     return HS_OK;
+}
+
+hs_status hs_bem_assemble_parts(const hs_mesh *m, const hs_bem_opts *o, int row_part,
+                                int elem_part, double *A, int lda, hs_error *err)
+{
+    hs_status st = check_wall(m, o, err);
+    if (st) return st;
+    return assemble(m, &o->layer, row_part, elem_part, 1, o->wall, A, lda, err);
+}
+
+hs_status hs_bem_assemble_image(const hs_mesh *m, const hs_layer_opts *lo, double *A, int lda,
+                                hs_error *err)
+{
+    const hs_bem_opts o = {.wall = 1};
+    hs_status st = check_wall(m, &o, err);
+    if (st) return st;
+    return assemble(m, lo, -1, -1, 0, 1, A, lda, err);
 }
 
 hs_status hs_bem_deflate(const hs_mesh *m, int part, double *A, int lda, hs_error *err)

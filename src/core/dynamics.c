@@ -23,9 +23,13 @@ struct hs_dynamics {
     double *A, *rhs; /* the system, n x n and n */
     double *w, *mom; /* node weights, first moments (body frame) */
     double c0[3], U[9]; /* helix start point and start frame (rows u1, u2, u3 = tangent) */
-    double timing[3];
-    double total[3]; /* sums of timing over all calls */
-    long calls;
+    int rigid;       /* hook.model = rigid: no hook unknowns, the flagellum turns about e^B */
+    hs_mesh lab;     /* the mesh placed in the lab frame, for the wall's image part */
+    double *Aimg;    /* 3N x 3N: the image part in the body frame (NULL without a wall) */
+    int have_img;    /* Aimg holds the image part of a placed pose */
+    double timing[4];
+    double total[4]; /* sums of timing over all calls (the fourth: image part) */
+    long calls, img_calls;
 };
 
 static double now(void)
@@ -47,6 +51,8 @@ void hs_dynamics_free(hs_dynamics *d)
     free(d->rhs);
     free(d->w);
     free(d->mom);
+    free(d->Aimg);
+    hs_mesh_clear(&d->lab);
     free(d);
 }
 
@@ -85,6 +91,15 @@ long hs_dynamics_totals(const hs_dynamics *d, double t[3])
     return d->calls;
 }
 
+long hs_dynamics_wall_totals(const hs_dynamics *d, double *seconds)
+{
+    *seconds = d->total[3];
+    return d->img_calls;
+}
+
+int hs_dynamics_hook_unknowns(const hs_dynamics *d) { return d->rigid ? 0 : 5; }
+int hs_dynamics_wall(const hs_dynamics *d) { return d->o.wall; }
+
 /* The single-layer matrix of one rigid part in its own frame, deflated. */
 static hs_status self_block(const hs_mesh *part_mesh, const hs_bem_opts *o, double **A, hs_error *err)
 {
@@ -109,6 +124,7 @@ static hs_dynamics *new_dynamics(const hs_swimmer *s)
     d->rod.length = s->p.hook_length;
     d->hook_length = s->p.hook_length;
     d->hook_stiffness = s->p.hook_stiffness;
+    d->rigid = s->p.hook_model == HS_HOOK_RIGID;
     double c0[3], t0[3], u1[3], u2[3];
     hs_helix_eval(&s->helix, 0, c0, t0, NULL);
     hs_v3_normalize(t0);
@@ -127,9 +143,6 @@ static hs_dynamics *new_dynamics(const hs_swimmer *s)
 hs_status hs_dynamics_create_pose_only(const hs_swimmer *s, hs_dynamics **out, hs_error *err)
 {
     *out = NULL;
-    if (s->p.hook_model != HS_HOOK_KIRCHHOFF)
-        return hs_error_set(err, HS_EINPUT, "hook.model = rigid: the elastic-hook pose needs "
-                                            "hook.model = kirchhoff");
     if (!(*out = new_dynamics(s))) return hs_error_set(err, HS_ENOMEM, "dynamics: out of memory");
     return HS_OK;
 }
@@ -138,11 +151,6 @@ hs_status hs_dynamics_create(const hs_swimmer *s, const hs_bem_opts *o, hs_dynam
                              hs_error *err)
 {
     *out = NULL;
-    if (s->p.hook_model != HS_HOOK_KIRCHHOFF)
-        return hs_error_set(err, HS_EINPUT, "hook.model = rigid: the elastic-hook dynamics need "
-                                            "hook.model = kirchhoff");
-    if (o->wall)
-        return hs_error_set(err, HS_EINPUT, "dynamics: the wall is not supported here yet");
     hs_dynamics *d = new_dynamics(s);
     if (!d) return hs_error_set(err, HS_ENOMEM, "dynamics: out of memory");
     d->o = *o;
@@ -152,6 +160,13 @@ hs_status hs_dynamics_create(const hs_swimmer *s, const hs_bem_opts *o, hs_dynam
     if ((st = hs_mesh_append(&d->mesh, &s->body, err)) || (st = hs_mesh_append(&d->mesh, &s->flag, err)))
         goto fail;
     const int N = d->mesh.n_nodes, n = 3 * N + 12;
+    if (o->wall) {
+        if ((st = hs_mesh_append(&d->lab, &d->mesh, err))) goto fail;
+        if (!(d->Aimg = malloc(sizeof(double) * 9 * (size_t)N * N))) {
+            st = hs_error_set(err, HS_ENOMEM, "dynamics: out of memory for %d nodes", N);
+            goto fail;
+        }
+    }
     d->yflag = malloc(sizeof(double) * 3 * d->nt);
     d->cflag = malloc(sizeof(double) * 3 * d->nt);
     d->A = malloc(sizeof(double) * (size_t)n * n);
@@ -164,7 +179,9 @@ hs_status hs_dynamics_create(const hs_swimmer *s, const hs_bem_opts *o, hs_dynam
     }
     memcpy(d->yflag, s->flag.x, sizeof(double) * 3 * d->nt);
     memcpy(d->cflag, s->flag.centre, sizeof(double) * 3 * d->nt);
-    if ((st = self_block(&s->body, o, &d->Abb, err)) || (st = self_block(&s->flag, o, &d->Att, err)))
+    hs_bem_opts fo = *o;
+    fo.wall = 0; /* the self blocks are the free-space part; the wall's comes per pose */
+    if ((st = self_block(&s->body, &fo, &d->Abb, err)) || (st = self_block(&s->flag, &fo, &d->Att, err)))
         goto fail;
     *out = d;
     return HS_OK;
@@ -181,9 +198,32 @@ static void hook_vectors(const hs_hook_state *h, const double dB[9], double n[3]
     }
 }
 
+/* The rigid hook: the flagellum frame is the body frame turned by phi about e^B and
+ * moved by L^H along it; the hook is the straight segment between. */
+static void rigid_pose(const hs_dynamics *d, const hs_hook_state *h, hs_hook_pose *p, double *xs)
+{
+    double c = cos(h->phi), s = sin(h->phi), L = d->hook_length;
+    const double R[9] = {1, 0, 0, 0, c, -s, 0, s, c};
+    memcpy(p->R, R, sizeof R);
+    hs_v3_set(p->t, L, 0, 0);
+    hs_v3_set(p->XT, L, 0, 0);
+    const double dB[9] = {0, c, s, 0, -s, c, 1, 0, 0};
+    memcpy(p->dB, dB, sizeof dB);
+    memcpy(p->DT, dB, sizeof dB);
+    hs_v3_set(p->mT, 0, 0, -d->s->p.motor_torque);
+    hs_v3_set(p->eT, 1, 0, 0);
+    p->psi = 0;
+    if (xs)
+        for (int k = 0; k <= d->rod.steps; k++) hs_v3_set(xs + 3 * k, L * k / d->rod.steps, 0, 0);
+}
+
 hs_status hs_dynamics_pose(const hs_dynamics *d, const hs_hook_state *h, hs_hook_pose *p,
                            double *xs, hs_error *err)
 {
+    if (d->rigid) {
+        rigid_pose(d, h, p, xs);
+        return HS_OK;
+    }
     double c = cos(h->phi), s = sin(h->phi);
     const double dB[9] = {0, c, s, 0, -s, c, 1, 0, 0};
     memcpy(p->dB, dB, sizeof dB);
@@ -230,20 +270,12 @@ static hs_status place_flagellum(hs_dynamics *d, const hs_hook_pose *p, hs_error
     return HS_OK;
 }
 
-hs_status hs_dynamics_rates(hs_dynamics *d, const hs_hook_state *h, hs_rates *r, hs_error *err)
+/* The 3N x 3N single-layer part of the system (leading dimension n) for the flagellum
+ * placed by pose p (already in d->mesh): the fixed blocks (the flagellum's rotated), the
+ * body-flagellum blocks, and the wall's image part when there is one. */
+static hs_status fill_matrix(hs_dynamics *d, const hs_hook_pose *p, double *A, int n, hs_error *err)
 {
-    if (!d->A) return hs_error_set(err, HS_EINPUT, "dynamics: built for poses only (no matrices)");
-    double t0 = now();
-    hs_hook_pose p;
-    hs_status st = hs_dynamics_pose(d, h, &p, NULL, err);
-    if (st) return st;
-    double nv[3], mv[3], J[36];
-    hook_vectors(h, p.dB, nv, mv);
-    if ((st = hs_rod_linearize(&d->rod, p.dB, nv, mv, HS_ROD_H_REL, J, err))) return st;
-    if ((st = place_flagellum(d, &p, err))) return st;
-    double t1 = now();
-    const int nb = d->nb, nt = d->nt, N = nb + nt, n = 3 * N + 12;
-    double *A = d->A;
+    const int nb = d->nb, nt = d->nt, N = nb + nt;
     memset(A, 0, sizeof(double) * (size_t)n * n);
     /* the fixed blocks: body as it is, flagellum rotated blockwise, R B R^T */
     for (int j = 0; j < 3 * nb; j++) memcpy(A + (size_t)j * n, d->Abb + (size_t)j * 3 * nb, sizeof(double) * 3 * nb);
@@ -254,15 +286,122 @@ hs_status hs_dynamics_rates(hs_dynamics *d, const hs_hook_state *h, hs_rates *r,
                 for (int b = 0; b < 3; b++) B[3 * a + b] = d->Att[(size_t)(3 * jb + b) * 3 * nt + 3 * ib + a];
             for (int a = 0; a < 3; a++) /* T = R B */
                 for (int b = 0; b < 3; b++)
-                    T[3 * a + b] = p.R[3 * a] * B[b] + p.R[3 * a + 1] * B[3 + b] + p.R[3 * a + 2] * B[6 + b];
+                    T[3 * a + b] = p->R[3 * a] * B[b] + p->R[3 * a + 1] * B[3 + b] + p->R[3 * a + 2] * B[6 + b];
             for (int a = 0; a < 3; a++) /* A = T R^T */
                 for (int b = 0; b < 3; b++)
                     A[(size_t)(3 * (nb + jb) + b) * n + 3 * (nb + ib) + a] =
-                        T[3 * a] * p.R[3 * b] + T[3 * a + 1] * p.R[3 * b + 1] + T[3 * a + 2] * p.R[3 * b + 2];
+                        T[3 * a] * p->R[3 * b] + T[3 * a + 1] * p->R[3 * b + 1] + T[3 * a + 2] * p->R[3 * b + 2];
         }
-    if ((st = hs_bem_assemble_parts(&d->mesh, &d->o, 0, 1, A, n, err)) ||
-        (st = hs_bem_assemble_parts(&d->mesh, &d->o, 1, 0, A, n, err)))
+    hs_bem_opts fo = d->o;
+    fo.wall = 0; /* the image part comes from Aimg */
+    hs_status st;
+    if ((st = hs_bem_assemble_parts(&d->mesh, &fo, 0, 1, A, n, err)) ||
+        (st = hs_bem_assemble_parts(&d->mesh, &fo, 1, 0, A, n, err)))
         return st;
+    if (d->o.wall) {
+        if (!d->have_img)
+            return hs_error_set(err, HS_EINPUT, "dynamics: the pose relative to the wall is not set");
+        for (int j = 0; j < 3 * N; j++) {
+            double *col = A + (size_t)j * n;
+            const double *img = d->Aimg + (size_t)j * 3 * N;
+            for (int i = 0; i < 3 * N; i++) col[i] += img[i];
+        }
+    }
+    return HS_OK;
+}
+
+/* The rows and columns of rigid motion: -U + x ^ Omega at every node (Omega x x =
+ * -[x]_x Omega), and the force and torque (about x^B) balance rows of the nodes from j0
+ * to j1 at row r0. */
+#define AT(row, col) A[(size_t)(col) * n + (row)]
+static void rigid_motion_columns(const hs_dynamics *d, double *A, int n, int cU, int cO)
+{
+    for (int i = 0; i < d->mesh.n_nodes; i++) {
+        const double *x = d->mesh.x + 3 * i;
+        for (int a = 0; a < 3; a++) AT(3 * i + a, cU + a) = -1.0;
+        AT(3 * i + 0, cO + 1) = -x[2]; AT(3 * i + 0, cO + 2) = x[1];
+        AT(3 * i + 1, cO + 0) = x[2];  AT(3 * i + 1, cO + 2) = -x[0];
+        AT(3 * i + 2, cO + 0) = -x[1]; AT(3 * i + 2, cO + 1) = x[0];
+    }
+}
+
+static void balance_rows(const hs_dynamics *d, double *A, int n, int j0, int j1, int r0)
+{
+    for (int j = j0; j < j1; j++) {
+        const double *mj = d->mom + 3 * j;
+        for (int a = 0; a < 3; a++) AT(r0 + a, 3 * j + a) = d->w[j];
+        AT(r0 + 3, 3 * j + 1) = -mj[2]; AT(r0 + 3, 3 * j + 2) = mj[1];
+        AT(r0 + 4, 3 * j + 0) = mj[2];  AT(r0 + 4, 3 * j + 2) = -mj[0];
+        AT(r0 + 5, 3 * j + 0) = -mj[1]; AT(r0 + 5, 3 * j + 1) = mj[0];
+    }
+}
+
+/* The motor's column: the flagellum turns at omega_M about e^B through x^B. */
+static void motor_column(const hs_dynamics *d, double *A, int n, int cM)
+{
+    const double eB[3] = {1, 0, 0};
+    for (int i = d->nb; i < d->mesh.n_nodes; i++) {
+        double u[3];
+        hs_v3_cross(u, eB, d->mesh.x + 3 * i);
+        for (int a = 0; a < 3; a++) AT(3 * i + a, cM) = -u[a];
+    }
+}
+
+/* The rigid-hook swimmer: 3N + 7 unknowns (q, U^B, Omega^B, omega_M); rows: collocation,
+ * total force and torque about x^B, motor torque on the flagellum along e^B = tau^M. */
+static hs_status rigid_rates(hs_dynamics *d, const hs_hook_state *h, hs_rates *r, hs_error *err)
+{
+    double t0 = now();
+    hs_hook_pose p;
+    rigid_pose(d, h, &p, NULL);
+    hs_status st = place_flagellum(d, &p, err);
+    if (st) return st;
+    const int N = d->mesh.n_nodes, n = 3 * N + 7, cU = 3 * N, cO = cU + 3, cM = cU + 6;
+    double *A = d->A;
+    if ((st = fill_matrix(d, &p, A, n, err))) return st;
+    hs_mesh_node_weights(&d->mesh, d->w, d->mom, NULL);
+    rigid_motion_columns(d, A, n, cU, cO);
+    motor_column(d, A, n, cM);
+    balance_rows(d, A, n, 0, N, cU);
+    for (int j = d->nb; j < N; j++) { /* e^B . torque of the flagellum on the fluid */
+        const double *mj = d->mom + 3 * j;
+        AT(cM, 3 * j + 1) = -mj[2];
+        AT(cM, 3 * j + 2) = mj[1];
+    }
+    memset(d->rhs, 0, sizeof(double) * n);
+    d->rhs[cM] = d->s->p.motor_torque;
+    double t2 = now();
+    if ((st = hs_bem_solve(n, 1, A, n, d->rhs, n, err))) return st;
+    memset(r, 0, sizeof *r);
+    for (int a = 0; a < 3; a++) {
+        r->U[a] = HS_TAU_BAR * d->rhs[cU + a];
+        r->Omega[a] = HS_TAU_BAR * d->rhs[cO + a];
+    }
+    r->omega_M = HS_TAU_BAR * d->rhs[cM];
+    d->timing[0] = 0;
+    d->timing[1] = t2 - t0;
+    d->timing[2] = now() - t2;
+    for (int k = 0; k < 3; k++) d->total[k] += d->timing[k];
+    d->calls++;
+    return HS_OK;
+}
+
+hs_status hs_dynamics_rates(hs_dynamics *d, const hs_hook_state *h, hs_rates *r, hs_error *err)
+{
+    if (!d->A) return hs_error_set(err, HS_EINPUT, "dynamics: built for poses only (no matrices)");
+    if (d->rigid) return rigid_rates(d, h, r, err);
+    double t0 = now();
+    hs_hook_pose p;
+    hs_status st = hs_dynamics_pose(d, h, &p, NULL, err);
+    if (st) return st;
+    double nv[3], mv[3], J[36];
+    hook_vectors(h, p.dB, nv, mv);
+    if ((st = hs_rod_linearize(&d->rod, p.dB, nv, mv, HS_ROD_H_REL, J, err))) return st;
+    if ((st = place_flagellum(d, &p, err))) return st;
+    double t1 = now();
+    const int nb = d->nb, N = nb + d->nt, n = 3 * N + 12;
+    double *A = d->A;
+    if ((st = fill_matrix(d, &p, A, n, err))) return st;
     hs_mesh_node_weights(&d->mesh, d->w, d->mom, NULL);
     const int cU = 3 * N, cO = cU + 3, cZ = cU + 6, cM = cU + 11;
     /* columns of the five hook rates: the far end moves by dX and turns by dTheta */
@@ -279,34 +418,19 @@ hs_status hs_dynamics_rates(hs_dynamics *d, const hs_hook_state *h, hs_rates *r,
             }
         }
     }
-#define AT(row, col) A[(size_t)(col) * n + (row)]
-    const double eB[3] = {1, 0, 0};
-    for (int i = 0; i < N; i++) {
-        const double *x = d->mesh.x + 3 * i;
-        for (int a = 0; a < 3; a++) AT(3 * i + a, cU + a) = -1.0;
-        AT(3 * i + 0, cO + 1) = -x[2]; AT(3 * i + 0, cO + 2) = x[1];
-        AT(3 * i + 1, cO + 0) = x[2];  AT(3 * i + 1, cO + 2) = -x[0];
-        AT(3 * i + 2, cO + 0) = -x[1]; AT(3 * i + 2, cO + 1) = x[0];
-        if (i < nb) continue;
-        double u[3], rel[3];
-        hs_v3_cross(u, eB, x);
-        for (int a = 0; a < 3; a++) AT(3 * i + a, cM) = -u[a];
-        hs_v3_sub(rel, x, p.XT);
+    rigid_motion_columns(d, A, n, cU, cO);
+    motor_column(d, A, n, cM);
+    for (int i = nb; i < N; i++) {
+        double rel[3];
+        hs_v3_sub(rel, d->mesh.x + 3 * i, p.XT);
         for (int k = 0; k < 5; k++) {
             double v[3];
             hs_v3_cross(v, dT[k], rel);
             for (int a = 0; a < 3; a++) AT(3 * i + a, cZ + k) = -(dX[k][a] + v[a]);
         }
     }
-    for (int j = 0; j < N; j++) {
-        const double *mj = d->mom + 3 * j;
-        int r0 = j < nb ? cU : cZ; /* body balance rows, then flagellum balance rows */
-        for (int a = 0; a < 3; a++) AT(r0 + a, 3 * j + a) = d->w[j];
-        AT(r0 + 3, 3 * j + 1) = -mj[2]; AT(r0 + 3, 3 * j + 2) = mj[1];
-        AT(r0 + 4, 3 * j + 0) = mj[2];  AT(r0 + 4, 3 * j + 2) = -mj[0];
-        AT(r0 + 5, 3 * j + 0) = -mj[1]; AT(r0 + 5, 3 * j + 1) = mj[0];
-    }
-#undef AT
+    balance_rows(d, A, n, 0, nb, cU); /* the body's balance rows, then the flagellum's */
+    balance_rows(d, A, n, nb, N, cZ);
     memset(d->rhs, 0, sizeof(double) * n);
     for (int a = 0; a < 3; a++) {
         d->rhs[cU + a] = nv[a];     /* int_B q = n^B */
@@ -339,4 +463,69 @@ hs_status hs_dynamics_rates(hs_dynamics *d, const hs_hook_state *h, hs_rates *r,
     for (int k = 0; k < 3; k++) d->total[k] += d->timing[k];
     d->calls++;
     return HS_OK;
+}
+#undef AT
+
+/* Q^T B Q of every 3 x 3 block of the 3N x 3N matrix A (in place): lab to body frame. */
+static void rotate_blocks(double *A, int N, const double Q[9])
+{
+    const size_t ld = 3 * (size_t)N;
+    for (int jb = 0; jb < N; jb++)
+        for (int ib = 0; ib < N; ib++) {
+            double B[9], T[9];
+            for (int a = 0; a < 3; a++)
+                for (int b = 0; b < 3; b++) B[3 * a + b] = A[(3 * jb + b) * ld + 3 * ib + a];
+            for (int a = 0; a < 3; a++) /* T = Q^T B */
+                for (int b = 0; b < 3; b++) T[3 * a + b] = Q[a] * B[b] + Q[3 + a] * B[3 + b] + Q[6 + a] * B[6 + b];
+            for (int a = 0; a < 3; a++) /* T Q */
+                for (int b = 0; b < 3; b++)
+                    A[(3 * jb + b) * ld + 3 * ib + a] = T[3 * a] * Q[b] + T[3 * a + 1] * Q[3 + b] + T[3 * a + 2] * Q[6 + b];
+        }
+}
+
+hs_status hs_dynamics_set_wall_pose(hs_dynamics *d, const double xB[3], const double Q[9],
+                                    const hs_hook_state *h, hs_error *err)
+{
+    if (!d->o.wall) return HS_OK;
+    double t0 = now();
+    hs_hook_pose p;
+    hs_status st = hs_dynamics_pose(d, h, &p, NULL, err);
+    if (st || (st = place_flagellum(d, &p, err))) return st;
+    const int N = d->mesh.n_nodes;
+    for (int i = 0; i < N; i++) {
+        double *X = d->lab.x + 3 * i, *C = d->lab.centre + 3 * i;
+        hs_m3_apply(X, Q, d->mesh.x + 3 * i);
+        hs_v3_add(X, X, xB);
+        hs_m3_apply(C, Q, d->mesh.centre + 3 * i);
+        hs_v3_add(C, C, xB);
+    }
+    d->have_img = 0;
+    memset(d->Aimg, 0, sizeof(double) * 9 * (size_t)N * N);
+    if ((st = hs_bem_assemble_image(&d->lab, &d->o.layer, d->Aimg, 3 * N, err))) return st;
+    rotate_blocks(d->Aimg, N, Q);
+    d->have_img = 1;
+    d->total[3] += now() - t0;
+    d->img_calls++;
+    return HS_OK;
+}
+
+double hs_dynamics_wall_gap(const hs_dynamics *d, const double xB[3], const double Q[9],
+                            const hs_hook_pose *p)
+{
+    const hs_swimmer *s = d->s;
+    /* the spheroid: centre x^B - a e^B, lowest point below it by |(a eB_z, b, b)|-norm */
+    double ez = Q[6], cz = xB[2] - s->a * ez;
+    double g = cz - sqrt(s->a * s->a * ez * ez + s->b * s->b * (1 - ez * ez));
+    /* the tube (with its round caps) is the union of balls of its radius along the
+     * centreline, so its lowest point is the centreline's less the radius */
+    const int samples = 2000;
+    for (int k = 0; k <= samples; k++) {
+        double c[3], y[3], z;
+        hs_helix_eval(&s->helix, s->helix.z_end * k / samples, c, NULL, NULL);
+        hs_m3_apply(y, p->R, c);
+        hs_v3_add(y, y, p->t);
+        z = xB[2] + Q[6] * y[0] + Q[7] * y[1] + Q[8] * y[2];
+        g = fmin(g, z - s->p.flag_radius);
+    }
+    return g;
 }

@@ -21,7 +21,8 @@ hs_status hs_state_init(hs_dynamics *d, const double x0[3], const double Q0[9],
     memcpy(s->Q, Q0, sizeof s->Q);
     s->h = *h;
     s->h.m[2] = -hs_dynamics_swimmer(d)->p.motor_torque;
-    hs_status st = hs_dynamics_rates(d, &s->h, &s->r, err);
+    hs_status st = hs_dynamics_set_wall_pose(d, s->x, s->Q, &s->h, err);
+    if (!st) st = hs_dynamics_rates(d, &s->h, &s->r, err);
     if (!st) st = hs_dynamics_pose(d, &s->h, &s->pose, NULL, err);
     return st;
 }
@@ -93,50 +94,76 @@ static void rotate_body(double Q[9], const double w[3])
     hs_m3_mul(Q, Q, R);
 }
 
+/* The pose at t + dt by Adams-Bashforth 2 (Euler without a step before). */
+static void predict_pose(const hs_state *s, double dt, double x[3], double Q[9])
+{
+    const hs_stepper_memory *M = &s->mem;
+    double u0[3], u[3], w[3];
+    hs_m3_apply(u0, s->Q, s->r.U);
+    double c = M->have_vprev ? 0.5 * dt / M->dt_vprev : 0;
+    for (int a = 0; a < 3; a++) {
+        u[a] = u0[a] + c * (u0[a] - M->u_prev[a]);
+        w[a] = dt * (s->r.Omega[a] + c * (s->r.Omega[a] - M->W_prev[a]));
+        x[a] = s->x[a] + dt * u[a];
+    }
+    memcpy(Q, s->Q, sizeof(double) * 9);
+    rotate_body(Q, w);
+}
+
 hs_status hs_run(hs_dynamics *d, hs_state *s, const hs_stepper_opts *o, hs_observer obs,
                  void *user, hs_error *err)
 {
-    double J[25];
-    int have_jacobian = 0, cuts = 0, have_prev = 0;
-    double zprev[5] = {0}, dtprev = 0;
-    double h = o->dt; /* the step: o->dt, cut by 4 where Newton fails, doubled back after */
-    if (obs && obs(s, user)) return HS_OK;
+    hs_stepper_memory *M = &s->mem;
+    double *J = M->J;
+    const int nz = hs_dynamics_hook_unknowns(d);
+    const double tau = hs_dynamics_swimmer(d)->p.motor_torque;
+    if (!(M->h > 0)) M->h = o->dt; /* the step: o->dt, cut by 4 where Newton fails, doubled back after */
+    if (s->step == 0 && obs && obs(s, user)) return HS_OK;
     while (s->t < o->duration - 1e-12 * o->duration) {
-        double dt = fmin(h, o->duration - s->t);
+        double dt = fmin(M->h, o->duration - s->t);
         if (o->duration - s->t - dt < 0.01 * dt) dt = o->duration - s->t; /* no sliver at the end */
         const double z0[5] = {s->h.n[0], s->h.n[1], s->h.n[2], s->h.m[0], s->h.m[1]};
         double f0[5], z[5], f[5], G[5], sc[5];
         rates5(&s->r, f0);
         /* Newton from z0 (an explicit predictor is unstable for the stiff hook).  phi is
          * held at its explicit prediction during the iteration: the rates depend on it
-         * only through the discretised body's small departure from axial symmetry. */
+         * only through the discretised body's small departure from axial symmetry (and,
+         * near a wall, through the flagellum's phase, set with the pose below). */
         memcpy(z, z0, sizeof z);
-        if (have_prev) /* on the slow manifold the hook state is smooth: extrapolate */
-            for (int k = 0; k < 5; k++) z[k] = z0[k] + (z0[k] - zprev[k]) * dt / dtprev;
+        if (M->have_prev) /* on the slow manifold the hook state is smooth: extrapolate */
+            for (int k = 0; k < 5; k++) z[k] = z0[k] + (z0[k] - M->zprev[k]) * dt / M->dtprev;
         const double phi = s->h.phi + dt * s->r.omega_M;
         const int mode = o->scheme == HS_SCHEME_EULER ? STEP_PAPER
-                         : (have_prev && fabs(dtprev - dt) <= 1e-12 * dt) ? STEP_BDF2 : STEP_EULER;
+                         : (M->have_prev && fabs(M->dtprev - dt) <= 1e-12 * dt) ? STEP_BDF2 : STEP_EULER;
+        if (hs_dynamics_wall(d)) { /* the image part at the predicted end of the step */
+            double xp[3], Qp[9];
+            predict_pose(s, dt, xp, Qp);
+            const hs_hook_state hp = {{z[0], z[1], z[2]}, {z[3], z[4], -tau}, phi};
+            hs_status st = hs_dynamics_set_wall_pose(d, xp, Qp, &hp, err);
+            if (st) return st;
+        }
         hs_rates r = s->r;
         int it = 0, converged = 0, fresh = 0;
         hs_status st0 = eval(d, z, phi, &r, err);
         if (st0) return st0;
-        for (; it < o->max_newton; it++) {
+        if (nz == 0) converged = it = 1; /* the rigid hook: no hook unknowns */
+        for (; !converged && it < o->max_newton; it++) {
             hs_status st = HS_OK;
             rates5(&r, f);
-            residual(z, z0, zprev, mode, f0, f, dt, G);
-            if (!have_jacobian || (it >= 8 && !fresh)) { /* slow convergence: renew J */
+            residual(z, z0, M->zprev, mode, f0, f, dt, G);
+            if (!M->have_jacobian || (it >= 8 && !fresh)) { /* slow convergence: renew J */
                 if ((st = rate_jacobian(d, z, phi, J, err))) return st;
-                have_jacobian = 1;
+                M->have_jacobian = 1;
                 fresh = 1;
                 s->jacobians++;
             }
-            double M[25], dz[5];
+            double A[25], dz[5];
             lapack_int ipiv[5];
             for (int k = 0; k < 5; k++)
                 for (int c = 0; c < 5; c++)
-                    M[5 * k + c] = (k == c) - dt * implicit_weight(k, mode) * J[5 * k + c];
+                    A[5 * k + c] = (k == c) - dt * implicit_weight(k, mode) * J[5 * k + c];
             for (int k = 0; k < 5; k++) dz[k] = -G[k];
-            if (LAPACKE_dgesv(LAPACK_ROW_MAJOR, 5, 1, M, 5, ipiv, dz, 1))
+            if (LAPACKE_dgesv(LAPACK_ROW_MAJOR, 5, 1, A, 5, ipiv, dz, 1))
                 return hs_error_set(err, HS_ESING, "stepper: singular Newton matrix at t = %g", s->t);
             hs_dynamics_scales(d, z, sc);
             double upd = 0;
@@ -155,7 +182,7 @@ hs_status hs_run(hs_dynamics *d, hs_state *s, const hs_stepper_opts *o, hs_obser
                 for (int k = 0; k < 5; k++) zt[k] = z[k] + lam * dz[k];
                 if (eval(d, zt, phi, &rt, &e2)) continue;
                 rates5(&rt, ft);
-                residual(zt, z0, zprev, mode, f0, ft, dt, Gt);
+                residual(zt, z0, M->zprev, mode, f0, ft, dt, Gt);
                 double gt = 0;
                 for (int k = 0; k < 5; k++) gt += (Gt[k] / sc[k]) * (Gt[k] / sc[k]);
                 if (gt < gn || lam * upd < o->tol) {
@@ -195,21 +222,21 @@ hs_status hs_run(hs_dynamics *d, hs_state *s, const hs_stepper_opts *o, hs_obser
             }
         }
         if (!converged) {
-            if (have_prev) { /* first retry without the extrapolation */
-                have_prev = 0;
+            if (M->have_prev) { /* first retry without the extrapolation */
+                M->have_prev = 0;
                 continue;
             }
             if (dt > 1e-6 * o->dt) {
-                h = dt / 4;
-                cuts++;
-                have_jacobian = 0;
+                M->h = dt / 4;
+                s->cuts++;
+                M->have_jacobian = 0;
                 continue;
             }
             return hs_error_set(err, HS_EMAXITER,
                                 "stepper: Newton did not converge at t = %g even with dt = %g: the hook "
                                 "state is out of the model's reach (unstable hook?)", s->t, dt);
         }
-        if (h < o->dt) h = fmin(2 * h, o->dt);
+        if (M->h < o->dt) M->h = fmin(2 * M->h, o->dt);
         hs_status st;
         /* the body: trapezoidal in the lab frame for x^B, body-frame rotation for Q */
         double w[3], u0[3], u1[3], Qn[9];
@@ -220,18 +247,24 @@ hs_status hs_run(hs_dynamics *d, hs_state *s, const hs_stepper_opts *o, hs_obser
         hs_m3_apply(u1, Qn, r.U);
         for (int a = 0; a < 3; a++) s->x[a] += 0.5 * dt * (u0[a] + u1[a]);
         memcpy(s->Q, Qn, sizeof Qn);
-        memcpy(zprev, z0, sizeof zprev);
-        dtprev = dt;
-        have_prev = 1;
-        s->h.n[0] = z[0]; s->h.n[1] = z[1]; s->h.n[2] = z[2];
-        s->h.m[0] = z[3]; s->h.m[1] = z[4];
+        memcpy(M->zprev, z0, sizeof M->zprev);
+        M->dtprev = dt;
+        M->have_prev = 1;
+        hs_v3_copy(M->u_prev, u0);
+        hs_v3_copy(M->W_prev, s->r.Omega);
+        M->dt_vprev = dt;
+        M->have_vprev = 1;
+        if (nz) {
+            s->h.n[0] = z[0]; s->h.n[1] = z[1]; s->h.n[2] = z[2];
+            s->h.m[0] = z[3]; s->h.m[1] = z[4];
+        }
         s->h.phi += 0.5 * dt * (s->r.omega_M + r.omega_M);
+        s->roll += 0.5 * dt * (s->r.omega_M + s->r.Omega[0] + r.omega_M + r.Omega[0]);
         s->r = r;
         s->t += dt;
         s->step++;
         s->newton = it;
         s->dt = dt;
-        s->cuts = cuts;
         if ((st = hs_dynamics_pose(d, &s->h, &s->pose, NULL, err))) return st;
         if (obs && obs(s, user)) return HS_OK;
     }

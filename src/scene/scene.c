@@ -92,7 +92,32 @@ static const key keys[] = {
     {"initial.moment", K_VEC2, offsetof(hs_scene, initial.moment), -1e3, 1e3, 0, NULL, "tau^M",
      "m_1^B, m_2^B at t = 0 (initial.hook = given); m_3^B = -tau^M always"},
     {"initial.position", K_VEC3, offsetof(hs_scene, initial.position), -1e6, 1e6, 0, NULL, "abar",
-     "x^B at t = 0: three numbers"},
+     "x^B at t = 0: three numbers (with wall.enabled, z is replaced by initial.height)"},
+    {"initial.height", K_DOUBLE, offsetof(hs_scene, initial.height), 0, 1e6, 1, NULL, "abar",
+     "with wall.enabled: height of x^B above the wall at t = 0"},
+    {"initial.angle", K_DOUBLE, offsetof(hs_scene, initial.angle), -90, 90, 0, NULL, "degrees",
+     "angle of the body axis e^B (body towards flagellum) above the wall plane at t = 0; the "
+     "cell swims body first, so a positive angle heads it towards the wall"},
+    {"initial.azimuth", K_DOUBLE, offsetof(hs_scene, initial.azimuth), -360, 360, 0, NULL, "degrees",
+     "direction of e^B's projection on the wall plane, from the x axis towards y"},
+    {"wall.enabled", K_BOOL, offsetof(hs_scene, wall.enabled), 0, 1, 0, NULL, "-",
+     "a no-slip plane wall z = 0 below the swimmer (Blake's tensor)"},
+    {"run.checkpoint_every", K_DOUBLE, offsetof(hs_scene, run.checkpoint_every), 0, 1e7, 0, NULL, "s",
+     "wall-clock seconds between checkpoints DIR/checkpoint (and one when SIGINT or SIGTERM "
+     "stops the run); 0: only at the end and on a signal"},
+    {"run.collide_gap", K_DOUBLE, offsetof(hs_scene, run.collide_gap), 0, 10, 1, NULL, "abar",
+     "with a wall: the run ends as collided when the gap between swimmer and wall falls below"},
+    {"run.escape_height", K_DOUBLE, offsetof(hs_scene, run.escape_height), 0, 1e6, 1, NULL, "abar",
+     "with a wall: the run ends as escaped when x^B rises above this height"},
+    {"run.settle_windows", K_INT, offsetof(hs_scene, run.settle_windows), 3, 128, 0, NULL, "-",
+     "with a wall: accumulating when this many consecutive periods (turns of the flagellum "
+     "in the lab frame) agree in h and psi"},
+    {"run.settle_h", K_DOUBLE, offsetof(hs_scene, run.settle_h), 0, 10, 1, NULL, "abar",
+     "tolerance on h (min, max, mean per period, and the drift) for accumulating"},
+    {"run.settle_psi", K_DOUBLE, offsetof(hs_scene, run.settle_psi), 0, 10, 1, NULL, "rad",
+     "tolerance on psi (min and max per period) for accumulating"},
+    {"run.settle_after", K_DOUBLE, offsetof(hs_scene, run.settle_after), 0, 1e6, 0, NULL, "tau",
+     "no accumulating verdict before this time"},
     {"render.movie", K_BOOL, RD(movie), 0, 1, 0, NULL, "-",
      "hookswim run also writes DIR/movie.mp4 while it runs (H.264, or mpeg4 without libx264)"},
     {"render.width", K_INT, RD(width), 16, 7680, 0, NULL, "pixels", "frame width (even)"},
@@ -133,6 +158,17 @@ void hs_scene_default(hs_scene *sc)
     sc->time.duration = 2.0;
     sc->time.dt = 0.01;
     sc->initial.hook = HS_INITIAL_STRAIGHT;
+    sc->initial.height = 2.0;
+    sc->initial.angle = 0;
+    sc->initial.azimuth = 0;
+    sc->wall.enabled = 0;
+    sc->run.checkpoint_every = 300;
+    sc->run.collide_gap = 0.01;
+    sc->run.escape_height = 6.0;
+    sc->run.settle_windows = 20;
+    sc->run.settle_h = 2e-3;
+    sc->run.settle_psi = 2e-3;
+    sc->run.settle_after = 0;
     sc->render.movie = 0;
     sc->render.width = 1280;
     sc->render.height = 720;

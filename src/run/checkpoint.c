@@ -1,0 +1,216 @@
+/* checkpoint.c - writing and reading a run's resumable state (hex floats, atomic rename). */
+#include "hookswim/checkpoint.h"
+
+#include <errno.h>
+#include <stddef.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#define MAGIC "hookswim-checkpoint"
+#define VERSION 1
+
+/* The records of hs_state: name, offset, count, and whether the values are ints. */
+typedef struct field {
+    const char *name;
+    size_t off;
+    int n;
+    int is_int;
+} field;
+
+#define D(name, member, n) {name, offsetof(hs_state, member), n, 0}
+#define I(name, member) {name, offsetof(hs_state, member), 1, 1}
+static const field fields[] = {
+    D("t", t, 1), D("x", x, 3), D("Q", Q, 9),
+    D("hook_n", h.n, 3), D("hook_m", h.m, 3), D("hook_phi", h.phi, 1),
+    D("U", r.U, 3), D("Omega", r.Omega, 3), D("ndot", r.ndot, 3), D("mdot", r.mdot, 3),
+    D("omega_M", r.omega_M, 1), D("hook_dX", r.hook_dX, 3), D("hook_dTheta", r.hook_dTheta, 3),
+    D("pose_dB", pose.dB, 9), D("pose_XT", pose.XT, 3), D("pose_DT", pose.DT, 9),
+    D("pose_mT", pose.mT, 3), D("pose_R", pose.R, 9), D("pose_t", pose.t, 3),
+    D("pose_eT", pose.eT, 3), D("pose_psi", pose.psi, 1),
+    I("step", step), D("dt", dt, 1), I("cuts", cuts), I("newton", newton),
+    I("jacobians", jacobians), D("roll", roll, 1),
+    D("mem_J", mem.J, 25), I("mem_have_jacobian", mem.have_jacobian), I("mem_have_prev", mem.have_prev),
+    D("mem_zprev", mem.zprev, 5), D("mem_dtprev", mem.dtprev, 1), D("mem_h", mem.h, 1),
+    I("mem_have_vprev", mem.have_vprev), D("mem_u_prev", mem.u_prev, 3),
+    D("mem_W_prev", mem.W_prev, 3), D("mem_dt_vprev", mem.dt_vprev, 1),
+};
+#undef D
+#undef I
+#define N_FIELDS ((int)(sizeof fields / sizeof fields[0]))
+
+static void put(FILE *f, const char *name, const double *v, int n)
+{
+    fputs(name, f);
+    for (int k = 0; k < n; k++) fprintf(f, " %a", v[k]);
+    fputc('\n', f);
+}
+
+hs_status hs_checkpoint_write(const char *path, const hs_checkpoint *c, hs_error *err)
+{
+    char tmp[4200];
+    if (snprintf(tmp, sizeof tmp, "%s.tmp", path) >= (int)sizeof tmp)
+        return hs_error_set(err, HS_EINPUT, "checkpoint: path too long");
+    FILE *f = fopen(tmp, "w");
+    if (!f) return hs_error_set(err, HS_EIO, "%s: cannot write: %s", tmp, strerror(errno));
+    fprintf(f, "%s %d\n", MAGIC, VERSION);
+    const char *base = (const char *)&c->state;
+    for (int i = 0; i < N_FIELDS; i++) {
+        const field *fd = &fields[i];
+        if (fd->is_int) {
+            int v;
+            memcpy(&v, base + fd->off, sizeof v);
+            fprintf(f, "%s %d\n", fd->name, v);
+        } else {
+            double v[25];
+            memcpy(v, base + fd->off, sizeof(double) * fd->n);
+            put(f, fd->name, v, fd->n);
+        }
+    }
+    fprintf(f, "csv_bytes %ld\n", c->csv_bytes);
+    put(f, "wall_seconds", &c->wall_seconds, 1);
+    put(f, "newton_total", &c->newton_total, 1);
+    fprintf(f, "extra %d", c->n_extra);
+    for (int k = 0; k < c->n_extra; k++) fprintf(f, " %a", c->extra[k]);
+    fputs("\nend\n", f);
+    int bad = ferror(f) != 0;
+    bad |= fflush(f) != 0;
+    bad |= fsync(fileno(f)) != 0;
+    bad |= fclose(f) != 0;
+    if (bad) {
+        remove(tmp);
+        return hs_error_set(err, HS_EIO, "%s: writing failed: %s", tmp, strerror(errno));
+    }
+    if (rename(tmp, path)) {
+        int e = errno;
+        remove(tmp);
+        return hs_error_set(err, HS_EIO, "%s: cannot rename to %s: %s", tmp, path, strerror(e));
+    }
+    return HS_OK;
+}
+
+void hs_checkpoint_clear(hs_checkpoint *c)
+{
+    free(c->extra);
+    c->extra = NULL;
+    c->n_extra = 0;
+}
+
+/* Reads n numbers (doubles, hex or decimal) after the record's name. */
+static int numbers(char *p, double *v, int n)
+{
+    for (int k = 0; k < n; k++) {
+        char *end;
+        errno = 0;
+        v[k] = strtod(p, &end);
+        if (end == p || errno == ERANGE) return -1;
+        p = end;
+    }
+    while (*p == ' ' || *p == '\t' || *p == '\n' || *p == '\r') p++;
+    return *p ? -1 : 0;
+}
+
+hs_status hs_checkpoint_read(const char *path, hs_checkpoint *c, hs_error *err)
+{
+    memset(c, 0, sizeof *c);
+    FILE *f = fopen(path, "r");
+    if (!f) return hs_error_set(err, HS_EIO, "%s: cannot read: %s", path, strerror(errno));
+    size_t cap = 1 << 16, len = 0;
+    char *line = malloc(cap);
+    unsigned char seen[N_FIELDS] = {0};
+    int lineno = 0, have_end = 0, have_csv = 0, have_wall = 0, have_extra = 0;
+    hs_status st = HS_OK;
+    char *base = (char *)&c->state;
+    if (!line) {
+        fclose(f);
+        return hs_error_set(err, HS_ENOMEM, "checkpoint: out of memory");
+    }
+    for (;;) { /* one record per line; the extra record may be long */
+        len = 0;
+        int ch;
+        while ((ch = fgetc(f)) != EOF && ch != '\n') {
+            if (len + 2 > cap) {
+                char *bigger = realloc(line, cap *= 2);
+                if (!bigger) {
+                    st = hs_error_set(err, HS_ENOMEM, "checkpoint: out of memory");
+                    goto end;
+                }
+                line = bigger;
+            }
+            line[len++] = (char)ch;
+        }
+        if (ch == EOF && len == 0) break;
+        line[len] = 0;
+        lineno++;
+        char *sp = strchr(line, ' ');
+        char *rest = sp ? sp + 1 : line + len;
+        if (sp) *sp = 0;
+        if (lineno == 1) {
+            if (strcmp(line, MAGIC) || atoi(rest) != VERSION) {
+                st = hs_error_set(err, HS_EINPUT, "%s:1: not a hookswim checkpoint (version %d)", path, VERSION);
+                goto end;
+            }
+            continue;
+        }
+        if (!strcmp(line, "end")) {
+            have_end = 1;
+            break;
+        }
+        int ok = 0;
+        for (int i = 0; i < N_FIELDS && !ok; i++) {
+            const field *fd = &fields[i];
+            if (strcmp(line, fd->name)) continue;
+            double v[25];
+            if (numbers(rest, v, fd->n)) break;
+            if (fd->is_int) {
+                int iv = (int)v[0];
+                memcpy(base + fd->off, &iv, sizeof iv);
+            } else {
+                memcpy(base + fd->off, v, sizeof(double) * fd->n);
+            }
+            seen[i] = 1;
+            ok = 1;
+        }
+        double v;
+        if (!ok && !strcmp(line, "csv_bytes") && !numbers(rest, &v, 1)) {
+            c->csv_bytes = (long)v;
+            ok = have_csv = 1;
+        } else if (!ok && !strcmp(line, "wall_seconds") && !numbers(rest, &v, 1)) {
+            c->wall_seconds = v;
+            ok = have_wall = 1;
+        } else if (!ok && !strcmp(line, "newton_total") && !numbers(rest, &v, 1)) {
+            c->newton_total = v;
+            ok = 1;
+        } else if (!ok && !strcmp(line, "extra")) {
+            char *end;
+            long n = strtol(rest, &end, 10);
+            if (end != rest && n >= 0 && n < 1000000) {
+                c->n_extra = (int)n;
+                c->extra = malloc(sizeof(double) * (size_t)(n ? n : 1));
+                ok = c->extra && !numbers(end, c->extra, (int)n);
+                have_extra = ok;
+            }
+        }
+        if (!ok) {
+            st = hs_error_set(err, HS_EINPUT, "%s:%d: bad or unknown record '%s'", path, lineno, line);
+            goto end;
+        }
+    }
+    if (!have_end) {
+        st = hs_error_set(err, HS_EINPUT, "%s: incomplete (no 'end' record)", path);
+        goto end;
+    }
+    for (int i = 0; i < N_FIELDS; i++)
+        if (!seen[i]) {
+            st = hs_error_set(err, HS_EINPUT, "%s: record '%s' missing", path, fields[i].name);
+            goto end;
+        }
+    if (!have_csv || !have_wall || !have_extra)
+        st = hs_error_set(err, HS_EINPUT, "%s: record csv_bytes, wall_seconds or extra missing", path);
+end:
+    free(line);
+    fclose(f);
+    if (st) hs_checkpoint_clear(c);
+    return st;
+}

@@ -1,0 +1,156 @@
+/* The swimmer above a wall: the rigid-hook model through hs_dynamics equals the
+ * rigid-hook solve in free space; the wall's effect fades with height; the body-frame
+ * rates do not depend on where over the wall, or in which horizontal direction, the
+ * swimmer is (which checks the lab-to-body turn of the image part); the gap is the
+ * spheroid's exact lowest point when the flagellum is higher. */
+#include "hookswim/dynamics.h"
+#include "hookswim/vec3.h"
+#include "test_util.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include <time.h>
+
+static double seconds(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+
+/* Q with e^B at `angle` above the wall plane and `azimuth` round the normal (radians). */
+static void orientation(double angle, double azimuth, double Q[9])
+{
+    double eB[3] = {cos(angle) * cos(azimuth), cos(angle) * sin(azimuth), sin(angle)};
+    double eP[3] = {-sin(azimuth), cos(azimuth), 0}, e3[3];
+    hs_v3_cross(e3, eB, eP);
+    for (int a = 0; a < 3; a++) {
+        Q[3 * a] = eB[a];
+        Q[3 * a + 1] = eP[a];
+        Q[3 * a + 2] = e3[a];
+    }
+}
+
+static double rates_diff(const hs_rates *a, const hs_rates *b)
+{
+    double num = 0, den = 0;
+    for (int k = 0; k < 3; k++) {
+        num += pow(a->U[k] - b->U[k], 2) + pow(a->Omega[k] - b->Omega[k], 2);
+        den += pow(b->U[k], 2) + pow(b->Omega[k], 2);
+    }
+    num += pow(a->omega_M - b->omega_M, 2);
+    den += pow(b->omega_M, 2);
+    return sqrt(num / den);
+}
+
+static hs_status wall_rates(hs_dynamics *d, const double x[3], double angle, double azimuth,
+                            const hs_hook_state *h, hs_rates *r, hs_error *err)
+{
+    double Q[9];
+    orientation(angle, azimuth, Q);
+    hs_status st = hs_dynamics_set_wall_pose(d, x, Q, h, err);
+    return st ? st : hs_dynamics_rates(d, h, r, err);
+}
+
+int main(void)
+{
+    hs_error err;
+    hs_swimmer_params p;
+    hs_swimmer_params_preset(&p, 'A');
+    p.hook_model = HS_HOOK_RIGID;
+    p.mesh_nodes = 300;
+    hs_swimmer *s = NULL;
+    hs_dynamics *free_d = NULL, *wall_d = NULL;
+    hs_bem_opts o = hs_bem_opts_default(), ow = o;
+    ow.wall = 1;
+    if (hs_swimmer_create(&p, &s, &err) || hs_dynamics_create(s, &o, &free_d, &err) ||
+        hs_dynamics_create(s, &ow, &wall_d, &err)) {
+        printf("error: %s\n", err.msg);
+        return 1;
+    }
+    /* 1. the rigid model through hs_dynamics = the rigid-hook solve */
+    hs_rigid_state rs;
+    hs_rates r, rw;
+    const hs_hook_state h0 = {{0, 0, 0}, {0, 0, -1}, 0};
+    if (hs_swimmer_rigid_solve(s, &o, &rs, &err) || hs_dynamics_rates(free_d, &h0, &r, &err)) {
+        printf("error: %s\n", err.msg);
+        return 1;
+    }
+    double e = 0;
+    for (int k = 0; k < 3; k++) e = fmax(e, fmax(fabs(r.U[k] - rs.U[k]), fabs(r.Omega[k] - rs.Omega[k])));
+    e = fmax(e, fabs(r.omega_M - rs.omega_M)) / fabs(rs.omega_M);
+    hs_test(e < 1e-10, "rigid hook through hs_dynamics = hs_swimmer_rigid_solve: %.2e", e);
+    hs_test(r.ndot[0] == 0 && r.mdot[0] == 0 && hs_dynamics_hook_unknowns(free_d) == 0,
+            "rigid hook: no hook unknowns");
+
+    /* 2. the wall's effect fades as 1/h (Stokeslet image) */
+    double prev = INFINITY;
+    const double heights[3] = {10, 20, 40};
+    for (int k = 0; k < 3; k++) {
+        const double x[3] = {0, 0, heights[k]};
+        if (wall_rates(wall_d, x, 0, 0, &h0, &rw, &err)) {
+            printf("error: %s\n", err.msg);
+            return 1;
+        }
+        double dff = rates_diff(&rw, &r);
+        printf("h = %g: relative change of the rates by the wall %.3e\n", heights[k], dff);
+        hs_test(dff < prev && (k == 0 || dff < 0.7 * prev), "h = %g: wall effect %.3e falls with height",
+                heights[k], dff);
+        prev = dff;
+    }
+
+    /* 3. invariance over the wall: shifted and turned about the normal */
+    const double x1[3] = {0, 0, 1.2}, x2[3] = {3.7, -2.1, 1.2};
+    const hs_hook_state h1 = {{0, 0, 0}, {0, 0, -1}, 0.7};
+    hs_rates ra, rb;
+    double t0 = seconds();
+    if (wall_rates(wall_d, x1, 0.2, 0, &h1, &ra, &err) || wall_rates(wall_d, x2, 0.2, 2.1, &h1, &rb, &err)) {
+        printf("error: %s\n", err.msg);
+        return 1;
+    }
+    double t1 = seconds();
+    double inv = rates_diff(&ra, &rb);
+    hs_test(inv < 1e-7, "body-frame rates at another place and azimuth over the wall: %.2e", inv);
+    double dw = rates_diff(&ra, &r);
+    hs_test(dw > 1e-2, "near the wall (h = 1.2, tilted) the rates differ from free space: %.3f", dw);
+    double img_s;
+    long n_img = hs_dynamics_wall_totals(wall_d, &img_s);
+    printf("image part: %ld assemblies, %.3f s each (300 nodes); two wall solves %.3f s\n", n_img,
+           img_s / n_img, t1 - t0);
+
+    /* 4. the gap: tilted nose-down towards the wall, the body's pole is lowest */
+    double Q[9];
+    orientation(0.3, 0, Q);
+    hs_hook_pose pose;
+    if (hs_dynamics_pose(wall_d, &h1, &pose, NULL, &err)) return 1;
+    const double xb[3] = {0, 0, 2.0};
+    double gap = hs_dynamics_wall_gap(wall_d, xb, Q, &pose);
+    /* spheroid: centre at x^B - a e^B */
+    double ez = sin(0.3), cz = 2.0 - s->a * ez;
+    double expect = cz - sqrt(s->a * s->a * ez * ez + s->b * s->b * (1 - ez * ez));
+    hs_test_rel(gap, expect, 1e-12, "gap of a body tilted towards the wall (spheroid's lowest point)");
+    orientation(-0.3, 0, Q); /* flagellum down: its lowest point, below the body's */
+    gap = hs_dynamics_wall_gap(wall_d, xb, Q, &pose);
+    ez = sin(-0.3);
+    cz = 2.0 - s->a * ez;
+    double body = cz - sqrt(s->a * s->a * ez * ez + s->b * s->b * (1 - ez * ez));
+    double lowest = INFINITY; /* the flagellum nodes sit on the tube: its lowest node is above the gap */
+    hs_dynamics *dd = wall_d;
+    (void)dd;
+    for (int i = 0; i < s->flag.n_nodes; i++) {
+        double y[3], z;
+        const double *f = s->flag.x + 3 * i;
+        hs_m3_apply(y, pose.R, f);
+        hs_v3_add(y, y, pose.t);
+        z = 2.0 + Q[6] * y[0] + Q[7] * y[1] + Q[8] * y[2];
+        lowest = fmin(lowest, z);
+    }
+    hs_test(gap < body && gap <= lowest && lowest - gap < 0.01,
+            "flagellum pointing down: gap %.4f below the body's %.4f, at most 0.01 under the lowest node %.4f",
+            gap, body, lowest);
+    hs_dynamics_free(free_d);
+    hs_dynamics_free(wall_d);
+    hs_swimmer_free(s);
+    return hs_test_summary();
+}
