@@ -41,7 +41,8 @@ add_library(hookswim_core STATIC
   src/core/swimmer.c
   src/core/dynamics.c
   src/core/steady.c
-  src/core/stepper.c)
+  src/core/stepper.c
+  src/core/outcome.c)
 target_include_directories(hookswim_core PUBLIC include)
 target_link_libraries(hookswim_core PUBLIC PkgConfig::LAPACKE PkgConfig::OPENBLAS m)
 
