@@ -4,29 +4,10 @@
 #include "hookswim/bem.h"
 #include "hookswim/mesh.h"
 #include "test_util.h"
+#include "wall_series.h"
 
 #include <math.h>
 #include <stdio.h>
-
-static double brenner(double h)
-{
-    double al = acosh(h), s = 0;
-    for (int n = 1; n < 200; n++) {
-        double t = n * (n + 1.0) / ((2 * n - 1.0) * (2 * n + 3.0)) *
-                   ((2 * sinh((2 * n + 1) * al) + (2 * n + 1) * sinh(2 * al)) /
-                        (4 * pow(sinh((n + 0.5) * al), 2) - pow((2 * n + 1) * sinh(al), 2)) - 1);
-        s += t;
-        if (fabs(t) < 1e-16 * fabs(s)) break;
-    }
-    return 4.0 / 3.0 * sinh(al) * s;
-}
-
-static double jeffery(double h)
-{
-    double al = acosh(h), s = 0;
-    for (int n = 1; n < 400; n++) s += pow(1 / sinh(n * al), 3);
-    return pow(sinh(al), 3) * s;
-}
 
 static void wall_resistance(double h, int level, double R[36])
 {
@@ -54,12 +35,12 @@ int main(void)
             wall_resistance(h, L, R);
             int n = hs_mesh_spheroid_nodes(L);
             snprintf(what, sizeof what, "sphere at h/a = %g, normal drag / 6 pi, %d nodes (Brenner)", h, n);
-            hs_test_rel(R[14] / (6 * M_PI), brenner(h), 1e-3, what);
-            err[L - 2] = fabs(R[14] / (6 * M_PI) - brenner(h)) / brenner(h);
+            hs_test_rel(R[14] / (6 * M_PI), hs_brenner(h), 1e-3, what);
+            err[L - 2] = fabs(R[14] / (6 * M_PI) - hs_brenner(h)) / hs_brenner(h);
             snprintf(what, sizeof what, "sphere at h/a = %g, torque about the normal / 8 pi, %d nodes (Jeffery)", h, n);
-            hs_test_rel(R[35] / (8 * M_PI), jeffery(h), 1e-3, what);
+            hs_test_rel(R[35] / (8 * M_PI), hs_jeffery(h), 1e-3, what);
             if (L == 3 && h >= 2.0) {
-                double x = 1 / h, fax = 1 / (1 - 9 * x / 16 + x * x * x / 8 - 45 * pow(x, 4) / 256 - pow(x, 5) / 16);
+                double fax = hs_faxen(h);
                 snprintf(what, sizeof what, "sphere at h/a = %g, parallel drag / 6 pi (Faxen far field)", h);
                 hs_test_rel(R[0] / (6 * M_PI), fax, h >= 4 ? 2e-3 : 1e-2, what);
             }
