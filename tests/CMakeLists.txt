@@ -53,3 +53,7 @@ if(HS_RENDER)
                          "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
   endif()
 endif()
+
+# checkpoints, --resume (bit for bit), SIGTERM, kill -9, near-wall outcomes
+add_test(NAME run_resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_resume.sh $<TARGET_FILE:hookswim>)
+set_tests_properties(run_resume PROPERTIES LABELS e2e TIMEOUT 300)

@@ -56,8 +56,10 @@ check "malformed sweep" 2 "--sweep: expected KEY=START:STOP:STEP" \
     "$exe" steady --sweep hook.stiffness=1:2
 check "sweep of an unknown key" 2 "unknown key 'hook.colour'" \
     "$exe" steady --sweep hook.colour=1:2:0.5
-check "run of the rigid hook" 2 "the time stepper is for hook.model = kirchhoff" \
-    "$exe" run --set hook.model=rigid --out "${TMPDIR:-/tmp}/hs_cli_run_rigid"
+check "resume with a scene file" 2 "no scene file is taken" \
+    "$exe" run --resume "${TMPDIR:-/tmp}/hs_cli_resume" scene.ini
+check "initial.angle out of range" 2 "initial.angle" \
+    "$exe" run --set wall.enabled=1 --set initial.angle=100
 check "bad vector value" 2 "initial.force = '1, 2': expected 3 numbers" \
     "$exe" run --set "initial.force=1, 2"
 # and good input works

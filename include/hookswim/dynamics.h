@@ -122,6 +122,18 @@ int hs_dynamics_hook_unknowns(const hs_dynamics *d);
 /* Seconds spent on the image part so far; returns the number of its assemblies. */
 long hs_dynamics_wall_totals(const hs_dynamics *d, double *seconds);
 
+/* The linear solver.  hs_dynamics_rates factorises the system and keeps the factors;
+ * later calls whose matrix is close (the Newton iterations and Jacobian columns of one
+ * time step) solve by iterative refinement with them, a few matrix-vector products
+ * instead of a factorisation, to 1e-11; a matrix too far from the factorised one is
+ * factorised afresh.  hs_dynamics_renew_solver forgets the factors (the stepper calls
+ * it at every step, so that a step's numbers do not depend on the steps before it:
+ * resumed runs repeat uninterrupted ones bit for bit). */
+void hs_dynamics_renew_solver(hs_dynamics *d);
+
+/* Factorisations so far; *refined: solves by refinement. */
+long hs_dynamics_solver_counts(const hs_dynamics *d, long *refined);
+
 /* Changes the hook's length (abar), relative stiffness k^H and Gamma without rebuilding
  * the meshes: the flagellum and body do not depend on them. */
 hs_status hs_dynamics_set_hook(hs_dynamics *d, double length, double stiffness, double gamma,

@@ -80,8 +80,9 @@ typedef struct hs_stepper_opts {
     hs_scheme scheme;
     double dt;        /* tau-bar */
     double duration;  /* tau-bar */
-    double tol;       /* Newton: converged when the update of the hook state is below
-                       * tol times its scale (steady.h's scales) */
+    double tol;       /* Newton: converged when the full update of the hook state is
+                       * below tol times its scale (dynamics.h's scales); 1e-5 moves psi and
+                       * x^B by ~2e-6 from 1e-7 near a wall, with two thirds of the solves */
     int max_newton;   /* iterations per step before the step fails */
 } hs_stepper_opts;
 

@@ -389,7 +389,22 @@ int hs_cmd_run(int argc, char **argv)
         double x0[3] = {sc.initial.position[0], sc.initial.position[1], sc.initial.position[2]}, Q0[9];
         if (o.wall) x0[2] = sc.initial.height;
         initial_orientation(&sc, Q0);
-        if (initial_hook(&sc, s, &o, &h, &err) || hs_state_init(d, x0, Q0, &h, &state, &err)) {
+        if (initial_hook(&sc, s, &o, &h, &err)) {
+            rc = hs_cli_fail(&sc, &err);
+            goto end;
+        }
+        if (o.wall) { /* the swimmer must start clear of the wall */
+            hs_hook_pose p0;
+            double gap0 = hs_dynamics_pose(d, &h, &p0, NULL, &err) ? NAN : hs_dynamics_wall_gap(d, x0, Q0, &p0);
+            if (!(gap0 > sc.run.collide_gap)) {
+                fprintf(stderr, "hookswim: %s: at t = 0 the swimmer's gap to the wall is %.4g abar, not above "
+                        "run.collide_gap = %g: raise initial.height (%g) or change initial.angle (%g degrees)\n",
+                        sc.source, gap0, sc.run.collide_gap, sc.initial.height, sc.initial.angle);
+                rc = HS_EXIT_INPUT;
+                goto end;
+            }
+        }
+        if (hs_state_init(d, x0, Q0, &h, &state, &err)) {
             rc = hs_cli_fail(&sc, &err);
             goto end;
         }
@@ -491,6 +506,9 @@ int hs_cmd_run(int argc, char **argv)
     cJSON_AddNumberToObject(tm, "rod_seconds", tt[0]);
     cJSON_AddNumberToObject(tm, "assembly_seconds", tt[1]);
     cJSON_AddNumberToObject(tm, "lu_solve_seconds", tt[2]);
+    long refined, factorised = hs_dynamics_solver_counts(d, &refined);
+    cJSON_AddNumberToObject(tm, "factorisations", (double)factorised);
+    cJSON_AddNumberToObject(tm, "refined_solves", (double)refined);
     cJSON_AddNumberToObject(tm, "wall_image_assemblies", (double)img);
     cJSON_AddNumberToObject(tm, "wall_image_seconds", img_s);
     int steps_here = state.step - (a.resume ? ck.state.step : 0);

@@ -4,6 +4,8 @@
 #include "hookswim/rod.h"
 #include "hookswim/vec3.h"
 
+#include <cblas.h>
+#include <lapacke.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -27,6 +29,11 @@ struct hs_dynamics {
     hs_mesh lab;     /* the mesh placed in the lab frame, for the wall's image part */
     double *Aimg;    /* 3N x 3N: the image part in the body frame (NULL without a wall) */
     int have_img;    /* Aimg holds the image part of a placed pose */
+    double *LU;      /* n x n: LU factors of the system at the last factorisation */
+    int *ipiv;
+    int lu_n;        /* its size; 0: none (factorise at the next solve) */
+    double *x0, *res; /* refinement work space */
+    long factorisations, refinements;
     double timing[4];
     double total[4]; /* sums of timing over all calls (the fourth: image part) */
     long calls, img_calls;
@@ -52,6 +59,10 @@ void hs_dynamics_free(hs_dynamics *d)
     free(d->w);
     free(d->mom);
     free(d->Aimg);
+    free(d->LU);
+    free(d->ipiv);
+    free(d->x0);
+    free(d->res);
     hs_mesh_clear(&d->lab);
     free(d);
 }
@@ -173,7 +184,12 @@ hs_status hs_dynamics_create(const hs_swimmer *s, const hs_bem_opts *o, hs_dynam
     d->rhs = malloc(sizeof(double) * n);
     d->w = malloc(sizeof(double) * N);
     d->mom = malloc(sizeof(double) * 3 * N);
-    if (!d->yflag || !d->cflag || !d->A || !d->rhs || !d->w || !d->mom) {
+    d->LU = malloc(sizeof(double) * (size_t)n * n);
+    d->ipiv = malloc(sizeof(int) * n);
+    d->x0 = malloc(sizeof(double) * n);
+    d->res = malloc(sizeof(double) * n);
+    if (!d->yflag || !d->cflag || !d->A || !d->rhs || !d->w || !d->mom || !d->LU || !d->ipiv || !d->x0 ||
+        !d->res) {
         st = hs_error_set(err, HS_ENOMEM, "dynamics: out of memory for %d nodes", N);
         goto fail;
     }
@@ -310,6 +326,59 @@ static hs_status fill_matrix(hs_dynamics *d, const hs_hook_pose *p, double *A, i
     return HS_OK;
 }
 
+void hs_dynamics_renew_solver(hs_dynamics *d) { d->lu_n = 0; }
+
+long hs_dynamics_solver_counts(const hs_dynamics *d, long *refined)
+{
+    *refined = d->refinements;
+    return d->factorisations;
+}
+
+static double max_abs(const double *v, int n)
+{
+    double m = 0;
+    for (int i = 0; i < n; i++) m = fmax(m, fabs(v[i]));
+    return m;
+}
+
+/* Solves A x = rhs (in place in d->rhs).  With factors of an earlier, nearby matrix it
+ * refines x <- x + LU^-1 (rhs - A x) until the correction is below 1e-11 of x (max
+ * norms; at most 8 times); where that does not converge (a correction more than half
+ * the one before) it factorises A afresh and keeps the factors for the next solves. */
+static hs_status solve_system(hs_dynamics *d, int n, hs_error *err)
+{
+    double *A = d->A, *b = d->rhs, *x = d->x0, *r = d->res;
+    if (d->lu_n == n) {
+        memcpy(r, b, sizeof(double) * n);
+        memset(x, 0, sizeof(double) * n);
+        double last = INFINITY;
+        for (int k = 0; k < 8; k++) {
+            if (LAPACKE_dgetrs(LAPACK_COL_MAJOR, 'N', n, 1, d->LU, n, d->ipiv, r, n)) break;
+            for (int i = 0; i < n; i++) x[i] += r[i];
+            double dx = max_abs(r, n), xn = max_abs(x, n);
+            if (dx <= 1e-11 * xn) {
+                memcpy(b, x, sizeof(double) * n);
+                d->refinements++;
+                return HS_OK;
+            }
+            if (k > 0 && dx > 0.5 * last) break; /* too far from the factorised matrix */
+            last = dx;
+            memcpy(r, b, sizeof(double) * n); /* r = b - A x */
+            cblas_dgemv(CblasColMajor, CblasNoTrans, n, n, -1.0, A, n, x, 1, 1.0, r, 1);
+        }
+    }
+    memcpy(d->LU, A, sizeof(double) * (size_t)n * n);
+    if (LAPACKE_dgetrf(LAPACK_COL_MAJOR, n, n, d->LU, n, d->ipiv)) {
+        d->lu_n = 0;
+        return hs_error_set(err, HS_ESING, "dynamics: singular system (%d unknowns)", n);
+    }
+    d->lu_n = n;
+    d->factorisations++;
+    if (LAPACKE_dgetrs(LAPACK_COL_MAJOR, 'N', n, 1, d->LU, n, d->ipiv, b, n))
+        return hs_error_set(err, HS_ESING, "dynamics: solve failed (%d unknowns)", n);
+    return HS_OK;
+}
+
 /* The rows and columns of rigid motion: -U + x ^ Omega at every node (Omega x x =
  * -[x]_x Omega), and the force and torque (about x^B) balance rows of the nodes from j0
  * to j1 at row r0. */
@@ -371,7 +440,7 @@ static hs_status rigid_rates(hs_dynamics *d, const hs_hook_state *h, hs_rates *r
     memset(d->rhs, 0, sizeof(double) * n);
     d->rhs[cM] = d->s->p.motor_torque;
     double t2 = now();
-    if ((st = hs_bem_solve(n, 1, A, n, d->rhs, n, err))) return st;
+    if ((st = solve_system(d, n, err))) return st;
     memset(r, 0, sizeof *r);
     for (int a = 0; a < 3; a++) {
         r->U[a] = HS_TAU_BAR * d->rhs[cU + a];
@@ -439,7 +508,7 @@ hs_status hs_dynamics_rates(hs_dynamics *d, const hs_hook_state *h, hs_rates *r,
         d->rhs[cZ + 3 + a] = -mv[a];
     }
     double t2 = now();
-    if ((st = hs_bem_solve(n, 1, A, n, d->rhs, n, err))) return st;
+    if ((st = solve_system(d, n, err))) return st;
     const double *x = d->rhs;
     for (int a = 0; a < 3; a++) {
         r->U[a] = HS_TAU_BAR * x[cU + a];
@@ -500,6 +569,7 @@ hs_status hs_dynamics_set_wall_pose(hs_dynamics *d, const double xB[3], const do
         hs_v3_add(C, C, xB);
     }
     d->have_img = 0;
+    d->lu_n = 0; /* the matrix changes: factorise afresh */
     memset(d->Aimg, 0, sizeof(double) * 9 * (size_t)N * N);
     if ((st = hs_bem_assemble_image(&d->lab, &d->o.layer, d->Aimg, 3 * N, err))) return st;
     rotate_blocks(d->Aimg, N, Q);

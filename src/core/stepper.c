@@ -9,7 +9,7 @@
 
 hs_stepper_opts hs_stepper_opts_default(void)
 {
-    return (hs_stepper_opts){.dt = 0.005, .duration = 1.0, .tol = 1e-7, .max_newton = 12,
+    return (hs_stepper_opts){.dt = 0.005, .duration = 1.0, .tol = 1e-5, .max_newton = 12,
                               .scheme = HS_SCHEME_BDF2};
 }
 
@@ -135,6 +135,7 @@ hs_status hs_run(hs_dynamics *d, hs_state *s, const hs_stepper_opts *o, hs_obser
         const double phi = s->h.phi + dt * s->r.omega_M;
         const int mode = o->scheme == HS_SCHEME_EULER ? STEP_PAPER
                          : (M->have_prev && fabs(M->dtprev - dt) <= 1e-12 * dt) ? STEP_BDF2 : STEP_EULER;
+        hs_dynamics_renew_solver(d); /* each step factorises once, whatever came before */
         if (hs_dynamics_wall(d)) { /* the image part at the predicted end of the step */
             double xp[3], Qp[9];
             predict_pose(s, dt, xp, Qp);
@@ -174,6 +175,7 @@ hs_status hs_run(hs_dynamics *d, hs_state *s, const hs_stepper_opts *o, hs_obser
             double gn = 0;
             for (int k = 0; k < 5; k++) gn += (G[k] / sc[k]) * (G[k] / sc[k]);
             double lam = upd > 0.2 ? 0.2 / upd : 1.0;
+            const int small = upd < o->tol; /* the full Newton update is below the tolerance */
             int ok = 0;
             for (int ls = 0; ls < 12 && !ok; ls++, lam *= 0.5) {
                 double zt[5], ft[5], Gt[5];
@@ -185,7 +187,7 @@ hs_status hs_run(hs_dynamics *d, hs_state *s, const hs_stepper_opts *o, hs_obser
                 residual(zt, z0, M->zprev, mode, f0, ft, dt, Gt);
                 double gt = 0;
                 for (int k = 0; k < 5; k++) gt += (Gt[k] / sc[k]) * (Gt[k] / sc[k]);
-                if (gt < gn || lam * upd < o->tol) {
+                if (gt < gn || small) {
                     /* Broyden's update of the rate Jacobian from the secant just taken */
                     double dzz = 0, sdz[5], res5[5];
                     for (int k = 0; k < 5; k++) {
@@ -214,8 +216,7 @@ hs_status hs_run(hs_dynamics *d, hs_state *s, const hs_stepper_opts *o, hs_obser
                 }
                 break;
             }
-            upd *= lam * 2; /* the step taken */
-            if (upd < o->tol) {
+            if (small) { /* converged: the last full update was below the tolerance */
                 converged = 1;
                 it++;
                 break;

@@ -1,0 +1,104 @@
+#!/usr/bin/env bash
+# End to end: a run above the wall stopped by SIGTERM ends cleanly (status interrupted,
+# every file complete and readable, a checkpoint), and `run --resume DIR` then gives the
+# uninterrupted run's trajectory byte for byte; after kill -9 the files still parse, at
+# most one checkpoint interval is lost and the resumed run is again identical; a run
+# pointed at the wall ends collided, one pointed away ends escaped; bad --resume input
+# exits 2.  Both hook models.  Usage: run_resume.sh HOOKSWIM
+set -u
+exe=$1
+export OPENBLAS_NUM_THREADS=1
+pass=0
+fail=0
+ok() { echo "PASS: $*"; pass=$((pass + 1)); }
+bad() { echo "FAIL: $*"; fail=$((fail + 1)); }
+field() { python3 -c "import json,sys;print(json.load(open(sys.argv[1]))[sys.argv[2]])" "$1" "$2" 2>/dev/null; }
+rows_ok() { # every row of the CSV has the header's number of fields
+    python3 -c "
+import sys
+L=open(sys.argv[1]).read().split('\n')
+assert L[-1]=='' and len(L)>2
+n=len(L[0].split(','))
+assert all(len(r.split(','))==n for r in L[1:-1])
+print(len(L)-2)" "$1" 2>/dev/null
+}
+wall=(--set wall.enabled=1 --set mesh.nodes=300 --set initial.height=1.6 --set initial.angle=5)
+
+for model in rigid kirchhoff; do
+    if [ $model = rigid ]; then dur=1.2; kill_after=3; else dur=0.6; kill_after=6; fi
+    base=(--set hook.model=$model --set time.duration=$dur "${wall[@]}")
+    [ $model = kirchhoff ] && base+=(--set initial.hook=steady)
+    rm -rf rr_full_$model rr_term_$model rr_kill_$model
+    "$exe" run "${base[@]}" --out rr_full_$model 2>/dev/null
+    [ "$(field rr_full_$model/summary.json status)" = completed ] && ok "$model: uninterrupted run completed" ||
+        bad "$model: uninterrupted run: $(field rr_full_$model/summary.json status)"
+
+    # SIGTERM part-way
+    "$exe" run "${base[@]}" --out rr_term_$model 2>/dev/null &
+    pid=$!
+    sleep $kill_after
+    kill -TERM $pid
+    wait $pid
+    rc=$?
+    st=$(field rr_term_$model/summary.json status)
+    n=$(rows_ok rr_term_$model/trajectory.csv)
+    if [ $rc = 0 ] && [ "$st" = interrupted ] && [ -n "$n" ] && [ -f rr_term_$model/checkpoint ] &&
+       [ ! -e rr_term_$model/checkpoint.tmp ]; then
+        ok "$model: SIGTERM: exit 0, status interrupted, $n whole rows, a checkpoint"
+    else
+        bad "$model: SIGTERM: exit $rc, status '$st', rows '$n'"
+    fi
+    "$exe" run --resume rr_term_$model 2>/dev/null
+    if cmp -s rr_full_$model/trajectory.csv rr_term_$model/trajectory.csv; then
+        ok "$model: resumed after SIGTERM = uninterrupted, byte for byte ($(rows_ok rr_term_$model/trajectory.csv) rows)"
+    else
+        bad "$model: resumed after SIGTERM differs from the uninterrupted run"
+    fi
+
+    # kill -9 with a checkpoint every second
+    "$exe" run "${base[@]}" --set run.checkpoint_every=1 --out rr_kill_$model 2>/dev/null &
+    pid=$!
+    sleep $kill_after
+    kill -KILL $pid
+    wait $pid 2>/dev/null
+    n=$(rows_ok rr_kill_$model/trajectory.csv)
+    ck=$(python3 -c "
+import sys
+L=open(sys.argv[1]).read().split('\n')
+assert L[0].startswith('hookswim-checkpoint') and 'end' in L
+print([l.split()[1] for l in L if l.startswith('t ')][0])" rr_kill_$model/checkpoint 2>/dev/null)
+    [ -n "$n" ] && [ -n "$ck" ] && ok "$model: kill -9: $n whole rows, a whole checkpoint (t = $ck)" ||
+        bad "$model: kill -9: rows '$n', checkpoint '$ck'"
+    "$exe" run --resume rr_kill_$model 2>/dev/null
+    cmp -s rr_full_$model/trajectory.csv rr_kill_$model/trajectory.csv &&
+        ok "$model: resumed after kill -9 = uninterrupted, byte for byte" ||
+        bad "$model: resumed after kill -9 differs from the uninterrupted run"
+done
+
+# outcomes: heading into the wall, and away from it (rigid hook, coarse mesh)
+rm -rf rr_hit rr_away
+"$exe" run --set hook.model=rigid "${wall[@]}" --set initial.height=2.2 --set initial.angle=30 \
+    --set run.collide_gap=0.05 --set time.duration=5 --out rr_hit 2>/dev/null
+o=$(field rr_hit/summary.json outcome)
+[ "$o" = collided ] && ok "heading into the wall: collided at t = $(field rr_hit/summary.json t_end)" ||
+    bad "heading into the wall: outcome '$o'"
+"$exe" run --set hook.model=rigid "${wall[@]}" --set initial.height=6 --set initial.angle=-30 --set run.escape_height=7 \
+    --set time.duration=5 --out rr_away 2>/dev/null
+o=$(field rr_away/summary.json outcome)
+[ "$o" = escaped ] && ok "heading away: escaped at t = $(field rr_away/summary.json t_end)" ||
+    bad "heading away: outcome '$o'"
+
+# bad input
+out=$("$exe" run --set wall.enabled=1 --set initial.height=1.2 --set initial.angle=40 --out rr_in 2>&1)
+[ $? = 2 ] && echo "$out" | grep -q "raise initial.height" && ok "starting through the wall: exit 2 ($out)" ||
+    bad "starting through the wall: $out"
+out=$("$exe" run --resume no_such_dir 2>&1)
+[ $? = 2 ] && echo "$out" | grep -q "no_such_dir" && ok "--resume of a missing directory: exit 2, named" ||
+    bad "--resume missing: $out"
+mkdir -p rr_bad && cp rr_full_rigid/scene.ini rr_bad/ && cp rr_full_rigid/trajectory.csv rr_bad/ &&
+    head -c 200 rr_full_rigid/checkpoint > rr_bad/checkpoint
+out=$("$exe" run --resume rr_bad 2>&1)
+[ $? = 2 ] && echo "$out" | grep -q "checkpoint" && ok "--resume of a cut checkpoint: exit 2 ($out)" ||
+    bad "--resume cut checkpoint: $out"
+echo "$pass passed, $fail failed"
+[ $fail = 0 ]
