@@ -343,16 +343,18 @@ static double max_abs(const double *v, int n)
 
 /* Solves A x = rhs (in place in d->rhs).  With factors of an earlier, nearby matrix it
  * refines x <- x + LU^-1 (rhs - A x) until the correction is below 1e-11 of x (max
- * norms; at most 8 times); where that does not converge (a correction more than half
- * the one before) it factorises A afresh and keeps the factors for the next solves. */
+ * norms; at most 12 times, about the cost of one factorisation); where it does not get
+ * there, or a correction grows, it factorises A afresh and keeps the factors for the
+ * next solves. */
 static hs_status solve_system(hs_dynamics *d, int n, hs_error *err)
 {
     double *A = d->A, *b = d->rhs, *x = d->x0, *r = d->res;
     if (d->lu_n == n) {
+        const int max_it = 12; /* about the cost of a factorisation */
         memcpy(r, b, sizeof(double) * n);
         memset(x, 0, sizeof(double) * n);
         double last = INFINITY;
-        for (int k = 0; k < 8; k++) {
+        for (int k = 0; k < max_it; k++) {
             if (LAPACKE_dgetrs(LAPACK_COL_MAJOR, 'N', n, 1, d->LU, n, d->ipiv, r, n)) break;
             for (int i = 0; i < n; i++) x[i] += r[i];
             double dx = max_abs(r, n), xn = max_abs(x, n);
@@ -361,7 +363,7 @@ static hs_status solve_system(hs_dynamics *d, int n, hs_error *err)
                 d->refinements++;
                 return HS_OK;
             }
-            if (k > 0 && dx > 0.5 * last) break; /* too far from the factorised matrix */
+            if (k > 0 && dx >= last) break; /* diverging: too far from the factorised matrix */
             last = dx;
             memcpy(r, b, sizeof(double) * n); /* r = b - A x */
             cblas_dgemv(CblasColMajor, CblasNoTrans, n, n, -1.0, A, n, x, 1, 1.0, r, 1);

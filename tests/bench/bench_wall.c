@@ -1,0 +1,118 @@
+/* bench_wall - seconds of computing per motor revolution above the wall (shape A, default
+ * resolution, dt = 0.01 tau, x^B at 1.2 abar, body axis level), for the rigid hook and
+ * the elastic hook (k^H = 1, from the free steady state), after one revolution of
+ * settling, on one core and on two; with the breakdown: the wall's image part, the
+ * other assembly, the linear solves, solves and factorisations per step, Newton
+ * iterations per step.  A benchmark: it prints figures, it asserts nothing.
+ * Usage: bench_wall [REVOLUTIONS] */
+#include "hookswim/steady.h"
+#include "hookswim/stepper.h"
+
+#include <dlfcn.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <time.h>
+
+static double now(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+
+static void threads(int n)
+{
+    void (*set)(int) = (void (*)(int))(uintptr_t)dlsym(RTLD_DEFAULT, "openblas_set_num_threads");
+    if (set) set(n);
+}
+
+static int count_newton(const hs_state *s, void *user)
+{
+    *(long *)user += s->newton;
+    return 0;
+}
+
+typedef struct counts {
+    double img, tot[3];
+    long solves, factor, refined;
+} counts;
+
+static void read_counts(const hs_dynamics *d, counts *c)
+{
+    hs_dynamics_wall_totals(d, &c->img);
+    c->solves = hs_dynamics_totals(d, c->tot);
+    c->factor = hs_dynamics_solver_counts(d, &c->refined);
+}
+
+int main(int argc, char **argv)
+{
+    double revs = argc > 1 ? atof(argv[1]) : 1.0;
+    hs_error err;
+    printf("hookswim near-wall benchmark: shape A, x^B at 1.2 abar, dt = 0.01 tau, BDF2, %.2g revolutions "
+           "after one of settling\n\n", revs);
+    printf("%-10s %7s %8s %7s %7s %7s %9s %9s %9s\n", "hook", "threads", "s/rev", "image%", "asm%", "solve%",
+           "solves/st", "factor/st", "newton/st");
+    for (int model = 0; model < 2; model++) {
+        hs_swimmer_params p;
+        hs_swimmer_params_preset(&p, 'A');
+        p.hook_model = model ? HS_HOOK_KIRCHHOFF : HS_HOOK_RIGID;
+        hs_swimmer *s;
+        hs_dynamics *d, *fd;
+        hs_bem_opts o = hs_bem_opts_default(), ow = o;
+        ow.wall = 1;
+        if (hs_swimmer_create(&p, &s, &err) || hs_dynamics_create(s, &o, &fd, &err) ||
+            hs_dynamics_create(s, &ow, &d, &err)) {
+            fprintf(stderr, "bench_wall: %s\n", err.msg);
+            return 1;
+        }
+        hs_hook_state h = {{0, 0, 0}, {0, 0, -1}, 0};
+        double omega = 40;
+        if (model) {
+            hs_steady ss;
+            hs_steady_opts so = hs_steady_opts_default();
+            const hs_hook_state guess = hs_steady_default_guess();
+            if (hs_steady_solve(fd, &guess, &so, &ss, &err)) {
+                fprintf(stderr, "bench_wall: %s\n", err.msg);
+                return 1;
+            }
+            h = ss.h;
+            omega = ss.r.omega_M;
+        }
+        for (int th = 1; th <= 2; th++) {
+            threads(th);
+            const double x0[3] = {0, 0, 1.2}, Q0[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+            hs_state st;
+            hs_stepper_opts so2 = hs_stepper_opts_default();
+            so2.dt = 0.01;
+            so2.duration = 2 * M_PI / omega; /* settling */
+            long newton = 0;
+            if (hs_state_init(d, x0, Q0, &h, &st, &err) || hs_run(d, &st, &so2, NULL, NULL, &err)) {
+                fprintf(stderr, "bench_wall: %s\n", err.msg);
+                return 1;
+            }
+            counts c0, c1;
+            read_counts(d, &c0);
+            int step0 = st.step;
+            double phi0 = st.h.phi, w0 = now();
+            so2.duration = st.t + revs * 2 * M_PI / omega;
+            if (hs_run(d, &st, &so2, count_newton, &newton, &err)) {
+                fprintf(stderr, "bench_wall: %s\n", err.msg);
+                return 1;
+            }
+            double wall = now() - w0, done = (st.h.phi - phi0) / (2 * M_PI);
+            read_counts(d, &c1);
+            int steps = st.step - step0;
+            double img = c1.img - c0.img, as = c1.tot[1] - c0.tot[1], so = c1.tot[2] - c0.tot[2];
+            printf("%-10s %7d %8.2f %6.1f%% %6.1f%% %6.1f%% %9.2f %9.2f %9.2f\n", model ? "kirchhoff" : "rigid", th,
+                   wall / done, 100 * img / wall, 100 * as / wall, 100 * so / wall,
+                   (double)(c1.solves - c0.solves) / steps, (double)(c1.factor - c0.factor) / steps,
+                   (double)newton / steps);
+        }
+        hs_dynamics_free(d);
+        hs_dynamics_free(fd);
+        hs_swimmer_free(s);
+    }
+    return 0;
+}
