@@ -4,6 +4,7 @@
  * swimmer is (which checks the lab-to-body turn of the image part); the gap is the
  * spheroid's exact lowest point when the flagellum is higher. */
 #include "hookswim/dynamics.h"
+#include "hookswim/stepper.h"
 #include "hookswim/vec3.h"
 #include "test_util.h"
 
@@ -149,6 +150,38 @@ int main(void)
     hs_test(gap < body && gap <= lowest && lowest - gap < 0.01,
             "flagellum pointing down: gap %.4f below the body's %.4f, at most 0.01 under the lowest node %.4f",
             gap, body, lowest);
+    /* 5. the predictor-corrector stepper is second order near the wall: the rigid hook
+     * from a tilted start, x^B and e^B at t = 0.3 for dt = 0.02, 0.01, 0.005 against
+     * dt = 0.0025 */
+    double ref[6], errs[3];
+    const double dts[4] = {0.0025, 0.02, 0.01, 0.005};
+    for (int k = 0; k < 4; k++) {
+        double Q0[9];
+        const double x0[3] = {0, 0, 1.3};
+        orientation(0.15, 0, Q0);
+        hs_state st;
+        hs_stepper_opts so = hs_stepper_opts_default();
+        so.dt = dts[k];
+        so.duration = 0.3;
+        if (hs_state_init(wall_d, x0, Q0, &h0, &st, &err) || hs_run(wall_d, &st, &so, NULL, NULL, &err)) {
+            printf("error: %s\n", err.msg);
+            return 1;
+        }
+        const double v[6] = {st.x[0], st.x[1], st.x[2], st.Q[0], st.Q[3], st.Q[6]};
+        if (k == 0) {
+            memcpy(ref, v, sizeof ref);
+            continue;
+        }
+        errs[k - 1] = 0;
+        for (int a = 0; a < 6; a++) errs[k - 1] = fmax(errs[k - 1], fabs(v[a] - ref[a]));
+        printf("dt = %g: max error of x^B, e^B at t = 0.3: %.3e\n", dts[k], errs[k - 1]);
+    }
+    /* over a quartering of dt a second-order scheme gains 16 (a first-order one 4); the
+     * single halvings scatter about 4 (the phase of the flagellum at the sampled time) */
+    double order = log2(errs[0] / errs[2]) / 2;
+    hs_test(order > 1.8, "near the wall the stepper is second order: errors %.2e, %.2e, %.2e, observed order %.2f",
+            errs[0], errs[1], errs[2], order);
+
     hs_dynamics_free(free_d);
     hs_dynamics_free(wall_d);
     hs_swimmer_free(s);

@@ -47,6 +47,7 @@ typedef struct hs_movie_opts {
     hs_gl_backend gl;
     int path;                /* draw the path of x^B so far */
     int overlay;             /* the line of text: t, k^H, psi */
+    int wall;                /* the run is above the wall z = 0: draw it, its shadow and h */
     double t_end;            /* > 0: no movie frame at or after t_end (the run's duration,
                               * so that the movie lasts t_end / time_per_second seconds) */
     const char *movie_path;  /* MP4 to write, or NULL; written as movie_path.part and renamed

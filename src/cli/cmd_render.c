@@ -33,6 +33,7 @@ void hs_cli_movie_opts(const hs_scene *sc, hs_movie_opts *mo)
     mo->gl = (hs_gl_backend)sc->render.gl;
     mo->path = sc->render.path;
     mo->overlay = sc->render.overlay;
+    mo->wall = sc->wall.enabled;
 }
 
 static volatile sig_atomic_t stop_signal;
@@ -218,10 +219,6 @@ int hs_cmd_render(int argc, char **argv)
     if (hs_scene_load(&sc, scene_path, a.sets, a.n_sets, &err)) {
         fprintf(stderr, "hookswim: %s\n", err.msg);
         return err.status == HS_EINPUT ? HS_EXIT_INPUT : HS_EXIT_COMPUTE;
-    }
-    if (sc.swimmer.hook_model != HS_HOOK_KIRCHHOFF) {
-        fprintf(stderr, "hookswim: %s: hook.model = rigid: runs are of the kirchhoff hook\n", scene_path);
-        return HS_EXIT_INPUT;
     }
     traj tr = {0};
     hs_swimmer *s = NULL;

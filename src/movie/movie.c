@@ -305,11 +305,12 @@ static hs_status draw(hs_movie *m, const hs_movie_sample *s, hs_error *err)
         f.path = m->path;
         f.n_path = m->n_path + 1;
     }
-    f.wall = 0;
+    f.wall = m->o.wall;
     f.time = s->t;
-    f.hook_stiffness = hs_dynamics_hook_stiffness(m->d);
+    /* the rigid hook has no k^H (NAN: not shown) */
+    f.hook_stiffness = m->s->p.hook_model == HS_HOOK_RIGID ? NAN : hs_dynamics_hook_stiffness(m->d);
     f.psi = pose.psi;
-    f.height = NAN; /* unbounded fluid */
+    f.height = m->o.wall ? s->x[2] : NAN; /* NAN: unbounded fluid */
     if (!m->cam_fixed) {
         /* the first frame sets the distance (no zoom pumping as the flagellum turns), and
          * for the fixed camera the whole view */
