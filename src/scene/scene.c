@@ -165,7 +165,7 @@ void hs_scene_default(hs_scene *sc)
     sc->run.checkpoint_every = 300;
     sc->run.collide_gap = 0.01;
     sc->run.escape_height = 6.0;
-    sc->run.settle_windows = 20;
+    sc->run.settle_windows = 100;
     sc->run.settle_h = 2e-3;
     sc->run.settle_psi = 2e-3;
     sc->run.settle_after = 0;
