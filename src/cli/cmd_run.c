@@ -430,6 +430,9 @@ int hs_cmd_run(int argc, char **argv)
     double c0 = (double)clock() / CLOCKS_PER_SEC;
     const double x0[3] = {state.x[0], state.x[1], state.x[2]};
     hs_status st = log.verdict == HS_OUTCOME_RUNNING ? hs_run(d, &state, &so, observe, &log, &err) : HS_OK;
+    /* the last state, whatever ended the run (before the verdict "undecided", so that a
+     * resumed run with a longer time.duration goes on deciding) */
+    write_checkpoint(&log);
     if (!st && log.detect && log.verdict == HS_OUTCOME_RUNNING && !stop_requested && !log.io_error &&
         state.t >= so.duration * (1 - 1e-12))
         log.verdict = hs_outcome_finish(&log.outcome);
@@ -439,7 +442,6 @@ int hs_cmd_run(int argc, char **argv)
         log.verdict = HS_OUTCOME_COLLIDED;
         st = HS_OK;
     }
-    write_checkpoint(&log); /* the last state, whatever ended the run */
     double cpu = (double)clock() / CLOCKS_PER_SEC - c0, wall = wall_now() - log.t_start;
     sigaction(SIGINT, &old_int, NULL);
     sigaction(SIGTERM, &old_term, NULL);
