@@ -121,5 +121,15 @@ mkdir -p rr_bad && cp rr_full_rigid/scene.ini rr_bad/ && cp rr_full_rigid/trajec
 out=$("$exe" run --resume rr_bad 2>&1)
 [ $? = 2 ] && echo "$out" | grep -q "checkpoint" && ok "--resume of a cut checkpoint: exit 2 ($out)" ||
     bad "--resume cut checkpoint: $out"
+sed 's/^Q .*/Q nan 0 0 0 1 0 0 0 1/' rr_full_rigid/checkpoint > rr_bad/checkpoint
+out=$("$exe" run --resume rr_bad 2>&1)
+[ $? = 2 ] && echo "$out" | grep -q "Q" && ok "--resume of a whole checkpoint with a NaN: exit 2 ($out)" ||
+    bad "--resume NaN checkpoint: $out"
+(cat rr_full_rigid/checkpoint | sed -n '1,3p'; cat rr_full_rigid/checkpoint | sed '1d') > rr_bad/checkpoint
+out=$("$exe" run --resume rr_bad 2>&1)
+[ $? = 2 ] && ok "--resume of a checkpoint with a record twice: exit 2 ($out)" || bad "--resume duplicate: $out"
+out=$("$exe" run --resume rr_full_rigid --set hook.model=kirchhoff 2>&1)
+[ $? = 2 ] && echo "$out" | grep -q "only time.duration" && ok "--resume --set of a physics key: exit 2 ($out)" ||
+    bad "--resume --set hook.model: $out"
 echo "$pass passed, $fail failed"
 [ $fail = 0 ]

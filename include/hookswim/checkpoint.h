@@ -15,7 +15,9 @@
  * hs_checkpoint_write writes PATH.tmp, flushes and syncs it, then renames it over PATH:
  * a reader (or a run killed at any moment) finds the previous checkpoint or the new one,
  * whole.  hs_checkpoint_read refuses a file without the closing "end" record, with a
- * record missing or with numbers that do not parse, naming the line.
+ * record missing or twice, or with numbers that do not parse (naming the line), and a
+ * state no run could go on from (numbers not finite, memory flags not 0 or 1, step
+ * sizes not positive, Q not a rotation).
  */
 #ifndef HOOKSWIM_CHECKPOINT_H
 #define HOOKSWIM_CHECKPOINT_H

@@ -1,6 +1,6 @@
-/* dynamics.h - the swimmer with the elastic (Kirchhoff) hook: the coupled system of the
- * boundary integral equation and the hook (paper Eqs. 1, 2, 12-15) with the motor
- * condition m_3^B = -tau^M, in unbounded fluid.
+/* dynamics.h - the swimmer's rates: the coupled system of the boundary integral equation
+ * and the elastic (Kirchhoff) hook (paper Eqs. 1, 2, 12-15) with the motor condition
+ * m_3^B = -tau^M, in unbounded fluid or above a wall; the rigid hook likewise.
  *
  * Everything here is in the body frame of swimmer.h (x^B at the origin, e^B = +x,
  * e^perp = +y).  The hook's frame at the body end is
@@ -75,8 +75,8 @@ typedef struct hs_rates {
 
 typedef struct hs_dynamics hs_dynamics;
 
-/* Builds the meshes and the fixed matrix blocks for swimmer s (any hook.model; the
- * flagellum is the constant-amplitude helix of the Kirchhoff model).  *out is freed with
+/* Builds the meshes and the fixed matrix blocks for swimmer s (either hook.model: the
+ * swimmer's flagellum, with the envelope for the rigid hook).  *out is freed with
  * hs_dynamics_free. */
 hs_status hs_dynamics_create(const hs_swimmer *s, const hs_bem_opts *o, hs_dynamics **out,
                              hs_error *err);
@@ -102,7 +102,7 @@ hs_status hs_dynamics_rates(hs_dynamics *d, const hs_hook_state *h, hs_rates *r,
 
 /* With a wall: places the swimmer at x^B = xB with orientation Q (lab frame, columns
  * e^B, e^perp, e^B x e^perp) and hook state h, and assembles the image part of the
- * matrix there; later hs_dynamics_rates use it.  HS_EINPUT when a node is on or below
+ * matrix there; later hs_dynamics_rates use it.  HS_EWALL when a node is on or below
  * the wall.  Without a wall it does nothing. */
 hs_status hs_dynamics_set_wall_pose(hs_dynamics *d, const double xB[3], const double Q[9],
                                     const hs_hook_state *h, hs_error *err);

@@ -14,7 +14,8 @@ typedef enum hs_status {
     HS_ESING,    /* a linear system was singular */
     HS_EMAXITER, /* an iteration did not converge */
     HS_EIO,      /* reading or writing a file failed */
-    HS_EFAIL     /* any other failed computation */
+    HS_EFAIL,    /* any other failed computation */
+    HS_EWALL     /* the swimmer reached the wall (a node on or below z = 0) */
 } hs_status;
 
 typedef struct hs_error {

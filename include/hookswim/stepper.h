@@ -53,7 +53,9 @@ typedef struct hs_state {
     double x[3];      /* x^B, lab frame, abar */
     double Q[9];      /* body orientation, row-major; columns e^B, e^perp, e^B x e^perp */
     hs_hook_state h;  /* hook state */
-    hs_rates r;       /* rates at this state (body frame) */
+    hs_rates r;       /* rates at this state (body frame; above a wall, with the image part
+                       * of the step's predicted end, which the corrected pose differs from
+                       * by O(dt^3)) */
     hs_hook_pose pose;/* hook and flagellum placed (body frame) */
     int step;         /* steps done */
     double dt;        /* the last step, tau-bar (o->dt unless Newton needed it cut) */
@@ -80,6 +82,8 @@ typedef struct hs_stepper_opts {
     hs_scheme scheme;
     double dt;        /* tau-bar */
     double duration;  /* tau-bar */
+    /* above a wall a step whose predicted pose reaches through it is cut by 4 (down to
+     * dt / 1000); then hs_run returns HS_EWALL */
     double tol;       /* Newton: converged when the full update of the hook state is
                        * below tol times its scale (dynamics.h's scales); 1e-5 moves psi and
                        * x^B by ~2e-6 from 1e-7 near a wall, with two thirds of the solves */

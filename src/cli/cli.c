@@ -80,7 +80,7 @@ int hs_cli_load(const hs_args *a, hs_scene *sc)
 
 int hs_cli_fail(const hs_scene *sc, const hs_error *err)
 {
-    if (err->status == HS_EINPUT) {
+    if (err->status == HS_EINPUT || err->status == HS_EWALL) { /* EWALL here: a set-up through the wall */
         fprintf(stderr, "hookswim: %s: %s\n", sc->source, err->msg);
         return HS_EXIT_INPUT;
     }

@@ -23,7 +23,6 @@
 #include "hookswim/vec3.h"
 
 #include <errno.h>
-#include <fcntl.h>
 #include <math.h>
 #include <signal.h>
 #include <stdio.h>
@@ -64,6 +63,7 @@ typedef struct run_log {
     hs_outcome_kind verdict;
     hs_state last;      /* the last state observed: what a checkpoint saves */
     int have_last;
+    int skip_step;      /* resumed: the checkpoint's state is observed again; skip it */
     double checkpoint_every, last_checkpoint, wall_before;
     int checkpoints;
     hs_status ckpt_st;  /* the first checkpoint failure */
@@ -113,6 +113,10 @@ static void write_checkpoint(run_log *log)
 static int observe(const hs_state *s, void *user)
 {
     run_log *log = user;
+    if (s->step == log->skip_step) { /* a resumed run starting at step 0: that row is written */
+        log->skip_step = -1;
+        return stop_requested;
+    }
     double eB[3] = {s->Q[0], s->Q[3], s->Q[6]}, eP[3] = {s->Q[1], s->Q[4], s->Q[7]};
     double U[3], W[3], eT[3];
     hs_m3_apply(U, s->Q, s->r.U);
@@ -248,6 +252,14 @@ static FILE *reopen_trajectory(const char *path, long bytes)
         return NULL;
     }
     FILE *f = fopen(path, "r+");
+    int last = EOF; /* the checkpoint's length must end a row of this file */
+    if (f && bytes > 0 && !fseek(f, bytes - 1, SEEK_SET)) last = fgetc(f);
+    if (f && last != '\n') {
+        fprintf(stderr, "hookswim: --resume: %s does not end a row at byte %ld of the checkpoint: not this "
+                "run's trajectory\n", path, bytes);
+        fclose(f);
+        return NULL;
+    }
     if (!f || ftruncate(fileno(f), bytes) || fseek(f, 0, SEEK_END)) {
         fprintf(stderr, "hookswim: --resume: %s: %s\n", path, strerror(errno));
         if (f) fclose(f);
@@ -289,6 +301,14 @@ int hs_cmd_run(int argc, char **argv)
     if (a.resume) {
         if (a.scene) return hs_cli_bad("run --resume DIR continues DIR/scene.ini; no scene file is taken, got", a.scene);
         if (a.out) return hs_cli_bad("run --resume DIR writes into DIR; --out is not taken", NULL);
+        /* a continuation changes only how long it runs, how often it saves and how it would
+         * be drawn; anything else would make it another run (the detector's options come
+         * from the checkpoint) */
+        for (int k = 0; k < a.n_sets; k++)
+            if (strncmp(a.sets[k], "time.duration=", 14) && strncmp(a.sets[k], "run.checkpoint_every=", 21) &&
+                strncmp(a.sets[k], "render.", 7))
+                return hs_cli_bad("run --resume: only time.duration, run.checkpoint_every and render.* may "
+                                  "change; not", a.sets[k]);
         snprintf(scene_path, sizeof scene_path, "%s/scene.ini", a.resume);
         snprintf(ckpt_path, sizeof ckpt_path, "%s/checkpoint", a.resume);
         a.scene = scene_path;
@@ -320,7 +340,7 @@ int hs_cmd_run(int argc, char **argv)
     oo.settle_h = sc.run.settle_h;
     oo.settle_psi = sc.run.settle_psi;
     oo.min_time = sc.run.settle_after;
-    run_log log = {.duration = sc.time.duration, .t_start = wall_now(), .dir = dir, .wall = o.wall,
+    run_log log = {.duration = sc.time.duration, .t_start = wall_now(), .dir = dir, .wall = o.wall, .skip_step = -1,
                    .detect = o.wall, .checkpoint_every = sc.run.checkpoint_every,
                    .progress = a.progress || isatty(STDERR_FILENO)};
     log.last_checkpoint = log.t_start;
@@ -332,8 +352,9 @@ int hs_cmd_run(int argc, char **argv)
             return cst == HS_EINPUT || cst == HS_EIO ? HS_EXIT_INPUT : HS_EXIT_COMPUTE;
         }
         if (ck.n_extra != hs_outcome_state_size() || hs_outcome_load(&log.outcome, ck.extra, &err)) {
-            fprintf(stderr, "hookswim: --resume: %s: the outcome detector's state does not fit this build\n",
-                    ckpt_path);
+            fprintf(stderr, "hookswim: --resume: %s: the outcome detector's state (%d numbers, this build "
+                    "takes %d): %s\n", ckpt_path, ck.n_extra, hs_outcome_state_size(),
+                    ck.n_extra != hs_outcome_state_size() ? "wrong size" : err.msg);
             hs_checkpoint_clear(&ck);
             return HS_EXIT_INPUT;
         }
@@ -380,6 +401,8 @@ int hs_cmd_run(int argc, char **argv)
         log.newton_total = ck.newton_total;
         log.last = state;
         log.have_last = 1;
+        log.skip_step = state.step == 0 ? 0 : -1;
+        if (o.wall) log.gap = hs_dynamics_wall_gap(d, state.x, state.Q, &state.pose);
         if (!(csv = reopen_trajectory(path, ck.csv_bytes))) {
             rc = HS_EXIT_INPUT;
             goto end;
@@ -395,7 +418,11 @@ int hs_cmd_run(int argc, char **argv)
         }
         if (o.wall) { /* the swimmer must start clear of the wall */
             hs_hook_pose p0;
-            double gap0 = hs_dynamics_pose(d, &h, &p0, NULL, &err) ? NAN : hs_dynamics_wall_gap(d, x0, Q0, &p0);
+            if (hs_dynamics_pose(d, &h, &p0, NULL, &err)) {
+                rc = hs_cli_fail(&sc, &err);
+                goto end;
+            }
+            double gap0 = hs_dynamics_wall_gap(d, x0, Q0, &p0);
             if (!(gap0 > sc.run.collide_gap)) {
                 fprintf(stderr, "hookswim: %s: at t = 0 the swimmer's gap to the wall is %.4g abar, not above "
                         "run.collide_gap = %g: raise initial.height (%g) or change initial.angle (%g degrees)\n",
@@ -406,6 +433,13 @@ int hs_cmd_run(int argc, char **argv)
         }
         if (hs_state_init(d, x0, Q0, &h, &state, &err)) {
             rc = hs_cli_fail(&sc, &err);
+            goto end;
+        }
+        char old[4200];
+        snprintf(old, sizeof old, "%s/checkpoint", dir);
+        if (remove(old) && errno != ENOENT) { /* an earlier run's: it must not be resumed into this one */
+            fprintf(stderr, "hookswim: cannot remove %s: %s\n", old, strerror(errno));
+            rc = HS_EXIT_COMPUTE;
             goto end;
         }
         if (!(csv = fopen(path, "w"))) {
@@ -421,6 +455,7 @@ int hs_cmd_run(int argc, char **argv)
 #endif
     struct sigaction sa = {0}, old_int, old_term;
     sa.sa_handler = on_signal;
+    sa.sa_flags = SA_RESETHAND; /* a second signal stops at once, like kill -9 */
     sigaction(SIGINT, &sa, &old_int);
     sigaction(SIGTERM, &sa, &old_term);
     hs_stepper_opts so = hs_stepper_opts_default();
@@ -436,10 +471,12 @@ int hs_cmd_run(int argc, char **argv)
     if (!st && log.detect && log.verdict == HS_OUTCOME_RUNNING && !stop_requested && !log.io_error &&
         state.t >= so.duration * (1 - 1e-12))
         log.verdict = hs_outcome_finish(&log.outcome);
-    /* a step whose predicted pose reached through the wall: the swimmer hit it */
-    int hit = st == HS_EINPUT && log.wall && log.gap < 0.1;
+    /* even a cut step's predicted pose reached through the wall: the swimmer hit it */
+    int hit = st == HS_EWALL && log.detect;
+    char hit_msg[sizeof err.msg] = "";
     if (hit) {
         log.verdict = HS_OUTCOME_COLLIDED;
+        snprintf(hit_msg, sizeof hit_msg, "%s", err.msg);
         st = HS_OK;
     }
     double cpu = (double)clock() / CLOCKS_PER_SEC - c0, wall = wall_now() - log.t_start;
@@ -478,7 +515,7 @@ int hs_cmd_run(int argc, char **argv)
     cJSON_AddStringToObject(root, "status", status);
     if (st) cJSON_AddStringToObject(root, "error", err.msg);
     if (log.detect) add_outcome(root, &log);
-    if (hit) cJSON_AddStringToObject(root, "collision", "a step's predicted pose reached through the wall");
+    if (hit) cJSON_AddStringToObject(root, "collision", hit_msg);
     cJSON_AddNumberToObject(root, "t_end", state.t);
     cJSON_AddNumberToObject(root, "steps", state.step);
     cJSON_AddNumberToObject(root, "step_cuts", state.cuts);

@@ -25,7 +25,7 @@ static hs_status check_wall(const hs_mesh *m, const hs_bem_opts *o, hs_error *er
     if (o->wall)
         for (int i = 0; i < m->n_nodes; i++)
             if (!(m->x[3 * i + 2] > 0))
-                return hs_error_set(err, HS_EINPUT,
+                return hs_error_set(err, HS_EWALL,
                                     "bem: node %d is at z = %g, on or below the wall z = 0", i,
                                     m->x[3 * i + 2]);
     return HS_OK;

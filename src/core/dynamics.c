@@ -1,4 +1,5 @@
-/* dynamics.c - the coupled BEM-hook system of the Kirchhoff-hook swimmer. */
+/* dynamics.c - the swimmer's rates: the coupled BEM-hook system (elastic or rigid hook),
+ * the wall's image part per pose, the linear solves. */
 #include "hookswim/dynamics.h"
 
 #include "hookswim/rod.h"

@@ -34,6 +34,7 @@ const char *hs_status_name(hs_status status)
     case HS_EMAXITER: return "no convergence";
     case HS_EIO: return "i/o error";
     case HS_EFAIL: return "computation failed";
+    case HS_EWALL: return "reached the wall";
     }
     return "unknown";
 }

@@ -1,4 +1,5 @@
-/* stepper.c - implicit time stepping of the elastic-hook swimmer. */
+/* stepper.c - time stepping of the swimmer: implicit for the elastic hook, a
+ * predictor-corrector for the pose above a wall. */
 #include "hookswim/stepper.h"
 
 #include "hookswim/vec3.h"
@@ -117,7 +118,8 @@ hs_status hs_run(hs_dynamics *d, hs_state *s, const hs_stepper_opts *o, hs_obser
     double *J = M->J;
     const int nz = hs_dynamics_hook_unknowns(d);
     const double tau = hs_dynamics_swimmer(d)->p.motor_torque;
-    if (!(M->h > 0)) M->h = o->dt; /* the step: o->dt, cut by 4 where Newton fails, doubled back after */
+    /* the step: o->dt, cut by 4 where Newton fails, doubled back after */
+    M->h = M->h > 0 ? fmin(M->h, o->dt) : o->dt;
     if (s->step == 0 && obs && obs(s, user)) return HS_OK;
     while (s->t < o->duration - 1e-12 * o->duration) {
         double dt = fmin(M->h, o->duration - s->t);
@@ -141,6 +143,13 @@ hs_status hs_run(hs_dynamics *d, hs_state *s, const hs_stepper_opts *o, hs_obser
             predict_pose(s, dt, xp, Qp);
             const hs_hook_state hp = {{z[0], z[1], z[2]}, {z[3], z[4], -tau}, phi};
             hs_status st = hs_dynamics_set_wall_pose(d, xp, Qp, &hp, err);
+            if (st == HS_EWALL && dt > 1e-3 * o->dt) { /* predicted through the wall: a shorter step */
+                M->have_prev = 0;
+                M->h = dt / 4;
+                s->cuts++;
+                M->have_jacobian = 0;
+                continue;
+            }
             if (st) return st;
         }
         hs_rates r = s->r;

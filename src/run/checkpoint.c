@@ -2,6 +2,8 @@
 #include "hookswim/checkpoint.h"
 
 #include <errno.h>
+#include <limits.h>
+#include <math.h>
 #include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -97,6 +99,44 @@ void hs_checkpoint_clear(hs_checkpoint *c)
     c->n_extra = 0;
 }
 
+/* Reads one integer in [lo, hi] and nothing after it. */
+static int integer(const char *p, long long lo, long long hi, long long *v)
+{
+    char *end;
+    errno = 0;
+    *v = strtoll(p, &end, 10);
+    if (end == p || errno == ERANGE || *v < lo || *v > hi) return -1;
+    while (*end == ' ' || *end == '\t' || *end == '\r') end++;
+    return *end ? -1 : 0;
+}
+
+/* What a run's state must satisfy to be stepped on: finite numbers, flags 0 or 1, the
+ * step sizes a memory flag vouches for positive, Q orthonormal.  NULL when it does. */
+static const char *implausible(const hs_state *s)
+{
+    const char *base = (const char *)s;
+    for (int i = 0; i < N_FIELDS; i++) {
+        if (fields[i].is_int) continue;
+        double v[25];
+        memcpy(v, base + fields[i].off, sizeof(double) * fields[i].n);
+        for (int k = 0; k < fields[i].n; k++)
+            if (!isfinite(v[k])) return fields[i].name;
+    }
+    const hs_stepper_memory *M = &s->mem;
+    if ((unsigned)M->have_jacobian > 1 || (unsigned)M->have_prev > 1 || (unsigned)M->have_vprev > 1)
+        return "mem_have_* (not 0 or 1)";
+    if ((M->have_prev && !(M->dtprev > 0)) || (M->have_vprev && !(M->dt_vprev > 0)) || M->h < 0)
+        return "mem_dtprev, mem_dt_vprev or mem_h (not positive)";
+    if (s->step < 0 || s->t < 0) return "step or t (negative)";
+    for (int a = 0; a < 3; a++)
+        for (int b = 0; b < 3; b++) {
+            double d = 0;
+            for (int k = 0; k < 3; k++) d += s->Q[3 * k + a] * s->Q[3 * k + b];
+            if (fabs(d - (a == b)) > 1e-9) return "Q (not a rotation)";
+        }
+    return NULL;
+}
+
 /* Reads n numbers (doubles, hex or decimal) after the record's name. */
 static int numbers(char *p, double *v, int n)
 {
@@ -147,7 +187,8 @@ hs_status hs_checkpoint_read(const char *path, hs_checkpoint *c, hs_error *err)
         char *rest = sp ? sp + 1 : line + len;
         if (sp) *sp = 0;
         if (lineno == 1) {
-            if (strcmp(line, MAGIC) || atoi(rest) != VERSION) {
+            long long version;
+            if (strcmp(line, MAGIC) || integer(rest, VERSION, VERSION, &version)) {
                 st = hs_error_set(err, HS_EINPUT, "%s:1: not a hookswim checkpoint (version %d)", path, VERSION);
                 goto end;
             }
@@ -161,20 +202,24 @@ hs_status hs_checkpoint_read(const char *path, hs_checkpoint *c, hs_error *err)
         for (int i = 0; i < N_FIELDS && !ok; i++) {
             const field *fd = &fields[i];
             if (strcmp(line, fd->name)) continue;
+            if (seen[i]) break; /* a record twice: refused */
             double v[25];
-            if (numbers(rest, v, fd->n)) break;
             if (fd->is_int) {
-                int iv = (int)v[0];
+                long long lv;
+                if (integer(rest, INT_MIN, INT_MAX, &lv)) break;
+                int iv = (int)lv;
                 memcpy(base + fd->off, &iv, sizeof iv);
             } else {
+                if (numbers(rest, v, fd->n)) break;
                 memcpy(base + fd->off, v, sizeof(double) * fd->n);
             }
             seen[i] = 1;
             ok = 1;
         }
         double v;
-        if (!ok && !strcmp(line, "csv_bytes") && !numbers(rest, &v, 1)) {
-            c->csv_bytes = (long)v;
+        long long lv;
+        if (!ok && !strcmp(line, "csv_bytes") && !have_csv && !integer(rest, 0, LONG_MAX, &lv)) {
+            c->csv_bytes = (long)lv;
             ok = have_csv = 1;
         } else if (!ok && !strcmp(line, "wall_seconds") && !numbers(rest, &v, 1)) {
             c->wall_seconds = v;
@@ -182,7 +227,7 @@ hs_status hs_checkpoint_read(const char *path, hs_checkpoint *c, hs_error *err)
         } else if (!ok && !strcmp(line, "newton_total") && !numbers(rest, &v, 1)) {
             c->newton_total = v;
             ok = 1;
-        } else if (!ok && !strcmp(line, "extra")) {
+        } else if (!ok && !strcmp(line, "extra") && !have_extra) {
             char *end;
             long n = strtol(rest, &end, 10);
             if (end != rest && n >= 0 && n < 1000000) {
@@ -206,8 +251,12 @@ hs_status hs_checkpoint_read(const char *path, hs_checkpoint *c, hs_error *err)
             st = hs_error_set(err, HS_EINPUT, "%s: record '%s' missing", path, fields[i].name);
             goto end;
         }
-    if (!have_csv || !have_wall || !have_extra)
+    if (!have_csv || !have_wall || !have_extra) {
         st = hs_error_set(err, HS_EINPUT, "%s: record csv_bytes, wall_seconds or extra missing", path);
+        goto end;
+    }
+    const char *bad = implausible(&c->state);
+    if (bad) st = hs_error_set(err, HS_EINPUT, "%s: not a state a run can go on from: %s", path, bad);
 end:
     free(line);
     fclose(f);
