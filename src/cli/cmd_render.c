@@ -92,7 +92,11 @@ static int read_trajectory(const char *path, traj *tr)
         for (int c = 0; c < ncol; c++) {
             errno = 0;
             row[c] = strtod(p, &endp);
-            if (endp == p || errno || !isfinite(row[c]) || (c + 1 < ncol && *endp != ',') ||
+            int needed = 0; /* the columns a frame needs must be finite; others may be nan
+                             * (h and gap of a run without a wall) */
+            for (int k = 0; k < NEED; k++) needed |= col[k] == c;
+            if (endp == p || (errno && errno != ERANGE) || (needed && !isfinite(row[c])) ||
+                (c + 1 < ncol && *endp != ',') ||
                 (c + 1 == ncol && *endp != '\n' && *endp != '\r' && *endp)) {
                 fprintf(stderr, "hookswim: %s:%ld: field %d: expected %d comma-separated numbers\n", path,
                         lineno, c + 1, ncol);
