@@ -107,6 +107,22 @@ static void test_settling(void)
     hs_test(k == HS_OUTCOME_ACCUMULATING && s.t_decided >= 50 && s.t_decided < 50 + 2 * WINDOW,
             "min_time = 50: accumulating at t = %.3f", s.t_decided);
 
+    /* min_span: the K = 20 windows (20 x 0.19 = 3.8 tau) must span 30 tau, so the verdict
+     * waits for K windows that span it: with K = 20 never (undecided in 100 tau) */
+    op.min_time = 0;
+    op.min_span = 30;
+    hs_outcome_init(&o, &op, &err);
+    k = run(&o, &z, dt, 100, NULL);
+    hs_test(k == HS_OUTCOME_UNDECIDED, "min_span = 30 tau with 20 windows of 0.19 tau: no verdict (%s)",
+            hs_outcome_name(k));
+    op.min_span = 3.5; /* 20 windows span 3.8 tau: the verdict as without */
+    hs_outcome_init(&o, &op, &err);
+    k = run(&o, &z, dt, 100, NULL);
+    hs_outcome_summarize(&o, &s);
+    hs_test(k == HS_OUTCOME_ACCUMULATING && s.t_decided < 25, "min_span = 3.5 tau: accumulating at t = %.3f",
+            s.t_decided);
+    op.min_span = 0;
+
     /* the verdict stays: a collision after it is not looked at */
     hs_outcome_sample late = sample(&z, 101);
     late.gap = 0;
@@ -240,6 +256,10 @@ static void test_options(void)
     op = d;
     op.min_time = -1;
     expect_bad(&op, "min_time");
+    op.min_time = 0;
+    op.min_span = -1;
+    expect_bad(&op, "min_span");
+    op.min_span = 0;
     hs_outcome o;
     hs_error err;
     op = d;

@@ -18,7 +18,8 @@
  * HS_OUTCOME_CAP completed windows are kept in a ring.  Samples should resolve the
  * cycle: a window crossed within one sample sees only the straight line between two.
  *
- * Accumulating: when a window completes, the sample's t >= min_time and the last K =
+ * Accumulating: when a window completes, the sample's t >= min_time, the last K windows
+ * span at least min_span in time, and the last K =
  * settle_windows completed windows all have: max - min across the K windows of h_mean,
  * h_min and h_max each < settle_h and of psi_min and psi_max each < settle_psi, and
  * |least-squares slope of h_mean against the window mid-times| x (t_end of the last -
@@ -79,6 +80,8 @@ typedef struct hs_outcome_opts {
     double settle_h;      /* abar, > 0 */
     double settle_psi;    /* rad, > 0 */
     double min_time;      /* no accumulating verdict before, tau-bar, >= 0 */
+    double min_span;      /* the K windows must span at least this, tau-bar, >= 0 (a window
+                           * is one turn, whose length differs between swimmers) */
 } hs_outcome_opts;
 
 /* collide_gap 0.01, escape_height 5, cycle 2 pi, K = 20, settle_h = settle_psi = 2e-3,

@@ -52,6 +52,7 @@ typedef struct hs_scene {
         double settle_h;       /* ... within this in h, abar */
         double settle_psi;     /* ... and this in psi, rad */
         double settle_after;   /* no accumulating verdict before, tau-bar */
+        double settle_span;    /* the agreeing periods must span at least this, tau-bar */
     } run;
     struct {                   /* the movie and stills (src/movie; the core ignores them) */
         int movie;             /* 0/1: hookswim run writes DIR/movie.mp4 while it runs */

@@ -340,6 +340,7 @@ int hs_cmd_run(int argc, char **argv)
     oo.settle_h = sc.run.settle_h;
     oo.settle_psi = sc.run.settle_psi;
     oo.min_time = sc.run.settle_after;
+    oo.min_span = sc.run.settle_span;
     run_log log = {.duration = sc.time.duration, .t_start = wall_now(), .dir = dir, .wall = o.wall, .skip_step = -1,
                    .detect = o.wall, .checkpoint_every = sc.run.checkpoint_every,
                    .progress = a.progress || isatty(STDERR_FILENO)};

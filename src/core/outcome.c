@@ -6,7 +6,7 @@
 #include <string.h>
 
 #define OUTCOME_MAGIC 1213419331.0 /* "HSOC" */
-#define OUTCOME_VERSION 1.0
+#define OUTCOME_VERSION 2.0 /* 2: min_span */
 
 const char *hs_outcome_name(hs_outcome_kind kind)
 {
@@ -24,7 +24,7 @@ hs_outcome_opts hs_outcome_opts_default(void)
 {
     return (hs_outcome_opts){.collide_gap = 0.01, .escape_height = 5.0, .cycle = 2.0 * M_PI,
                              .settle_windows = 20, .settle_h = 2e-3, .settle_psi = 2e-3,
-                             .min_time = 0.0};
+                             .min_time = 0.0, .min_span = 0.0};
 }
 
 static hs_status check_positive(double v, const char *name, const char *unit, hs_error *err)
@@ -44,6 +44,9 @@ static hs_status check_opts(const hs_outcome_opts *p, hs_error *err)
     if (p->settle_windows < 3 || p->settle_windows > HS_OUTCOME_CAP)
         return hs_error_set(err, HS_EINPUT, "outcome: settle_windows = %d must be between 3 and %d",
                             p->settle_windows, HS_OUTCOME_CAP);
+    if (!isfinite(p->min_span) || p->min_span < 0)
+        return hs_error_set(err, HS_EINPUT, "outcome: min_span = %g must be finite and >= 0 (tau-bar)",
+                            p->min_span);
     if (!isfinite(p->min_time) || p->min_time < 0)
         return hs_error_set(err, HS_EINPUT, "outcome: min_time = %g must be finite and >= 0 (tau-bar)",
                             p->min_time);
@@ -181,6 +184,8 @@ static int settled(const hs_outcome *o)
     const hs_outcome_opts *p = &o->opts;
     int K = p->settle_windows;
     if (o->windows < K) return 0;
+    double span = last_window(o, K, K - 1)->t_end - last_window(o, K, 0)->t_start;
+    if (span < p->min_span) return 0; /* too short a time to judge a slow approach by */
     envelope e = envelope_of(o, K);
     if (!(width(e.h_mean) < p->settle_h && width(e.h_min) < p->settle_h && width(e.h_max) < p->settle_h &&
           width(e.psi_min) < p->settle_psi && width(e.psi_max) < p->settle_psi))
@@ -194,7 +199,6 @@ static int settled(const hs_outcome *o)
         sth += dm * (w->h_mean - hbar);
     }
     if (!(stt > 0)) return 0; /* no time passed: nothing to judge a drift by */
-    double span = last_window(o, K, K - 1)->t_end - last_window(o, K, 0)->t_start;
     return fabs(sth / stt) * span < p->settle_h;
 }
 
@@ -391,7 +395,7 @@ static void transfer(xfer *x, hs_outcome *o)
     hs_outcome_opts *p = &o->opts;
     xd(x, &p->collide_gap); xd(x, &p->escape_height); xd(x, &p->cycle);
     xi(x, &p->settle_windows, 0, HS_OUTCOME_CAP);
-    xd(x, &p->settle_h); xd(x, &p->settle_psi); xd(x, &p->min_time);
+    xd(x, &p->settle_h); xd(x, &p->settle_psi); xd(x, &p->min_time); xd(x, &p->min_span);
     int kind = (int)o->kind;
     xi(x, &kind, HS_OUTCOME_RUNNING, HS_OUTCOME_UNDECIDED);
     if (x->mode == XFER_LOAD && !x->bad) o->kind = (hs_outcome_kind)kind;

@@ -116,6 +116,9 @@ static const key keys[] = {
      "tolerance on h (min, max, mean per period, and the drift) for accumulating"},
     {"run.settle_psi", K_DOUBLE, offsetof(hs_scene, run.settle_psi), 0, 10, 1, NULL, "rad",
      "tolerance on psi (min and max per period) for accumulating"},
+    {"run.settle_span", K_DOUBLE, offsetof(hs_scene, run.settle_span), 0, 1e6, 0, NULL, "tau",
+     "the run.settle_windows agreeing periods must span at least this time (a period is one "
+     "turn of the flagellum: 0.16 tau for shape A, 0.064 for shape B)"},
     {"run.settle_after", K_DOUBLE, offsetof(hs_scene, run.settle_after), 0, 1e6, 0, NULL, "tau",
      "no accumulating verdict before this time"},
     {"render.movie", K_BOOL, RD(movie), 0, 1, 0, NULL, "-",
@@ -169,6 +172,7 @@ void hs_scene_default(hs_scene *sc)
     sc->run.settle_h = 2e-3;
     sc->run.settle_psi = 2e-3;
     sc->run.settle_after = 0;
+    sc->run.settle_span = 10;
     sc->render.movie = 0;
     sc->render.width = 1280;
     sc->render.height = 720;
