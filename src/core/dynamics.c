@@ -287,6 +287,29 @@ static hs_status place_flagellum(hs_dynamics *d, const hs_hook_pose *p, hs_error
     return HS_OK;
 }
 
+/* Turns every 3 x 3 block of the nblk x nblk blocks of src (column-major, leading
+ * dimension lds) into dst (leading dimension ldd; may be src): R B R^T, or with inverse
+ * R^T B R. */
+static void turn_blocks(const double *src, size_t lds, double *dst, size_t ldd, int nblk, const double R[9],
+                        int inverse)
+{
+    double M[9]; /* the matrix applied on the left */
+    for (int a = 0; a < 3; a++)
+        for (int k = 0; k < 3; k++) M[3 * a + k] = inverse ? R[3 * k + a] : R[3 * a + k];
+    for (int jb = 0; jb < nblk; jb++)
+        for (int ib = 0; ib < nblk; ib++) {
+            double B[9], T[9];
+            for (int a = 0; a < 3; a++)
+                for (int b = 0; b < 3; b++) B[3 * a + b] = src[(3 * jb + b) * lds + 3 * ib + a];
+            for (int a = 0; a < 3; a++) /* T = M B */
+                for (int b = 0; b < 3; b++) T[3 * a + b] = M[3 * a] * B[b] + M[3 * a + 1] * B[3 + b] + M[3 * a + 2] * B[6 + b];
+            for (int a = 0; a < 3; a++) /* T M^T */
+                for (int b = 0; b < 3; b++)
+                    dst[(3 * jb + b) * ldd + 3 * ib + a] =
+                        T[3 * a] * M[3 * b] + T[3 * a + 1] * M[3 * b + 1] + T[3 * a + 2] * M[3 * b + 2];
+        }
+}
+
 /* The 3N x 3N single-layer part of the system (leading dimension n) for the flagellum
  * placed by pose p (already in d->mesh): the fixed blocks (the flagellum's rotated), the
  * body-flagellum blocks, and the wall's image part when there is one. */
@@ -296,19 +319,7 @@ static hs_status fill_matrix(hs_dynamics *d, const hs_hook_pose *p, double *A, i
     memset(A, 0, sizeof(double) * (size_t)n * n);
     /* the fixed blocks: body as it is, flagellum rotated blockwise, R B R^T */
     for (int j = 0; j < 3 * nb; j++) memcpy(A + (size_t)j * n, d->Abb + (size_t)j * 3 * nb, sizeof(double) * 3 * nb);
-    for (int jb = 0; jb < nt; jb++)
-        for (int ib = 0; ib < nt; ib++) {
-            double B[9], T[9];
-            for (int a = 0; a < 3; a++)
-                for (int b = 0; b < 3; b++) B[3 * a + b] = d->Att[(size_t)(3 * jb + b) * 3 * nt + 3 * ib + a];
-            for (int a = 0; a < 3; a++) /* T = R B */
-                for (int b = 0; b < 3; b++)
-                    T[3 * a + b] = p->R[3 * a] * B[b] + p->R[3 * a + 1] * B[3 + b] + p->R[3 * a + 2] * B[6 + b];
-            for (int a = 0; a < 3; a++) /* A = T R^T */
-                for (int b = 0; b < 3; b++)
-                    A[(size_t)(3 * (nb + jb) + b) * n + 3 * (nb + ib) + a] =
-                        T[3 * a] * p->R[3 * b] + T[3 * a + 1] * p->R[3 * b + 1] + T[3 * a + 2] * p->R[3 * b + 2];
-        }
+    turn_blocks(d->Att, 3 * (size_t)nt, A + (size_t)3 * nb * n + 3 * nb, (size_t)n, nt, p->R, 0);
     hs_bem_opts fo = d->o;
     fo.wall = 0; /* the image part comes from Aimg */
     hs_status st;
@@ -538,23 +549,6 @@ hs_status hs_dynamics_rates(hs_dynamics *d, const hs_hook_state *h, hs_rates *r,
 }
 #undef AT
 
-/* Q^T B Q of every 3 x 3 block of the 3N x 3N matrix A (in place): lab to body frame. */
-static void rotate_blocks(double *A, int N, const double Q[9])
-{
-    const size_t ld = 3 * (size_t)N;
-    for (int jb = 0; jb < N; jb++)
-        for (int ib = 0; ib < N; ib++) {
-            double B[9], T[9];
-            for (int a = 0; a < 3; a++)
-                for (int b = 0; b < 3; b++) B[3 * a + b] = A[(3 * jb + b) * ld + 3 * ib + a];
-            for (int a = 0; a < 3; a++) /* T = Q^T B */
-                for (int b = 0; b < 3; b++) T[3 * a + b] = Q[a] * B[b] + Q[3 + a] * B[3 + b] + Q[6 + a] * B[6 + b];
-            for (int a = 0; a < 3; a++) /* T Q */
-                for (int b = 0; b < 3; b++)
-                    A[(3 * jb + b) * ld + 3 * ib + a] = T[3 * a] * Q[b] + T[3 * a + 1] * Q[3 + b] + T[3 * a + 2] * Q[6 + b];
-        }
-}
-
 hs_status hs_dynamics_set_wall_pose(hs_dynamics *d, const double xB[3], const double Q[9],
                                     const hs_hook_state *h, hs_error *err)
 {
@@ -575,7 +569,7 @@ hs_status hs_dynamics_set_wall_pose(hs_dynamics *d, const double xB[3], const do
     d->lu_n = 0; /* the matrix changes: factorise afresh */
     memset(d->Aimg, 0, sizeof(double) * 9 * (size_t)N * N);
     if ((st = hs_bem_assemble_image(&d->lab, &d->o.layer, d->Aimg, 3 * N, err))) return st;
-    rotate_blocks(d->Aimg, N, Q);
+    turn_blocks(d->Aimg, 3 * (size_t)N, d->Aimg, 3 * (size_t)N, N, Q, 1); /* lab to body frame */
     d->have_img = 1;
     d->total[3] += now() - t0;
     d->img_calls++;

@@ -7,32 +7,11 @@
  * Usage: bench_wall [REVOLUTIONS] */
 #include "hookswim/steady.h"
 #include "hookswim/stepper.h"
+#include "bench_util.h"
 
-#include <dlfcn.h>
 #include <math.h>
-#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
-#include <time.h>
-
-static double now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return t.tv_sec + 1e-9 * t.tv_nsec;
-}
-
-static void threads(int n)
-{
-    void (*set)(int) = (void (*)(int))(uintptr_t)dlsym(RTLD_DEFAULT, "openblas_set_num_threads");
-    if (set) set(n);
-}
-
-static int count_newton(const hs_state *s, void *user)
-{
-    *(long *)user += s->newton;
-    return 0;
-}
 
 typedef struct counts {
     double img, tot[3];
