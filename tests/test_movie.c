@@ -1,12 +1,16 @@
 /* The movie module: interpolation between solver steps (the orientation turns about one
  * axis at a constant rate and stays a rotation; the rest is linear), the frame count of
- * a movie fed at uneven steps, and a movie closed early that keeps the frames so far. */
+ * a movie fed at uneven steps, and a movie closed early that keeps the frames so far;
+ * drop-lines at their times, axes, and the scene's colours. */
 #include "hookswim/movie.h"
+#include "hookswim/png.h"
+#include "hookswim/scene.h"
 #include "hookswim/vec3.h"
 #include "test_util.h"
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 static double orthonormality_error(const double Q[9])
@@ -131,10 +135,80 @@ end:
     hs_swimmer_free(s);
 }
 
+/* A wall run's movie keeps x^B at t = 0, 0.05, ... as the drop-lines' upper ends, at the
+ * interpolated positions, whatever the steps; the still with drop-lines and axes differs
+ * from the one without; the scene's default colours are the renderer's. */
+static void test_drops_and_style(void)
+{
+    hs_scene sc;
+    hs_scene_default(&sc);
+    hs_render_style rs = hs_render_opts_default(2, 2).style;
+    const double *sc_col[7] = {sc.render.color_background, sc.render.color_body, sc.render.color_flagellum,
+                               sc.render.color_hook, sc.render.color_path, sc.render.color_wall,
+                               sc.render.color_text};
+    const float *r_col[7] = {rs.background, rs.body, rs.flagellum, rs.hook, rs.path, rs.wall, rs.text};
+    int same = 1;
+    for (int i = 0; i < 7; i++)
+        for (int k = 0; k < 3; k++) same &= (float)sc_col[i][k] == r_col[i][k];
+    hs_test(same, "the scene's default render.color_* are the renderer's house colours");
+
+    hs_swimmer_params p;
+    hs_swimmer_params_preset(&p, 'A');
+    p.hook_model = HS_HOOK_RIGID;
+    p.mesh_nodes = 300;
+    hs_swimmer *s = NULL;
+    hs_dynamics *d = NULL;
+    hs_error err = {0};
+    hs_status st = hs_swimmer_create(&p, &s, &err);
+    if (!st) st = hs_dynamics_create_pose_only(s, &d, &err);
+    uint8_t *img[2] = {NULL, NULL};
+    for (int with = 0; with < 2 && !st; with++) {
+        const char *png = with ? "test_movie_drops.png" : "test_movie_nodrops.png";
+        hs_movie_opts o = {.width = 160, .height = 90, .path = 1, .wall = 1, .axes = with,
+                           .drop_every = with ? 0.05 : 0, .still_path = png, .still_time = 0.2};
+        hs_movie *m = NULL;
+        if ((st = hs_movie_create(&o, d, &m, &err))) break;
+        hs_movie_sample smp = {0};
+        double t = 0;
+        for (int steps = 0; !st; steps++) {
+            smp.t = t;
+            smp.x[0] = -3 * t;
+            smp.x[2] = 1.2 + 2 * t;
+            double u[3] = {0, 0, 0.5 * t};
+            hs_m3_rotation(smp.Q, u);
+            st = hs_movie_feed(m, &smp, &err);
+            if (t >= 0.2) break;
+            t = fmin(0.2, t + 0.004 + 0.02 * fabs(sin(5.0 * steps)));
+        }
+        if (with && !st) {
+            int n = 0;
+            const double *q = hs_movie_drop_points(m, &n);
+            double e = 0;
+            for (int j = 0; j < n; j++) e = fmax(e, fabs(q[3 * j] + 3 * 0.05 * j) + fabs(q[3 * j + 2] - 1.2 - 0.1 * j));
+            hs_test(n == 5 && e < 1e-12, "drop-lines at t = 0, 0.05, ..., 0.2: %d (5), x^B off by %.1e", n, e);
+        }
+        if (!st) st = hs_movie_close(m, 1, &err);
+        else hs_movie_close(m, 0, NULL);
+        int w = 0, h = 0, c = 0;
+        if (!st) st = hs_png_read(png, &img[with], &w, &h, &c, &err);
+    }
+    hs_test(st == HS_OK, "stills with and without drop-lines and axes%s%s", st ? ": " : "", st ? err.msg : "");
+    if (img[0] && img[1]) {
+        int differ = 0;
+        for (int i = 0; i < 160 * 90; i++) differ += memcmp(img[0] + 4 * i, img[1] + 4 * i, 3) != 0;
+        hs_test(differ > 40, "drop-lines and axes change %d pixels of a 160x90 still", differ);
+    }
+    free(img[0]);
+    free(img[1]);
+    hs_dynamics_free(d);
+    hs_swimmer_free(s);
+}
+
 int main(void)
 {
     test_interpolation();
     test_frame_total();
     test_feed();
+    test_drops_and_style();
     return hs_test_summary();
 }

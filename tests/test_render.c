@@ -168,6 +168,56 @@ static void cameras(const test_scene *s)
     hs_test(eye[1] == 2 && tgt[2] == 1 && up[2] == 1, "fixed: as given, up defaults to +z");
 }
 
+/* Arrows e^B and e^T: with axes on, pixels of their two colours appear near the projected
+ * arrow tips; with axes off, none anywhere. */
+static int is_axis_b(const uint8_t *p) { return p[0] > p[1] + 40 && p[2] > p[0] + 5; } /* purple */
+static int is_axis_t(const uint8_t *p) { return p[1] > p[0] + 70 && abs(p[1] - p[2]) < 20; } /* teal */
+
+static void axes(const test_scene *s)
+{
+    hs_render_opts o = hs_render_opts_default(W, H);
+    hs_render *r = NULL;
+    hs_error err = {0};
+    if (hs_render_create(&o, &r, &err)) {
+        hs_test(0, "axes: renderer: %s", err.msg);
+        return;
+    }
+    hs_render_frame f = s->frame;
+    const double *xB = s->frame.hook; /* the hook starts at x^B */
+    double eb[3] = {s->frame.body_R[0], s->frame.body_R[3], s->frame.body_R[6]}, et[3];
+    hs_v3_copy(et, eb);
+    et[2] += 0.35; /* e^T tilted up, clear of the flagellum */
+    hs_v3_normalize(et);
+    uint8_t *px = malloc(4 * W * H);
+    int nb0 = 0, nt0 = 0, nb = 0, nt = 0;
+    hs_render_draw(r, &f, NULL, px, &err);
+    for (int i = 0; i < W * H; i++) nb0 += is_axis_b(px + 4 * i), nt0 += is_axis_t(px + 4 * i);
+    hs_v3_copy(f.axes_origin, xB);
+    hs_v3_copy(f.axis_body, eb);
+    hs_v3_copy(f.axis_tail, et);
+    f.axis_length = 4;
+    hs_status st = hs_render_draw(r, &f, NULL, px, &err);
+    hs_test(st == HS_OK, "axes: draws");
+    hs_png_write("render_axes.png", px, W, H, 4, 0, 1, NULL);
+    for (int i = 0; i < W * H; i++) nb += is_axis_b(px + 4 * i), nt += is_axis_t(px + 4 * i);
+    /* near the tip of e^T (the cone), in the image */
+    double tip[3], q[2];
+    hs_v3_copy(tip, xB);
+    hs_v3_axpy(tip, 3.9, et);
+    hs_render_project(r, &f, NULL, tip, q);
+    int near = 0;
+    for (int dy = -3; dy <= 3; dy++)
+        for (int dx = -3; dx <= 3; dx++) {
+            int x = (int)q[0] + dx, y = (int)q[1] + dy;
+            if (x >= 0 && x < W && y >= 0 && y < H) near += is_axis_t(px + 4 * (y * W + x));
+        }
+    hs_test(nb0 == 0 && nt0 == 0, "axes off: no arrow colours (%d, %d pixels)", nb0, nt0);
+    hs_test(nb > 15 && nt > 15, "axes on: %d e^B and %d e^T pixels", nb, nt);
+    hs_test(near > 3, "axes on: %d e^T pixels within 3 px of its projected tip", near);
+    free(px);
+    hs_render_free(r);
+}
+
 int main(void)
 {
     /* llvmpipe raises FP exceptions internally: the renderer must mask them */
@@ -194,6 +244,7 @@ int main(void)
             !!(fl & FE_INVALID), !!(fl & FE_DIVBYZERO), !!(fl & FE_OVERFLOW), !!(fl & FE_UNDERFLOW));
     broken_shader();
     cameras(&s);
+    axes(&s);
     free(a);
     free(b);
     return hs_test_summary();

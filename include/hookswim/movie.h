@@ -10,8 +10,8 @@
  * model says, not as straight lines between frames.
  *
  * This module joins the core (the pose), the renderer and the media layer; the core knows
- * nothing of it.  Lab frame, abar; the frame drawn has no wall (the stepper's fluid is
- * unbounded).
+ * nothing of it.  Lab frame, abar; with opts.wall the wall z = 0 is drawn under the
+ * swimmer, its shadow on it, and (opts.drop_every) drop-lines from the path to it.
  */
 #ifndef HOOKSWIM_MOVIE_H
 #define HOOKSWIM_MOVIE_H
@@ -48,6 +48,10 @@ typedef struct hs_movie_opts {
     int path;                /* draw the path of x^B so far */
     int overlay;             /* the line of text: t, k^H, psi */
     int wall;                /* the run is above the wall z = 0: draw it, its shadow and h */
+    int axes;                /* arrows along e^B and e^T from x^B */
+    double drop_every;       /* > 0 (with wall): vertical drop-lines from the path to the
+                              * wall at t = 0, drop_every, 2 drop_every, ... (tau-bar) */
+    const hs_render_style *style; /* colours; NULL: the renderer's (hs_render_opts_default) */
     double t_end;            /* > 0: no movie frame at or after t_end (the run's duration,
                               * so that the movie lasts t_end / time_per_second seconds) */
     const char *movie_path;  /* MP4 to write, or NULL; written as movie_path.part and renamed
@@ -81,6 +85,10 @@ hs_status hs_movie_close(hs_movie *m, int keep, hs_error *err);
 /* Movie frames written so far; PNG stills written so far (the still_path one included). */
 long hs_movie_frames(const hs_movie *m);
 long hs_movie_stills(const hs_movie *m);
+
+/* The drop-lines' upper ends kept so far (x^B at t = 0, drop_every, ... up to the last
+ * state fed), 3 doubles each; *n their count. */
+const double *hs_movie_drop_points(const hs_movie *m, int *n);
 
 /* Movie frames a stream from time 0 to t_end makes (o->t_end > 0), or to t. */
 long hs_movie_frame_total(const hs_movie_opts *o, double t);

@@ -5,7 +5,8 @@
  * Drawn: the cell body (a prolate spheroid), the flagellum and the hook as smooth
  * tubes with hemispherical end caps, the path of x^B as a thin tube, the wall z = 0 as a
  * plane with an analytically anti-aliased grid (no moiré at grazing angles), the
- * swimmer's shadow on the wall (planar projection from the key light), Blinn-Phong
+ * swimmer's shadow on the wall (planar projection from the key light), vertical
+ * drop-lines from given points to the wall, arrows along e^B and e^T, Blinn-Phong
  * lighting with a key and a fill light, and an overlay line of text (FreeType).
  * OpenGL 3.3 core into a 4x multisampled framebuffer object resolved with
  * glBlitFramebuffer.  World units are abar; the wall is the plane z = 0, fluid z > 0.
@@ -40,6 +41,10 @@ typedef struct hs_render_frame {
                             * vertical drop-line goes down to the wall; may be empty */
     int n_drops;
     int wall;              /* non-zero: draw the wall z = 0 and the shadow on it */
+    /* arrows from axes_origin (x^B) along the body axis e^B and the flagellum's axis e^T,
+     * both unit vectors, axis_length long (abar); axis_length 0: no arrows */
+    double axes_origin[3], axis_body[3], axis_tail[3];
+    double axis_length;
     /* overlay values; NAN hides one */
     double time;           /* tau-bar */
     double hook_stiffness; /* k^H */
@@ -67,6 +72,7 @@ typedef struct hs_camera {
 /* Colours are sRGB, components 0..1. */
 typedef struct hs_render_style {
     float background[3], body[3], flagellum[3], hook[3], path[3], drop[3], wall[3], grid[3], text[3];
+    float axis_body[3], axis_tail[3]; /* the arrows e^B and e^T */
     double grid_spacing;  /* abar between minor grid lines (major: every 5th); 0: 1 */
     double path_radius;   /* abar; 0: 0.04 (drop-lines: half of it) */
     double shadow_alpha;  /* opacity of the shadow, 0..1 */

@@ -64,6 +64,11 @@ typedef struct hs_scene {
         double png_every;      /* tau-bar between PNG stills in DIR/frames/; 0: none */
         int path;              /* 0/1: draw the path of x^B */
         int overlay;           /* 0/1: the line of text (t, k^H, psi) */
+        int axes;              /* 0/1: arrows along e^B and e^T */
+        double drop_every;     /* tau-bar between drop-lines to the wall; 0: none */
+        /* sRGB colours, components 0..1; the defaults are the renderer's */
+        double color_background[3], color_body[3], color_flagellum[3], color_hook[3];
+        double color_path[3], color_wall[3], color_text[3];
     } render;
     char source[512];          /* file the scene came from, or "(built-in default)" */
 } hs_scene;

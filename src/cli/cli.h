@@ -64,8 +64,9 @@ int hs_cmd_run(int argc, char **argv);
 int hs_cmd_render(int argc, char **argv);
 
 /* The movie options the scene's render.* keys give (size, fps, time_per_second, camera,
- * gl, path, overlay); the outputs (paths, t_end, stills) left empty. */
-void hs_cli_movie_opts(const hs_scene *sc, hs_movie_opts *mo);
+ * gl, path, overlay, axes, drop-lines, colours into *style, which mo->style points to);
+ * the outputs (paths, t_end, stills) left empty. */
+void hs_cli_movie_opts(const hs_scene *sc, hs_movie_opts *mo, hs_render_style *style);
 #endif
 
 #endif

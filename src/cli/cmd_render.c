@@ -22,9 +22,23 @@
 #include <time.h>
 #include <unistd.h>
 
-void hs_cli_movie_opts(const hs_scene *sc, hs_movie_opts *mo)
+void hs_cli_movie_opts(const hs_scene *sc, hs_movie_opts *mo, hs_render_style *style)
 {
     memset(mo, 0, sizeof *mo);
+    *style = hs_render_opts_default(2, 2).style;
+    const double *from[7] = {sc->render.color_background, sc->render.color_body, sc->render.color_flagellum,
+                             sc->render.color_hook, sc->render.color_path, sc->render.color_wall,
+                             sc->render.color_text};
+    float *to[7] = {style->background, style->body, style->flagellum, style->hook, style->path, style->wall,
+                    style->text};
+    const float wall0[3] = {style->wall[0], style->wall[1], style->wall[2]};
+    for (int i = 0; i < 7; i++)
+        for (int k = 0; k < 3; k++) to[i][k] = (float)from[i][k];
+    if (memcmp(wall0, style->wall, sizeof wall0)) /* another wall colour: the grid half as bright */
+        for (int k = 0; k < 3; k++) style->grid[k] = 0.5f * style->wall[k];
+    mo->style = style;
+    mo->axes = sc->render.axes;
+    mo->drop_every = sc->render.drop_every;
     mo->width = sc->render.width;
     mo->height = sc->render.height;
     mo->fps = sc->render.fps;
@@ -241,7 +255,8 @@ int hs_cmd_render(int argc, char **argv)
         goto end;
     }
     hs_movie_opts mo;
-    hs_cli_movie_opts(&sc, &mo);
+    hs_render_style style;
+    hs_cli_movie_opts(&sc, &mo, &style);
     char frames[4096];
     if (frame_t) {
         mo.still_path = frame_out;

@@ -180,7 +180,8 @@ static hs_status open_movie(const hs_scene *sc, const char *dir, const hs_dynami
     snprintf(mp4, sizeof mp4, "%s/movie.mp4", dir);
     snprintf(frames, sizeof frames, "%s/frames", dir);
     hs_movie_opts mo;
-    hs_cli_movie_opts(sc, &mo);
+    hs_render_style style;
+    hs_cli_movie_opts(sc, &mo, &style);
     mo.t_end = sc->time.duration;
     mo.movie_path = sc->render.movie ? mp4 : NULL;
     if (sc->render.png_every > 0) {

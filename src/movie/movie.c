@@ -37,6 +37,9 @@ struct hs_movie {
     int n_flag, n_hook;
     double *path;            /* x^B so far, lab frame */
     int n_path, cap_path;
+    double *drops;           /* x^B at the drop-line times up to prev.t, lab frame */
+    int n_drops, cap_drops;
+    long next_drop;          /* index of the first drop-line time after prev.t */
     hs_movie_sample prev;
     int have_prev;
     double dt_frame;
@@ -178,6 +181,8 @@ hs_status hs_movie_create(const hs_movie_opts *o, const hs_dynamics *d, hs_movie
         m->o.still_path = m->still_path;
     }
     m->o.movie_path = NULL; /* m->movie_path from here on */
+    m->o.style = NULL;      /* copied into the renderer's options below */
+    if (!o->wall) m->o.drop_every = 0; /* drop-lines go down to the wall */
     if (m->o.fps <= 0) m->o.fps = 30;
     m->d = d;
     m->s = hs_dynamics_swimmer(d);
@@ -198,6 +203,7 @@ hs_status hs_movie_create(const hs_movie_opts *o, const hs_dynamics *d, hs_movie
         goto fail;
     }
     hs_render_opts ro = hs_render_opts_default(o->width, o->height);
+    if (o->style) ro.style = *o->style;
     ro.gl = o->gl;
     if (!o->overlay) ro.font = ""; /* no overlay */
     ro.camera.mode = o->camera == HS_CAMERA_FIXED ? HS_CAMERA_FOLLOW : o->camera;
@@ -240,12 +246,19 @@ hs_status hs_movie_close(hs_movie *m, int keep, hs_error *err)
     free(m->hook);
     free(m->hook_body);
     free(m->path);
+    free(m->drops);
     free(m);
     return st;
 }
 
 long hs_movie_frames(const hs_movie *m) { return m->frames; }
 long hs_movie_stills(const hs_movie *m) { return m->stills; }
+const double *hs_movie_drop_points(const hs_movie *m, int *n)
+{
+    *n = m->n_drops;
+    return m->drops;
+}
+
 hs_movie_times hs_movie_timings(const hs_movie *m) { return m->times; }
 const char *hs_movie_codec(const hs_movie *m) { return m->v ? hs_video_codec(m->v) : ""; }
 
@@ -270,6 +283,36 @@ static hs_status add_path_point(hs_movie *m, const double x[3], hs_error *err)
     }
     hs_v3_copy(m->path + 3 * m->n_path++, x);
     return HS_OK;
+}
+
+/* Room for n more drop-line points. */
+static hs_status reserve_drops(hs_movie *m, int n, hs_error *err)
+{
+    if (m->n_drops + n <= m->cap_drops) return HS_OK;
+    int cap = 2 * (m->n_drops + n) + 16;
+    double *p = realloc(m->drops, sizeof(double) * 3 * (size_t)cap);
+    if (!p) return hs_error_set(err, HS_ENOMEM, "movie: out of memory for the drop-lines");
+    m->drops = p;
+    m->cap_drops = cap;
+    return HS_OK;
+}
+
+/* Puts x^B at the drop-line times from m->next_drop up to t (between a and b, linear)
+ * after the m->n_drops kept points; returns how many, -1 when out of memory. */
+static int drops_until(hs_movie *m, const hs_movie_sample *a, const hs_movie_sample *b, double t, hs_error *err)
+{
+    if (!(m->o.drop_every > 0)) return 0;
+    double de = m->o.drop_every;
+    long k1 = (long)floor(t / de + 1e-9);
+    int n = k1 >= m->next_drop ? (int)(k1 - m->next_drop + 1) : 0;
+    if (reserve_drops(m, n, err)) return -1;
+    for (int i = 0; i < n; i++) {
+        double td = (m->next_drop + i) * de, s = b->t > a->t ? (td - a->t) / (b->t - a->t) : 1;
+        s = fmin(1, fmax(0, s));
+        double *p = m->drops + 3 * (m->n_drops + i);
+        for (int k = 0; k < 3; k++) p[k] = a->x[k] + s * (b->x[k] - a->x[k]);
+    }
+    return n;
 }
 
 /* Draws state s into m->rgba. */
@@ -306,6 +349,21 @@ static hs_status draw(hs_movie *m, const hs_movie_sample *s, hs_error *err)
         f.n_path = m->n_path + 1;
     }
     f.wall = m->o.wall;
+    if (m->o.drop_every > 0) { /* the kept drop-lines and those since the last sample */
+        int n = drops_until(m, m->have_prev ? &m->prev : s, s, s->t, err);
+        if (n < 0) return HS_ENOMEM;
+        f.drops = m->drops;
+        f.n_drops = m->n_drops + n;
+    }
+    if (m->o.axes) {
+        hs_v3_copy(f.axes_origin, s->x);
+        const double x1[3] = {1, 0, 0};
+        double eT[3];
+        hs_m3_apply(eT, pose.R, x1); /* the helix axis, body frame */
+        hs_m3_apply(f.axis_tail, s->Q, eT);
+        hs_m3_apply(f.axis_body, s->Q, x1);
+        f.axis_length = 0.4 * hx->z_end;
+    }
     f.time = s->t;
     /* the rigid hook has no k^H (NAN: not shown) */
     f.hook_stiffness = m->s->p.hook_model == HS_HOOK_RIGID ? NAN : hs_dynamics_hook_stiffness(m->d);
@@ -350,6 +408,7 @@ hs_status hs_movie_feed(hs_movie *m, const hs_movie_sample *s, hs_error *err)
         double eps = 1e-6;
         if (m->v) m->next_frame = (long)ceil(s->t / m->dt_frame - eps);
         if (m->o.still_dir) m->next_still = (long)ceil(s->t / m->o.png_every - eps);
+        if (m->o.drop_every > 0) m->next_drop = (long)ceil(s->t / m->o.drop_every - 1e-9);
     }
     if (m->v) {
         long total = m->o.t_end > 0 ? hs_movie_frame_total(&m->o, 0) : -1;
@@ -386,6 +445,12 @@ hs_status hs_movie_feed(hs_movie *m, const hs_movie_sample *s, hs_error *err)
         m->still_done = 1;
     }
     if ((st = add_path_point(m, s->x, err))) return st;
+    if (m->o.drop_every > 0) {
+        int n = drops_until(m, a, s, s->t, err);
+        if (n < 0) return HS_ENOMEM;
+        m->n_drops += n;
+        m->next_drop += n;
+    }
     m->prev = *s;
     m->have_prev = 1;
     return HS_OK;

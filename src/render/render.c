@@ -71,6 +71,8 @@ hs_render_opts hs_render_opts_default(int width, int height)
         .wall = {0.88f, 0.89f, 0.90f},
         .grid = {0.42f, 0.46f, 0.52f},
         .text = {0.08f, 0.10f, 0.14f},
+        .axis_body = {0.55f, 0.20f, 0.62f},
+        .axis_tail = {0.10f, 0.62f, 0.62f},
         .grid_spacing = 1.0,
         .path_radius = 0.04,
         .shadow_alpha = 0.45,
@@ -315,6 +317,42 @@ static int add_tube(hs_render *r, const double *pts, int n, double radius, int s
 }
 
 /* The spheroid: rings of latitude about its axis (column 0 of R). */
+/* An arrow from p along the unit vector e, length L: a shaft of `radius` and a cone of
+ * 2.5 radius and 5 radius long (shorter when L is short), closed at its base. */
+static int add_arrow(hs_render *r, const double p[3], const double e[3], double L, double radius, int sides,
+                     range *out)
+{
+    out->first = r->n_idx;
+    out->count = 0;
+    double t[3], nv[3], bv[3], base[3], tip[3];
+    hs_v3_copy(t, e);
+    if (!(L > 0) || !(radius > 0) || hs_v3_normalize(t) < 1e-12) return 0;
+    double head = fmin(5 * radius, 0.5 * L), R = 2.5 * radius;
+    hs_v3_copy(base, p);
+    hs_v3_axpy(base, L - head, t);
+    hs_v3_copy(tip, p);
+    hs_v3_axpy(tip, L, t);
+    double shaft[6] = {p[0], p[1], p[2], base[0], base[1], base[2]};
+    range q;
+    if (add_tube(r, shaft, 2, radius, sides, &q)) return -1;
+    if (reserve(r, (size_t)4 * sides, (size_t)12 * sides)) return -1;
+    hs_v3_perp(nv, t);
+    hs_v3_cross(bv, t, nv);
+    double s = sqrt(head * head + R * R);
+    size_t a = r->n_vert;
+    ring(r, base, t, nv, bv, 0, 0, -1, sides); /* the base disc, facing back */
+    size_t b = r->n_vert;
+    ring(r, base, t, nv, bv, R, 0, -1, sides);
+    join(r, a, b, sides);
+    a = r->n_vert;
+    ring(r, base, t, nv, bv, R, head / s, R / s, sides); /* the cone's side */
+    b = r->n_vert;
+    ring(r, tip, t, nv, bv, 0, head / s, R / s, sides);
+    join(r, a, b, sides);
+    out->count = r->n_idx - out->first;
+    return 0;
+}
+
 static int add_body(hs_render *r, const hs_render_frame *f, range *out)
 {
     const int S = 32, M = 48;
@@ -709,7 +747,7 @@ hs_status hs_render_draw(hs_render *r, const hs_render_frame *f, const hs_camera
     /* geometry */
     double t0 = now();
     r->n_vert = r->n_idx = 0;
-    range body, flag, hook, path, drops = {r->n_idx, 0};
+    range body, flag, hook, path, drops = {r->n_idx, 0}, eb, et;
     int sides = r->o.tube_sides, thin = sides / 2 > 6 ? sides / 2 : 6;
     int bad = add_body(r, f, &body) || add_tube(r, f->flag, f->n_flag, f->flag_radius, sides, &flag) ||
               add_tube(r, f->hook, f->n_hook, f->hook_radius, sides, &hook) ||
@@ -722,6 +760,9 @@ hs_status hs_render_draw(hs_render *r, const hs_render_frame *f, const hs_camera
         if (p[2] > 2 * r2) bad = add_tube(r, seg, 2, r2, thin, &q);
     }
     drops.count = r->n_idx - drops.first;
+    double ar = 1.25 * s->path_radius;
+    bad = bad || add_arrow(r, f->axes_origin, f->axis_body, f->axis_length, ar, thin, &eb) ||
+          add_arrow(r, f->axes_origin, f->axis_tail, f->axis_length, ar, thin, &et);
     if (bad) {
         st = hs_error_set(err, HS_ENOMEM, "render: out of memory");
         goto end;
@@ -799,9 +840,10 @@ hs_status hs_render_draw(hs_render *r, const hs_render_frame *f, const hs_camera
         const range *q;
         const float *colour;
         float shininess;
-    } parts[5] = {{&body, s->body, 24}, {&flag, s->flagellum, 64}, {&hook, s->hook, 48}, {&path, s->path, 16},
-                  {&drops, s->drop, 16}};
-    for (int i = 0; i < 5; i++) {
+    } parts[7] = {{&body, s->body, 24},  {&flag, s->flagellum, 64}, {&hook, s->hook, 48},
+                  {&path, s->path, 16},  {&drops, s->drop, 16},     {&eb, s->axis_body, 32},
+                  {&et, s->axis_tail, 32}};
+    for (int i = 0; i < 7; i++) {
         set3f(r, r->us.colour, parts[i].colour);
         g->Uniform1f(r->us.shininess, parts[i].shininess);
         draw_range(r, parts[i].q);

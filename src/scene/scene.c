@@ -139,6 +139,19 @@ static const key keys[] = {
     {"render.path", K_BOOL, RD(path), 0, 1, 0, NULL, "-", "draw the path of x^B so far"},
     {"render.overlay", K_BOOL, RD(overlay), 0, 1, 0, NULL, "-",
      "draw the line of text: t, k^H, psi"},
+    {"render.axes", K_BOOL, RD(axes), 0, 1, 0, NULL, "-",
+     "draw arrows from x^B along the body axis e^B and the flagellum's axis e^T"},
+    {"render.drop_every", K_DOUBLE, RD(drop_every), 0, 1e6, 0, NULL, "tau",
+     "with a wall: vertical drop-lines from the path of x^B to the wall at t = 0, T, 2T, ... "
+     "(as in Fig. 10); 0: none"},
+    {"render.color_background", K_VEC3, RD(color_background), 0, 1, 0, NULL, "sRGB",
+     "background colour: three numbers, red, green, blue"},
+    {"render.color_body", K_VEC3, RD(color_body), 0, 1, 0, NULL, "sRGB", "cell body colour"},
+    {"render.color_flagellum", K_VEC3, RD(color_flagellum), 0, 1, 0, NULL, "sRGB", "flagellum colour"},
+    {"render.color_hook", K_VEC3, RD(color_hook), 0, 1, 0, NULL, "sRGB", "hook colour"},
+    {"render.color_path", K_VEC3, RD(color_path), 0, 1, 0, NULL, "sRGB", "colour of the path of x^B"},
+    {"render.color_wall", K_VEC3, RD(color_wall), 0, 1, 0, NULL, "sRGB", "wall colour (the grid is drawn darker)"},
+    {"render.color_text", K_VEC3, RD(color_text), 0, 1, 0, NULL, "sRGB", "overlay text colour"},
 };
 #define N_KEYS ((int)(sizeof keys / sizeof keys[0]))
 
@@ -183,6 +196,16 @@ void hs_scene_default(hs_scene *sc)
     sc->render.png_every = 0;
     sc->render.path = 1;
     sc->render.overlay = 1;
+    sc->render.axes = 0;
+    sc->render.drop_every = 0;
+    /* the renderer's house colours (hs_render_opts_default; test_movie checks they agree) */
+    static const double colors[7][3] = {{0.72, 0.78, 0.85}, {0.90, 0.56, 0.26}, {0.16, 0.42, 0.82},
+                                        {0.82, 0.18, 0.30}, {0.20, 0.58, 0.32}, {0.88, 0.89, 0.90},
+                                        {0.08, 0.10, 0.14}};
+    double *dst[7] = {sc->render.color_background, sc->render.color_body, sc->render.color_flagellum,
+                      sc->render.color_hook, sc->render.color_path, sc->render.color_wall,
+                      sc->render.color_text};
+    for (int i = 0; i < 7; i++) memcpy(dst[i], colors[i], sizeof colors[i]);
     snprintf(sc->source, sizeof sc->source, "(built-in default)");
 }
 
@@ -406,6 +429,15 @@ end:
 
 /* ---- writing ---------------------------------------------------------------------- */
 
+/* The shortest %g form of x that reads back to x exactly (at most 17 digits). */
+static void shortest(double x, char *buf, size_t n)
+{
+    for (int prec = 1; prec <= 17; prec++) {
+        snprintf(buf, n, "%.*g", prec, x);
+        if (strtod(buf, NULL) == x) return;
+    }
+}
+
 static void format_value(const key *k, const hs_scene *sc, char *buf, size_t n)
 {
     const char *base = (const char *)sc + k->off;
@@ -420,12 +452,16 @@ static void format_value(const key *k, const hs_scene *sc, char *buf, size_t n)
         snprintf(buf, n, "%.*s", (int)len, p ? p : "");
     } else if (k->type == K_VEC2 || k->type == K_VEC3) {
         const double *x = (const double *)base;
-        if (k->type == K_VEC2) snprintf(buf, n, "%.17g, %.17g", x[0], x[1]);
-        else snprintf(buf, n, "%.17g, %.17g, %.17g", x[0], x[1], x[2]);
+        size_t used = 0;
+        for (int j = 0; j < (k->type == K_VEC2 ? 2 : 3) && used + 2 < n; j++) {
+            if (j) buf[used++] = ',', buf[used++] = ' ';
+            shortest(x[j], buf + used, n - used);
+            used += strlen(buf + used);
+        }
     } else if (k->type == K_INT || k->type == K_BOOL) {
         snprintf(buf, n, "%d", *(const int *)base);
     } else {
-        snprintf(buf, n, "%.17g", *(const double *)base);
+        shortest(*(const double *)base, buf, n);
     }
 }
 
