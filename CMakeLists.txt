@@ -67,7 +67,7 @@ if(HS_RENDER)
   pkg_check_modules(AV REQUIRED IMPORTED_TARGET libavcodec libavformat libswscale libavutil)
 
   # PNG stills and MP4 movies; no GL.
-  add_library(hookswim_media STATIC src/media/png.c src/media/video.c)
+  add_library(hookswim_media STATIC src/media/png.c src/media/video.c src/media/imgdiff.c)
   target_link_libraries(hookswim_media PUBLIC hookswim_core PkgConfig::PNG PkgConfig::AV)
 
   # GL context (OSMesa and/or EGL surfaceless: at least one), drawing, overlay text.
@@ -104,7 +104,7 @@ if(HS_RENDER)
   # encoding).  Joins the core to the renderer and media; the core does not know it.
   add_library(hookswim_movie STATIC src/movie/movie.c)
   target_link_libraries(hookswim_movie PUBLIC hookswim_render hookswim_media hookswim_core)
-  target_sources(hookswim PRIVATE src/cli/cmd_render.c)
+  target_sources(hookswim PRIVATE src/cli/cmd_render.c src/cli/cmd_imgdiff.c)
   target_link_libraries(hookswim PRIVATE hookswim_movie)
   target_compile_definitions(hookswim PRIVATE HS_HAVE_RENDER)
 endif()

@@ -62,6 +62,7 @@ int hs_cmd_steady(int argc, char **argv);
 int hs_cmd_run(int argc, char **argv);
 #ifdef HS_HAVE_RENDER
 int hs_cmd_render(int argc, char **argv);
+int hs_cmd_imgdiff(int argc, char **argv);
 
 /* The movie options the scene's render.* keys give (size, fps, time_per_second, camera,
  * gl, path, overlay, axes, drop-lines, colours into *style, which mo->style points to);

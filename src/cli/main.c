@@ -35,6 +35,11 @@ static const char usage[] =
     "  resistance [SCENE] [--set K=V]... [--height H]\n"
     "        6x6 resistance matrix of the scene's cell body about its centre, body axis\n"
     "        along x (JSON); --height H puts a no-slip wall at z = 0, centre at z = H\n"
+    "  imgdiff A.png B.png [--diff D.png] [--threshold T] [--max-pixels K] [--shift S]\n"
+    "        compares two images as a regression test does: a pixel differs when its\n"
+    "        colour (YIQ distance 0..1) is more than T (0.05) from every colour of the\n"
+    "        other image within S (1) pixels; exit 0 when at most K (0) pixels differ,\n"
+    "        1 when more do, 2 on bad input; --diff writes where they lie over a faded A\n"
     "  keys  every scene key with its values, unit, default and meaning (Markdown)\n"
     "\n"
     "options:\n"
@@ -44,7 +49,7 @@ static const char usage[] =
     "\n"
     "Without SCENE the built-in default scene (shape A, elastic hook, k^H = 1) is used.\n"
     "Units: lengths in abar, viscosity 1, motor torque 1, time in tau = 16 pi^2 abar^3\n"
-    "mu / tau^M.  Exit status: 0 done, 1 computation failed, 2 bad input.\n";
+    "mu / tau^M.  Exit status: 0 done, 1 computation failed (imgdiff: images differ),\n2 bad input.\n";
 
 int main(int argc, char **argv)
 {
@@ -66,7 +71,9 @@ int main(int argc, char **argv)
     if (!strcmp(cmd, "run")) return hs_cmd_run(argc, argv);
 #ifdef HS_HAVE_RENDER
     if (!strcmp(cmd, "render")) return hs_cmd_render(argc, argv);
+    if (!strcmp(cmd, "imgdiff")) return hs_cmd_imgdiff(argc, argv);
 #else
+    if (!strcmp(cmd, "imgdiff")) return hs_cli_bad("imgdiff: built without the media layer (-DHS_RENDER=OFF)", NULL);
     if (!strcmp(cmd, "render")) return hs_cli_bad("render: built without the renderer (-DHS_RENDER=OFF)", NULL);
 #endif
     if (!strcmp(cmd, "keys")) {
