@@ -28,7 +28,11 @@ typedef struct hs_imgdiff_opts {
     long max_pixels;  /* differing pixels allowed for a match */
 } hs_imgdiff_opts;
 
-/* threshold 0.05 (about 13 grey levels), shift 1, max_pixels 0. */
+/* threshold 0.03 (about 8 grey levels), shift 1, max_pixels 10.  Measured on the
+ * regression frames (tests/regress, 320x180, no MSAA): llvmpipe against softpipe differ
+ * in place in up to 3200 pixels, after the shift by at most 0.0062 in all but one pixel
+ * (the end of a one-pixel-wide drop-line, 0.069); a removed flagellum leaves about 430
+ * differing pixels, the body moved by 3 pixels about 240. */
 hs_imgdiff_opts hs_imgdiff_opts_default(void);
 
 typedef struct hs_imgdiff_result {

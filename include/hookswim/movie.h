@@ -45,6 +45,7 @@ typedef struct hs_movie_opts {
     double time_per_second;  /* tau-bar per second of movie; required when movie_path is set */
     hs_camera_mode camera;   /* fixed: the follow view of the first frame, kept */
     hs_gl_backend gl;
+    int samples;             /* multisampling, 1 or 4; 0: 4 (softpipe offers only 1) */
     int path;                /* draw the path of x^B so far */
     int overlay;             /* the line of text: t, k^H, psi */
     int wall;                /* the run is above the wall z = 0: draw it, its shadow and h */

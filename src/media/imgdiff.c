@@ -12,7 +12,7 @@
 
 hs_imgdiff_opts hs_imgdiff_opts_default(void)
 {
-    return (hs_imgdiff_opts){.threshold = 0.05, .shift = 1, .max_pixels = 0};
+    return (hs_imgdiff_opts){.threshold = 0.03, .shift = 1, .max_pixels = 10};
 }
 
 typedef struct yiq {

@@ -204,6 +204,7 @@ hs_status hs_movie_create(const hs_movie_opts *o, const hs_dynamics *d, hs_movie
     }
     hs_render_opts ro = hs_render_opts_default(o->width, o->height);
     if (o->style) ro.style = *o->style;
+    if (o->samples > 0) ro.samples = o->samples;
     ro.gl = o->gl;
     if (!o->overlay) ro.font = ""; /* no overlay */
     ro.camera.mode = o->camera == HS_CAMERA_FIXED ? HS_CAMERA_FOLLOW : o->camera;
