@@ -54,8 +54,8 @@ target_link_libraries(hookswim_scene PUBLIC hookswim_core PkgConfig::INIH)
 add_library(hookswim_run STATIC src/run/checkpoint.c)
 target_link_libraries(hookswim_run PUBLIC hookswim_core)
 
-add_executable(hookswim src/cli/main.c src/cli/cli.c src/cli/cmd_resistance.c src/cli/cmd_steady.c
-  src/cli/cmd_run.c)
+add_executable(hookswim src/cli/main.c src/cli/cli.c src/cli/csv.c src/cli/cmd_resistance.c
+  src/cli/cmd_steady.c src/cli/cmd_run.c)
 target_link_libraries(hookswim PRIVATE hookswim_scene hookswim_run hookswim_core PkgConfig::CJSON ${CMAKE_DL_LIBS})
 target_compile_definitions(hookswim PRIVATE HS_VERSION="${PROJECT_VERSION}")
 

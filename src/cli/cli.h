@@ -31,6 +31,21 @@ typedef struct hs_args {
 /* Which options a command takes. */
 enum { HS_OPT_HEIGHT = 1, HS_OPT_OUT = 2, HS_OPT_SWEEP = 4, HS_OPT_PROGRESS = 8, HS_OPT_RESUME = 16 };
 
+/* Named numeric columns of a CSV file: v holds ncols doubles per row, in the order the
+ * names were asked for. */
+typedef struct hs_csv {
+    double *v;
+    long rows, cap;
+    int ncols;
+} hs_csv;
+enum { HS_CSV_FINITE = 1,     /* the asked-for columns must be finite */
+       HS_CSV_INCREASING = 2  /* the first asked-for column must not decrease */ };
+
+/* Reads the columns names[n] of the CSV file path (a header line of names, then rows of
+ * numbers); on bad input prints "path:line: what" and returns HS_EXIT_INPUT (out empty);
+ * free out->v. */
+int hs_cli_read_csv(const char *path, const char *const *names, int n, int flags, hs_csv *out);
+
 /* Reports a bad command line on stderr; returns HS_EXIT_INPUT. */
 int hs_cli_bad(const char *what, const char *arg);
 

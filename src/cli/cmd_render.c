@@ -66,96 +66,7 @@ static const char *const need[] = {"t", "x", "y", "z", "eB_x", "eB_y", "eB_z", "
                                    "n1", "n2", "n3", "m1", "m2", "m3", "phi_H"};
 enum { NEED = (int)(sizeof need / sizeof need[0]) };
 
-typedef struct traj {
-    double *v; /* NEED doubles per row */
-    long rows, cap;
-} traj;
-
-/* Reads path into *tr; on bad input prints "path:line: what" and returns HS_EXIT_INPUT. */
-static int read_trajectory(const char *path, traj *tr)
-{
-    FILE *f = fopen(path, "r");
-    if (!f) {
-        fprintf(stderr, "hookswim: %s: cannot open: %s (is the directory a `hookswim run --out` one?)\n",
-                path, strerror(errno));
-        return HS_EXIT_INPUT;
-    }
-    int rc = HS_EXIT_INPUT, col[NEED], ncol = 0;
-    char *line = NULL;
-    size_t len = 0;
-    long lineno = 1;
-    if (getline(&line, &len, f) < 0) {
-        fprintf(stderr, "hookswim: %s:1: empty file (expected the header line)\n", path);
-        goto end;
-    }
-    for (int k = 0; k < NEED; k++) col[k] = -1;
-    for (char *save = NULL, *tok = strtok_r(line, ",\r\n", &save); tok; tok = strtok_r(NULL, ",\r\n", &save), ncol++)
-        for (int k = 0; k < NEED; k++)
-            if (!strcmp(tok, need[k])) col[k] = ncol;
-    for (int k = 0; k < NEED; k++)
-        if (col[k] < 0) {
-            fprintf(stderr, "hookswim: %s:1: no column '%s' in the header\n", path, need[k]);
-            goto end;
-        }
-    double *row = malloc(sizeof(double) * (size_t)ncol);
-    if (!row) goto oom;
-    while (getline(&line, &len, f) >= 0) {
-        lineno++;
-        if (line[0] == '\n' || line[0] == '\0') continue;
-        char *p = line, *endp;
-        for (int c = 0; c < ncol; c++) {
-            errno = 0;
-            row[c] = strtod(p, &endp);
-            int needed = 0; /* the columns a frame needs must be finite; others may be nan
-                             * (h and gap of a run without a wall) */
-            for (int k = 0; k < NEED; k++) needed |= col[k] == c;
-            if (endp == p || (errno && errno != ERANGE) || (needed && !isfinite(row[c])) ||
-                (c + 1 < ncol && *endp != ',') ||
-                (c + 1 == ncol && *endp != '\n' && *endp != '\r' && *endp)) {
-                fprintf(stderr, "hookswim: %s:%ld: field %d: expected %d comma-separated numbers\n", path,
-                        lineno, c + 1, ncol);
-                free(row);
-                goto end;
-            }
-            p = endp + 1;
-        }
-        if (tr->rows && row[col[0]] < tr->v[NEED * (tr->rows - 1)]) {
-            fprintf(stderr, "hookswim: %s:%ld: t = %g goes back in time\n", path, lineno, row[col[0]]);
-            free(row);
-            goto end;
-        }
-        if (tr->rows == tr->cap) {
-            long cap = tr->cap ? 2 * tr->cap : 1024;
-            double *v = realloc(tr->v, sizeof(double) * NEED * (size_t)cap);
-            if (!v) {
-                free(row);
-                goto oom;
-            }
-            tr->v = v;
-            tr->cap = cap;
-        }
-        for (int k = 0; k < NEED; k++) tr->v[NEED * tr->rows + k] = row[col[k]];
-        tr->rows++;
-    }
-    free(row);
-    if (ferror(f)) {
-        fprintf(stderr, "hookswim: %s: read error\n", path);
-        goto end;
-    }
-    if (!tr->rows) {
-        fprintf(stderr, "hookswim: %s:%ld: no rows after the header\n", path, lineno);
-        goto end;
-    }
-    rc = 0;
-    goto end;
-oom:
-    fprintf(stderr, "hookswim: %s: out of memory\n", path);
-    rc = HS_EXIT_COMPUTE;
-end:
-    free(line);
-    fclose(f);
-    return rc;
-}
+typedef hs_csv traj; /* NEED doubles per row, in the order of need[] */
 
 /* Row i as a sample; the axes re-orthonormalised (the CSV keeps 12 digits). */
 static void row_sample(const traj *tr, long i, hs_movie_sample *s)
@@ -242,7 +153,7 @@ int hs_cmd_render(int argc, char **argv)
     hs_swimmer *s = NULL;
     hs_dynamics *d = NULL;
     hs_movie *m = NULL;
-    if ((rc = read_trajectory(csv_path, &tr))) goto end;
+    if ((rc = hs_cli_read_csv(csv_path, need, NEED, HS_CSV_FINITE | HS_CSV_INCREASING, &tr))) goto end;
     double t_first = tr.v[0], t_last = tr.v[NEED * (tr.rows - 1)];
     if (frame_t && (T < t_first - 1e-12 || T > t_last + 1e-12)) {
         fprintf(stderr, "hookswim: --frame %s: outside the run's times [%g, %g] tau (%s)\n", frame_t, t_first,
