@@ -65,6 +65,14 @@ if(HS_RENDER)
   endif()
 endif()
 
+if(TARGET hookswim_plot)
+  # a plot of fixed data against tests/regress/plot_fixed.png (update: test_plot REFDIR --update)
+  add_executable(test_plot test_plot.c)
+  target_link_libraries(test_plot PRIVATE hookswim_plot hookswim_media)
+  add_test(NAME test_plot COMMAND test_plot ${CMAKE_CURRENT_SOURCE_DIR}/regress)
+  set_tests_properties(test_plot PROPERTIES LABELS "plot;regress")
+endif()
+
 # checkpoints, --resume (bit for bit), SIGTERM, kill -9, near-wall outcomes
 add_test(NAME run_resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_resume.sh $<TARGET_FILE:hookswim>)
 set_tests_properties(run_resume PROPERTIES LABELS e2e TIMEOUT 300)

@@ -40,6 +40,9 @@ static const char usage[] =
     "        colour (YIQ distance 0..1) is more than T (0.03) from every colour of the\n"
     "        other image within S (1) pixels; exit 0 when at most K (10) pixels differ,\n"
     "        1 when more do, 2 on bad input; --diff writes where they lie over a faded A\n"
+    "  plot DIR|FILE.csv [--x COLUMN] [--y COLUMN,...] [-o OUT.png]\n"
+    "        a quick plot of a run's trajectory.csv (default psi against t), PNG and\n"
+    "        SVG beside it (DIR/plot.png by default)\n"
     "  keys  every scene key with its values, unit, default and meaning (Markdown)\n"
     "\n"
     "options:\n"
@@ -75,6 +78,11 @@ int main(int argc, char **argv)
 #else
     if (!strcmp(cmd, "imgdiff")) return hs_cli_bad("imgdiff: built without the media layer (-DHS_RENDER=OFF)", NULL);
     if (!strcmp(cmd, "render")) return hs_cli_bad("render: built without the renderer (-DHS_RENDER=OFF)", NULL);
+#endif
+#ifdef HS_HAVE_PLOT
+    if (!strcmp(cmd, "plot")) return hs_cmd_plot(argc, argv);
+#else
+    if (!strcmp(cmd, "plot")) return hs_cli_bad("plot: built without PLplot (libplplot-dev)", NULL);
 #endif
     if (!strcmp(cmd, "keys")) {
         if (argc > 2) return hs_cli_bad("keys takes no arguments, got", argv[2]);

@@ -1,0 +1,67 @@
+/* plot.h - line and point plots for figures and quick looks, through PLplot's cairo
+ * driver (PNG for the page, SVG beside it for print).
+ *
+ * Plain data in (arrays, labels), a file out: no knowledge of the swimmer.  The look is a
+ * journal's: a box with ticks on all sides, labelled axes, a legend, the colour-blind
+ * safe palette of Okabe & Ito (2008), reference values as thin dashed grey lines, the
+ * sans-serif font the renders use (DejaVu Sans through fontconfig).  Text is UTF-8 with
+ * PLplot's escapes: "#u" up (superscript), "#d" down, e.g. "k#uH#d", "ψ*", "τ̄".
+ * Non-finite points break a line instead of being drawn.
+ */
+#ifndef HOOKSWIM_PLOT_H
+#define HOOKSWIM_PLOT_H
+
+#include "hookswim/error.h"
+
+typedef enum hs_plot_style {
+    HS_PLOT_LINE = 0,   /* a line through the points */
+    HS_PLOT_POINTS,     /* a marker at each point */
+    HS_PLOT_LINE_POINTS /* both */
+} hs_plot_style;
+
+typedef struct hs_plot_series {
+    const double *x, *y;
+    int n;
+    const char *label;   /* legend entry; NULL or "": none */
+    hs_plot_style style;
+    int colour;          /* palette index 0..7 (blue, vermillion, green, orange, purple, sky,
+                          * black, yellow); -1: the series' place in the panel */
+    int dashed;
+} hs_plot_series;
+
+/* A reference value from the paper: a thin dashed grey line y = value (or x = value when
+ * vertical), its label at the line's right (top) end. */
+typedef struct hs_plot_ref {
+    double value;
+    int vertical;
+    const char *label;
+} hs_plot_ref;
+
+typedef enum hs_plot_legend {
+    HS_LEGEND_NONE = 0, HS_LEGEND_TOP_RIGHT, HS_LEGEND_TOP_LEFT, HS_LEGEND_BOTTOM_RIGHT, HS_LEGEND_BOTTOM_LEFT
+} hs_plot_legend;
+
+typedef struct hs_plot_panel {
+    const char *xlabel, *ylabel, *title; /* title: a panel letter such as "(a)", or NULL */
+    const hs_plot_series *series;
+    int n_series;
+    const hs_plot_ref *refs;
+    int n_refs;
+    double xmin, xmax, ymin, ymax;       /* axis limits; NAN: from the data (with a margin in y) */
+    hs_plot_legend legend;
+} hs_plot_panel;
+
+typedef struct hs_plot_opts {
+    int width, height;    /* pixels of the PNG; 0: 1000 x 700 */
+    int cols;             /* panels side by side (rows follow); 0: 1 */
+    const char *svg_path; /* also an SVG of the same figure; NULL: none */
+} hs_plot_opts;
+
+/* Draws the panels into png_path (written under a temporary name in its directory and
+ * renamed when complete, like the SVG).  Errors: HS_EINPUT for bad panels (no series,
+ * n < 0, no finite point, a bad palette index), HS_EIO when a file cannot be written,
+ * HS_EFAIL when PLplot fails. */
+hs_status hs_plot_write(const char *png_path, const hs_plot_panel *panels, int n_panels,
+                        const hs_plot_opts *opts, hs_error *err);
+
+#endif
