@@ -42,9 +42,9 @@ for model in rigid kirchhoff; do
     rc=$?
     st=$(field rr_term_$model/summary.json status)
     n=$(rows_ok rr_term_$model/trajectory.csv)
-    if [ $rc = 0 ] && [ "$st" = interrupted ] && [ -n "$n" ] && [ -f rr_term_$model/checkpoint ] &&
+    if [ $rc = 143 ] && [ "$st" = interrupted ] && [ -n "$n" ] && [ -f rr_term_$model/checkpoint ] &&
        [ ! -e rr_term_$model/checkpoint.tmp ]; then
-        ok "$model: SIGTERM: exit 0, status interrupted, $n whole rows, a checkpoint"
+        ok "$model: SIGTERM: exit 143, status interrupted, $n whole rows, a checkpoint"
     else
         bad "$model: SIGTERM: exit $rc, status '$st', rows '$n'"
     fi

@@ -34,11 +34,7 @@
 
 static volatile sig_atomic_t stop_requested;
 
-static void on_signal(int sig)
-{
-    (void)sig;
-    stop_requested = 1;
-}
+static void on_signal(int sig) { stop_requested = sig; }
 
 static double wall_now(void)
 {
@@ -593,6 +589,7 @@ int hs_cmd_run(int argc, char **argv)
         if (log.ckpt_st) fprintf(stderr, "hookswim: warning: %s\n", log.ckpt_err.msg);
     }
     free(json);
+    if (rc == 0 && stop_requested) rc = 128 + stop_requested; /* 130 after SIGINT, 143 after SIGTERM */
 end:
     if (csv) fclose(csv);
     hs_checkpoint_clear(&ck);

@@ -52,7 +52,7 @@ static const char usage[] =
     "\n"
     "Without SCENE the built-in default scene (shape A, elastic hook, k^H = 1) is used.\n"
     "Units: lengths in abar, viscosity 1, motor torque 1, time in tau = 16 pi^2 abar^3\n"
-    "mu / tau^M.  Exit status: 0 done, 1 computation failed (imgdiff: images differ),\n2 bad input.\n";
+    "mu / tau^M.  Exit status: 0 done, 1 computation failed (imgdiff: images differ),\n2 bad input, 130/143 stopped by SIGINT/SIGTERM (run, render: outputs kept).\n";
 
 int main(int argc, char **argv)
 {
