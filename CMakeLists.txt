@@ -51,12 +51,16 @@ add_library(hookswim_scene STATIC src/scene/scene.c)
 target_link_libraries(hookswim_scene PUBLIC hookswim_core PkgConfig::INIH)
 
 # A run's persistence: checkpoints (file I/O above the core).
+# Studies and sweeps: drive the core over many scenes (above scene files, below the CLI).
+add_library(hookswim_study STATIC src/study/sweep.c)
+target_link_libraries(hookswim_study PUBLIC hookswim_scene hookswim_core)
+
 add_library(hookswim_run STATIC src/run/checkpoint.c)
 target_link_libraries(hookswim_run PUBLIC hookswim_core)
 
 add_executable(hookswim src/cli/main.c src/cli/cli.c src/cli/csv.c src/cli/cmd_resistance.c
   src/cli/cmd_steady.c src/cli/cmd_run.c)
-target_link_libraries(hookswim PRIVATE hookswim_scene hookswim_run hookswim_core PkgConfig::CJSON ${CMAKE_DL_LIBS})
+target_link_libraries(hookswim PRIVATE hookswim_study hookswim_scene hookswim_run hookswim_core PkgConfig::CJSON ${CMAKE_DL_LIBS})
 target_compile_definitions(hookswim PRIVATE HS_VERSION="${PROJECT_VERSION}")
 
 # Off-screen renderer and media (PNG, MP4): everything that knows GL, FFmpeg, libpng or

@@ -73,6 +73,9 @@ typedef struct hs_scene {
     char source[512];          /* file the scene came from, or "(built-in default)" */
 } hs_scene;
 
+/* Most "section.key=value" overrides a load takes. */
+enum { HS_SCENE_MAX_SETS = 256 };
+
 /* The built-in default scene (shape A). */
 void hs_scene_default(hs_scene *sc);
 

@@ -14,7 +14,7 @@
 #include "hookswim/movie.h"
 #endif
 
-enum { HS_EXIT_COMPUTE = 1, HS_EXIT_INPUT = 2, HS_MAX_SETS = 256 };
+enum { HS_EXIT_COMPUTE = 1, HS_EXIT_INPUT = 2, HS_MAX_SETS = HS_SCENE_MAX_SETS };
 
 typedef struct hs_args {
     const char *scene;                /* SCENE, or NULL for the built-in default */

@@ -4,29 +4,13 @@
 #include "cli.h"
 
 #include "hookswim/steady.h"
+#include "hookswim/sweep.h"
 #include "hookswim/swimmer.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-
-static hs_status rigid_speed(const hs_swimmer_params *p0, const hs_layer_opts *q, double *U_R,
-                             hs_error *err)
-{
-    hs_swimmer_params p = *p0;
-    p.hook_model = HS_HOOK_RIGID;
-    hs_swimmer *s;
-    hs_status st = hs_swimmer_create(&p, &s, err);
-    if (st) return st;
-    hs_bem_opts o = hs_bem_opts_default();
-    o.layer = *q;
-    hs_rigid_state r;
-    st = hs_swimmer_rigid_solve(s, &o, &r, err);
-    hs_swimmer_free(s);
-    *U_R = r.U_star;
-    return st;
-}
 
 static int rigid_steady(const hs_scene *sc)
 {
@@ -73,7 +57,7 @@ static int elastic_steady(const hs_scene *sc)
     if (!st) st = hs_dynamics_create(s, &o, &d, &err);
     if (!st) st = hs_steady_continue(d, p->hook_gamma, p->hook_length, p->hook_stiffness, 1.0,
                                    &guess0, &res, &newton, &err);
-    if (!st) st = rigid_speed(p, &sc->quad, &U_R, &err);
+    if (!st) st = hs_sweep_rigid_speed(p, &sc->quad, &U_R, &err);
     if (st) {
         rc = hs_cli_fail(sc, &err);
         goto end;
@@ -125,6 +109,22 @@ static int parse_sweep(const char *spec, char *key, size_t n, double v[3])
     return 0;
 }
 
+typedef struct sweep_out {
+    FILE *f;
+} sweep_out;
+
+static int sweep_point(const hs_sweep_point *pt, void *user)
+{
+    sweep_out *o = user;
+    const hs_steady *r = &pt->steady;
+    fprintf(o->f, "%.12g,%.10g,%.10g,%.10g,%.10g,%d,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%d\n", pt->value,
+            r->psi_star, r->Lambda, r->U_star, r->U_star / pt->U_R, r->converged, r->r.omega_M, r->h.n[0],
+            r->h.n[1], r->h.n[2], r->h.m[0], r->h.m[1], pt->newton);
+    fprintf(stderr, "hookswim: sweep %d/%d: %g: psi* = %.5f, Lambda = %.4g, U*/U_R = %.4f%s\n", pt->index + 1,
+            pt->count, pt->value, r->psi_star, r->Lambda, r->U_star / pt->U_R, r->converged ? "" : " (not converged)");
+    return 0;
+}
+
 static int sweep(const hs_args *a, const hs_scene *base)
 {
     char key[128];
@@ -133,82 +133,29 @@ static int sweep(const hs_args *a, const hs_scene *base)
         return hs_cli_bad("--sweep: expected KEY=START:STOP:STEP with STEP != 0 towards STOP, got", a->sweep);
     if (base->swimmer.hook_model != HS_HOOK_KIRCHHOFF)
         return hs_cli_bad("--sweep: steady states need hook.model = kirchhoff", NULL);
-    int hook_key = !strcmp(key, "hook.stiffness") || !strcmp(key, "hook.gamma") || !strcmp(key, "hook.length");
     int rc = 0;
     if (a->out && (rc = hs_cli_make_dir(a->out))) return rc;
-    const int npts = (int)floor((v[1] - v[0]) / v[2] + 1e-9) + 1;
     char *csv = NULL;
     size_t csv_len = 0;
-    FILE *f = open_memstream(&csv, &csv_len);
-    if (!f) return HS_EXIT_COMPUTE;
-    fprintf(f, "%s,psi_star,Lambda,U_star,U_star/U_R,converged,omega_M,n1,n2,n3,m1,m2,iterations\n", key);
-    hs_swimmer *s = NULL;
-    hs_dynamics *d = NULL;
-    hs_hook_state guess = hs_steady_default_guess();
-    double k_from = 1.0, U_R = NAN;
-    hs_scene sc = *base;
-    for (int i = 0; i < npts && !rc; i++) {
-        double value = v[0] + i * v[2];
-        char set[160];
-        snprintf(set, sizeof set, "%s=%.12g", key, value);
-        const char *sets[HS_MAX_SETS + 1];
-        int ns = a->n_sets;
-        memcpy(sets, a->sets, sizeof(char *) * (size_t)ns);
-        sets[ns++] = set;
-        hs_error err;
-        if (hs_scene_load(&sc, a->scene, sets, ns, &err)) {
-            fprintf(stderr, "hookswim: %s\n", err.msg);
-            rc = err.status == HS_EINPUT ? HS_EXIT_INPUT : HS_EXIT_COMPUTE;
-            break;
-        }
-        const hs_swimmer_params *p = &sc.swimmer;
-        hs_status st = HS_OK;
-        if (!d || !hook_key) { /* the geometry changed: new meshes */
-            hs_dynamics_free(d);
-            hs_swimmer_free(s);
-            d = NULL;
-            s = NULL;
-            hs_bem_opts o = hs_bem_opts_default();
-            o.layer = sc.quad;
-            st = hs_swimmer_create(p, &s, &err);
-            if (!st) st = hs_dynamics_create(s, &o, &d, &err);
-        }
-        if (!st && (i == 0 || strcmp(key, "hook.stiffness")))
-            st = rigid_speed(p, &sc.quad, &U_R, &err);
-        hs_steady res;
-        int newton = 0;
-        if (!st) st = hs_steady_continue(d, p->hook_gamma, p->hook_length, p->hook_stiffness, k_from,
-                                       &guess, &res, &newton, &err);
-        if (st && st != HS_EMAXITER) {
-            rc = hs_cli_fail(&sc, &err);
-            break;
-        }
-        fprintf(f, "%.12g,%.10g,%.10g,%.10g,%.10g,%d,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%d\n", value,
-                res.psi_star, res.Lambda, res.U_star, res.U_star / U_R, res.converged, res.r.omega_M,
-                res.h.n[0], res.h.n[1], res.h.n[2], res.h.m[0], res.h.m[1], newton);
-        fprintf(stderr, "hookswim: sweep %d/%d: %s = %g: psi* = %.5f, Lambda = %.4g, U*/U_R = %.4f%s\n",
-                i + 1, npts, key, value, res.psi_star, res.Lambda, res.U_star / U_R,
-                res.converged ? "" : " (not converged)");
-        if (res.converged) {
-            guess = res.h;
-            k_from = p->hook_stiffness;
-        }
-    }
-    hs_dynamics_free(d);
-    hs_swimmer_free(s);
-    fclose(f);
-    if (!rc) {
-        if (a->out) {
-            char *text = hs_cli_scene_text(base);
-            if (hs_cli_write_file(a->out, "sweep.csv", csv) || !text ||
-                hs_cli_write_file(a->out, "scene.ini", text)) {
-                fprintf(stderr, "hookswim: cannot write into %s\n", a->out);
-                rc = HS_EXIT_COMPUTE;
-            }
-            free(text);
-        } else if (fputs(csv, stdout) < 0 || fflush(stdout)) {
+    sweep_out o = {open_memstream(&csv, &csv_len)};
+    if (!o.f) return HS_EXIT_COMPUTE;
+    fprintf(o.f, "%s,psi_star,Lambda,U_star,U_star/U_R,converged,omega_M,n1,n2,n3,m1,m2,iterations\n", key);
+    hs_sweep_spec sp = {.scene = a->scene, .sets = a->sets, .n_sets = a->n_sets, .key = key,
+                        .start = v[0], .stop = v[1], .step = v[2]};
+    hs_error err;
+    hs_status st = hs_sweep_steady(&sp, sweep_point, &o, &err);
+    fclose(o.f);
+    if (st) {
+        rc = hs_cli_fail(base, &err);
+    } else if (a->out) {
+        char *text = hs_cli_scene_text(base);
+        if (hs_cli_write_file(a->out, "sweep.csv", csv) || !text || hs_cli_write_file(a->out, "scene.ini", text)) {
+            fprintf(stderr, "hookswim: cannot write into %s\n", a->out);
             rc = HS_EXIT_COMPUTE;
         }
+        free(text);
+    } else if (fputs(csv, stdout) < 0 || fflush(stdout)) {
+        rc = HS_EXIT_COMPUTE;
     }
     free(csv);
     return rc;
