@@ -71,6 +71,8 @@ if(TARGET hookswim_plot)
   target_link_libraries(test_plot PRIVATE hookswim_plot hookswim_media)
   add_test(NAME test_plot COMMAND test_plot ${CMAKE_CURRENT_SOURCE_DIR}/regress)
   set_tests_properties(test_plot PROPERTIES LABELS "plot;regress")
+  add_test(NAME figure_quick COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/figure_quick.sh $<TARGET_FILE:hookswim>)
+  set_tests_properties(figure_quick PROPERTIES LABELS "plot;e2e" TIMEOUT 600)
 endif()
 
 # checkpoints, --resume (bit for bit), SIGTERM, kill -9, near-wall outcomes

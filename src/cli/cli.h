@@ -76,6 +76,7 @@ int hs_cmd_resistance(int argc, char **argv);
 int hs_cmd_steady(int argc, char **argv);
 int hs_cmd_run(int argc, char **argv);
 int hs_cmd_plot(int argc, char **argv);
+int hs_cmd_figure(int argc, char **argv);
 #ifdef HS_HAVE_RENDER
 int hs_cmd_render(int argc, char **argv);
 int hs_cmd_imgdiff(int argc, char **argv);

@@ -43,6 +43,10 @@ static const char usage[] =
     "  plot DIR|FILE.csv [--x COLUMN] [--y COLUMN,...] [-o OUT.png]\n"
     "        a quick plot of a run's trajectory.csv (default psi against t), PNG and\n"
     "        SVG beside it (DIR/plot.png by default)\n"
+    "  figure NAME|all [--out DIR] [--quick] [--progress] | --list\n"
+    "        the paper's figures from hookswim's computations: DIR/NAME.png, .svg, the\n"
+    "        numbers drawn (.csv), the scenes (NAME_*.ini), a line against the paper\n"
+    "        (.txt); --quick: coarse and fast (DIR defaults to figures)\n"
     "  keys  every scene key with its values, unit, default and meaning (Markdown)\n"
     "\n"
     "options:\n"
@@ -81,7 +85,9 @@ int main(int argc, char **argv)
 #endif
 #ifdef HS_HAVE_PLOT
     if (!strcmp(cmd, "plot")) return hs_cmd_plot(argc, argv);
+    if (!strcmp(cmd, "figure")) return hs_cmd_figure(argc, argv);
 #else
+    if (!strcmp(cmd, "figure")) return hs_cli_bad("figure: built without PLplot (libplplot-dev)", NULL);
     if (!strcmp(cmd, "plot")) return hs_cli_bad("plot: built without PLplot (libplplot-dev)", NULL);
 #endif
     if (!strcmp(cmd, "keys")) {

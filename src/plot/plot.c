@@ -171,7 +171,7 @@ static void panel(const hs_plot_panel *p, double text_scale)
         plschr(0, 0.85 * text_scale);
         plwidth(1.0);
         pllegend(&w, &h, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, pos, 0.02, 0.02, 0.08, COL_BG, COL_FG, 1,
-                 0, 0, nl, opt, 1.0, 1.0, 1.8, 0.0, tcol, text, NULL, NULL, NULL, NULL, lcol, lsty, lwid, scol, sscl,
+                 0, 0, nl, opt, 1.0, 0.8, 1.8, 0.0, tcol, text, NULL, NULL, NULL, NULL, lcol, lsty, lwid, scol, sscl,
                  snum, sym);
         plschr(0, text_scale);
     }
@@ -200,7 +200,7 @@ static hs_status draw(const char *dev, const char *file, const hs_plot_panel *p,
     for (int i = 0; i < 8; i++) plscol0(COL_FIRST + i, PALETTE[i][0], PALETTE[i][1], PALETTE[i][2]);
     plfont(1);
     /* text grows with the page, shrinks with the panels (PLplot scales by subpage too) */
-    double scale = 1.0 * w / (800.0 * cols) * (cols > 1 ? 1.6 : 1.0);
+    double scale = 1.0 * w / (800.0 * cols) * (cols > 1 ? 1.3 : 1.0);
     for (int k = 0; k < n; k++) panel(&p[k], fmax(0.6, fmin(2.5, scale)));
     plend();
     plsexit(NULL);

@@ -1,0 +1,104 @@
+/* figure.c - the table of figures and what they share: output paths, CSV and scene files,
+ * timing.  The figures themselves are in fig_*.c. */
+#include "figure_impl.h"
+
+#include <errno.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+static const struct {
+    hs_figure_info info;
+    hs_status (*make)(fig_ctx *c, hs_error *err);
+} FIGURES[] = {
+    {{"fig5", "steady hook against k^H: psi*, the stability Lambda, U*/U_R; shapes A and B"}, hs_fig5},
+    {{"fig6", "steady psi* and U* against the hook length L^H at k^H = 1, shape A"}, hs_fig6},
+};
+enum { N_FIGURES = (int)(sizeof FIGURES / sizeof FIGURES[0]) };
+
+const hs_figure_info *hs_figure_list(int *n)
+{
+    static hs_figure_info list[N_FIGURES];
+    for (int i = 0; i < N_FIGURES; i++) list[i] = FIGURES[i].info;
+    *n = N_FIGURES;
+    return list;
+}
+
+static double now(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+
+hs_status hs_figure_make(const char *name, const hs_figure_opts *o, hs_figure_result *r, hs_error *err)
+{
+    memset(r, 0, sizeof *r);
+    for (int i = 0; i < N_FIGURES; i++) {
+        if (strcmp(FIGURES[i].info.name, name)) continue;
+        fig_ctx c = {.o = o, .name = name, .r = r};
+        snprintf(r->png, sizeof r->png, "%s/%s.png", o->out_dir, name);
+        snprintf(r->csv, sizeof r->csv, "%s/%s.csv", o->out_dir, name);
+        double t0 = now();
+        hs_status st = FIGURES[i].make(&c, err);
+        r->seconds = now() - t0;
+        return st;
+    }
+    return hs_error_set(err, HS_EINPUT, "figure %s: no such figure (fig5, fig6; hookswim figure --list)", name);
+}
+
+void fig_progress(fig_ctx *c, double fraction, const char *fmt, ...)
+{
+    if (!c->o->progress) return;
+    char what[256];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(what, sizeof what, fmt, ap);
+    va_end(ap);
+    c->o->progress(c->o->user, c->name, what, fraction);
+}
+
+void fig_path(const fig_ctx *c, const char *suffix, char *buf, size_t n)
+{
+    snprintf(buf, n, "%s/%s%s", c->o->out_dir, c->name, suffix);
+}
+
+/* Writes text to path through a temporary file and a rename. */
+static hs_status write_atomic(const char *path, const char *text, hs_error *err)
+{
+    char tmp[1200];
+    snprintf(tmp, sizeof tmp, "%s.part", path);
+    FILE *f = fopen(tmp, "w");
+    if (!f) return hs_error_set(err, HS_EIO, "%s: cannot write: %s", tmp, strerror(errno));
+    int bad = fputs(text, f) < 0;
+    bad |= fclose(f) != 0;
+    if (bad || rename(tmp, path)) {
+        remove(tmp);
+        return hs_error_set(err, HS_EIO, "%s: writing failed", path);
+    }
+    return HS_OK;
+}
+
+hs_status fig_write_text(const fig_ctx *c, const char *suffix, const char *text, hs_error *err)
+{
+    char path[1100];
+    fig_path(c, suffix, path, sizeof path);
+    return write_atomic(path, text, err);
+}
+
+hs_status fig_write_scene(const fig_ctx *c, const char *suffix, const hs_scene *sc, const char *comment,
+                          hs_error *err)
+{
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&buf, &len);
+    if (!f) return hs_error_set(err, HS_ENOMEM, "figure: out of memory");
+    if (comment) fprintf(f, "; %s\n", comment);
+    hs_scene_write(sc, f);
+    fclose(f);
+    hs_status st = fig_write_text(c, suffix, buf, err);
+    free(buf);
+    return st;
+}

@@ -1,0 +1,41 @@
+#!/bin/bash
+# The figures in --quick form: each writes a PNG of the expected size, its SVG, the CSV of
+# the numbers drawn and the resolved scenes; a scene reproduces its CSV row; a bad name
+# or output directory exits 2.  Usage: figure_quick.sh HOOKSWIM
+set -u
+exe=$1
+export OPENBLAS_NUM_THREADS=1
+dir=$(mktemp -d)
+trap 'rm -rf "$dir"' EXIT
+pass=0 fail=0
+ok() { echo "PASS: $*"; pass=$((pass + 1)); }
+bad() { echo "FAIL: $*"; fail=$((fail + 1)); }
+png_size() { python3 -c "import struct,sys;d=open(sys.argv[1],'rb').read(24);assert d[:8]==b'\x89PNG\r\n\x1a\n';print('%dx%d'%struct.unpack('>II',d[16:24]))" "$1" 2>/dev/null; }
+
+for spec in fig5:1500x520:2 fig6:1000x700:1; do
+  IFS=: read -r name size nscenes <<< "$spec"
+  if ! out=$("$exe" figure "$name" --quick --out "$dir" 2>&1); then bad "$name --quick: $out"; continue; fi
+  echo "$out"
+  s=$(png_size "$dir/$name.png")
+  [ "$s" = "$size" ] && ok "$name: PNG $s" || bad "$name: PNG '$s' (expected $size)"
+  head -c 100 "$dir/$name.svg" | grep -q "<svg\|<?xml" && ok "$name: SVG" || bad "$name: no SVG"
+  rows=$(($(wc -l < "$dir/$name.csv") - 1))
+  [ "$rows" -ge 3 ] && ok "$name: CSV with $rows rows" || bad "$name: CSV with $rows rows"
+  n=$(ls "$dir/${name}"_*.ini 2>/dev/null | wc -l)
+  [ "$n" -eq "$nscenes" ] && ok "$name: $n resolved scenes" || bad "$name: $n scenes (expected $nscenes)"
+  grep -q "computed in" "$dir/$name.txt" && ok "$name: summary and time in $name.txt" || bad "$name: no $name.txt"
+done
+
+# fig6's scene is its point at L^H = 0.2: steady on it gives the CSV's psi*
+want=$(awk -F, 'NR > 1 && $1 == 0.2 {print $2}' "$dir/fig6.csv")
+got=$("$exe" steady "$dir/fig6_A.ini" 2>/dev/null | python3 -c "import json,sys;print(json.load(sys.stdin)['psi_star'])")
+python3 -c "import sys;a,b=float(sys.argv[1]),float(sys.argv[2]);sys.exit(abs(a-b)>1e-6*abs(a))" "$want" "$got" \
+  && ok "fig6_A.ini reproduces its row: psi* $got ($want in fig6.csv)" || bad "fig6_A.ini gives psi* '$got', fig6.csv '$want'"
+
+"$exe" figure fig99 --quick --out "$dir" > /dev/null 2>&1; rc=$?
+[ $rc -eq 2 ] && ok "unknown figure exits 2" || bad "unknown figure exits $rc"
+touch "$dir/afile"
+"$exe" figure fig6 --quick --out "$dir/afile" > /dev/null 2>&1; rc=$?
+[ $rc -eq 2 ] && ok "--out onto a file exits 2" || bad "--out onto a file exits $rc"
+echo "$pass passed, $fail failed"
+[ $fail -eq 0 ]
