@@ -52,14 +52,25 @@ target_link_libraries(hookswim_scene PUBLIC hookswim_core PkgConfig::INIH)
 
 # A run's persistence: checkpoints (file I/O above the core).
 # Studies and sweeps: drive the core over many scenes (above scene files, below the CLI).
-add_library(hookswim_study STATIC src/study/sweep.c)
-target_link_libraries(hookswim_study PUBLIC hookswim_scene hookswim_core)
+add_library(hookswim_study STATIC src/study/sweep.c src/study/study.c)
+target_link_libraries(hookswim_study PUBLIC hookswim_scene hookswim_core PkgConfig::CJSON PkgConfig::INIH)
 
 add_library(hookswim_run STATIC src/run/checkpoint.c)
 target_link_libraries(hookswim_run PUBLIC hookswim_core)
 
 add_executable(hookswim src/cli/main.c src/cli/cli.c src/cli/csv.c src/cli/cmd_resistance.c
-  src/cli/cmd_steady.c src/cli/cmd_run.c)
+  src/cli/cmd_steady.c src/cli/cmd_run.c src/cli/cmd_study.c)
+# Studies over MPI (mpirun -np N hookswim study DIR): optional, Open MPI from Debian.
+option(HS_MPI "Share a study's points among MPI ranks (libopenmpi-dev)" ON)
+if(HS_MPI)
+  find_package(MPI COMPONENTS C QUIET)
+  if(MPI_C_FOUND)
+    target_link_libraries(hookswim PRIVATE MPI::MPI_C)
+    target_compile_definitions(hookswim PRIVATE HS_HAVE_MPI)
+  else()
+    message(STATUS "MPI not found: studies run on one machine only (apt-get install libopenmpi-dev)")
+  endif()
+endif()
 target_link_libraries(hookswim PRIVATE hookswim_study hookswim_scene hookswim_run hookswim_core PkgConfig::CJSON ${CMAKE_DL_LIBS})
 target_compile_definitions(hookswim PRIVATE HS_VERSION="${PROJECT_VERSION}")
 

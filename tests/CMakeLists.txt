@@ -75,6 +75,10 @@ if(TARGET hookswim_plot)
   set_tests_properties(figure_quick PROPERTIES LABELS "plot;e2e" TIMEOUT 600)
 endif()
 
+# studies: --jobs, SIGTERM and restart, MPI ranks, --slurm, bad study.ini
+add_test(NAME study_e2e COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/study_e2e.sh $<TARGET_FILE:hookswim>)
+set_tests_properties(study_e2e PROPERTIES LABELS e2e TIMEOUT 600)
+
 # checkpoints, --resume (bit for bit), SIGTERM, kill -9, near-wall outcomes
 add_test(NAME run_resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_resume.sh $<TARGET_FILE:hookswim>)
 set_tests_properties(run_resume PROPERTIES LABELS e2e TIMEOUT 300)

@@ -75,6 +75,7 @@ int hs_cli_make_dir(const char *dir);
 int hs_cmd_resistance(int argc, char **argv);
 int hs_cmd_steady(int argc, char **argv);
 int hs_cmd_run(int argc, char **argv);
+int hs_cmd_study(int argc, char **argv);
 int hs_cmd_plot(int argc, char **argv);
 int hs_cmd_figure(int argc, char **argv);
 #ifdef HS_HAVE_RENDER

@@ -47,6 +47,11 @@ static const char usage[] =
     "        the paper's figures from hookswim's computations: DIR/NAME.png, .svg, the\n"
     "        numbers drawn (.csv), the scenes (NAME_*.ini), a line against the paper\n"
     "        (.txt); --quick: coarse and fast (DIR defaults to figures)\n"
+    "  study DIR [--jobs N] [--progress] [--point K] [--slurm]\n"
+    "        runs the points of DIR/study.ini (one key varied), N at a time (default:\n"
+    "        all cores), skipping finished points and resuming stopped ones;\n"
+    "        mpirun -np N hookswim study DIR shares them among MPI ranks; --slurm\n"
+    "        writes DIR/study.slurm, a job array; DIR/index.csv says what is done\n"
     "  keys  every scene key with its values, unit, default and meaning (Markdown)\n"
     "\n"
     "options:\n"
@@ -71,11 +76,27 @@ int main(int argc, char **argv)
     }
     if (!strcmp(cmd, "--version")) {
         printf("hookswim %s\nbuild: C11, LAPACK through LAPACKE (OpenBLAS), inih, cJSON\n", HS_VERSION);
+#ifdef HS_HAVE_RENDER
+        printf("renderer: OpenGL (OSMesa/EGL), libpng, FFmpeg: yes\n");
+#else
+        printf("renderer: no (built with -DHS_RENDER=OFF)\n");
+#endif
+#ifdef HS_HAVE_PLOT
+        printf("plots and figures: PLplot (cairo): yes\n");
+#else
+        printf("plots and figures: no (PLplot not found)\n");
+#endif
+#ifdef HS_HAVE_MPI
+        printf("studies over MPI: yes\n");
+#else
+        printf("studies over MPI: no (MPI not found at build time)\n");
+#endif
         return 0;
     }
     if (!strcmp(cmd, "resistance")) return hs_cmd_resistance(argc, argv);
     if (!strcmp(cmd, "steady")) return hs_cmd_steady(argc, argv);
     if (!strcmp(cmd, "run")) return hs_cmd_run(argc, argv);
+    if (!strcmp(cmd, "study")) return hs_cmd_study(argc, argv);
 #ifdef HS_HAVE_RENDER
     if (!strcmp(cmd, "render")) return hs_cmd_render(argc, argv);
     if (!strcmp(cmd, "imgdiff")) return hs_cmd_imgdiff(argc, argv);

@@ -1,0 +1,255 @@
+/* cmd_study.c - `hookswim study DIR`: runs a study's points (study.h), each a
+ * `hookswim run` process, --jobs at a time; under mpirun the ranks share the points;
+ * --slurm writes a job-array script instead.  Finished points are skipped, interrupted
+ * ones resumed from their checkpoints, so a study can be stopped and started again. */
+#include "cli.h"
+
+#include "hookswim/study.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <math.h>
+#include <signal.h>
+#include <spawn.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#ifdef HS_HAVE_MPI
+#include <mpi.h>
+#endif
+
+extern char **environ;
+
+static volatile sig_atomic_t stop_signal;
+static void on_signal(int sig) { stop_signal = sig; }
+
+static double now(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+
+typedef struct child {
+    pid_t pid;
+    int point;
+    double t0;
+} child;
+
+/* Starts point i: `run POINT.ini --out POINTDIR`, or `run --resume POINTDIR` when it has a
+ * checkpoint; its stdout and stderr go to DIR/points/NNN.log.  Returns the pid or -1. */
+static pid_t start_point(char *exe, const hs_study *s, int i, int resume)
+{
+    char ini[1200], dir[1100], log[1200], run[] = "run", out[] = "--out", res[] = "--resume";
+    hs_study_point_ini(s, i, ini, sizeof ini);
+    hs_study_point_dir(s, i, dir, sizeof dir);
+    snprintf(log, sizeof log, "%s/points/%03d.log", s->dir, i);
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, 1, log, O_WRONLY | O_CREAT | O_APPEND, 0666);
+    posix_spawn_file_actions_adddup2(&fa, 1, 2);
+    char *argv_run[] = {exe, run, ini, out, dir, NULL};
+    char *argv_resume[] = {exe, run, res, dir, NULL};
+    pid_t pid;
+    int rc = posix_spawn(&pid, exe, &fa, NULL, resume ? argv_resume : argv_run, environ);
+    posix_spawn_file_actions_destroy(&fa);
+    return rc ? -1 : pid;
+}
+
+static void progress(const hs_study *s, int done, int failed, int running, int todo, double mean, int jobs, int final)
+{
+    double eta = mean > 0 ? mean * ceil((double)(todo + running) / (jobs > 0 ? jobs : 1)) : NAN;
+    char e[32] = "?";
+    if (isfinite(eta)) snprintf(e, sizeof e, eta < 120 ? "%.0f s" : "%.0f min", eta < 120 ? eta : eta / 60);
+    fprintf(stderr, "\rhookswim: study %s: %d/%d done, %d running, %d failed, ETA %s   %s", s->dir, done, s->n,
+            running, failed, e, final ? "\n" : "");
+    fflush(stderr);
+}
+
+static int write_slurm(const hs_study *s, const char *exe)
+{
+    char path[1100];
+    snprintf(path, sizeof path, "%s/study.slurm", s->dir);
+    FILE *f = fopen(path, "w");
+    if (!f) {
+        fprintf(stderr, "hookswim: %s: %s\n", path, strerror(errno));
+        return HS_EXIT_INPUT;
+    }
+    fprintf(f,
+            "#!/bin/bash\n"
+            "# Slurm job array for the study in this directory: one task per point.\n"
+            "# Submit from anywhere: sbatch %s\n"
+            "# A task whose point is done returns at once; a stopped one resumes from its\n"
+            "# checkpoint, so the array can be submitted again after a time limit.\n"
+            "#SBATCH --job-name=hookswim-study\n"
+            "#SBATCH --array=0-%d\n"
+            "#SBATCH --ntasks=1\n"
+            "#SBATCH --cpus-per-task=1\n"
+            "#SBATCH --time=24:00:00\n"
+            "#SBATCH --output=%s/points/slurm-%%a.out\n"
+            "#SBATCH --signal=TERM@120\n"
+            "export OPENBLAS_NUM_THREADS=1\n"
+            "srun %s study %s --point \"$SLURM_ARRAY_TASK_ID\"\n",
+            path, s->n - 1, s->dir, exe, s->dir);
+    int bad = fclose(f) != 0;
+    if (bad) {
+        fprintf(stderr, "hookswim: %s: writing failed\n", path);
+        return HS_EXIT_COMPUTE;
+    }
+    printf("%s: a job array of %d tasks (sbatch %s)\n", path, s->n, path);
+    return 0;
+}
+
+int hs_cmd_study(int argc, char **argv)
+{
+    const char *dir = NULL;
+    int jobs = (int)sysconf(_SC_NPROCESSORS_ONLN), show = isatty(2), slurm = 0, only = -1, jobs_given = 0;
+    for (int i = 2; i < argc; i++) {
+        const char *a = argv[i];
+        if (!strcmp(a, "--jobs") || !strcmp(a, "--point")) {
+            char *end;
+            long v = i + 1 < argc ? strtol(argv[i + 1], &end, 10) : -1;
+            if (i + 1 >= argc || *end || v < (a[2] == 'j' ? 1 : 0) || v > 4096)
+                return hs_cli_bad(a[2] == 'j' ? "study --jobs: expected a whole number >= 1, got"
+                                              : "study --point: expected a point number, got",
+                                  i + 1 < argc ? argv[i + 1] : "nothing");
+            if (a[2] == 'j') jobs = (int)v, jobs_given = 1;
+            else only = (int)v;
+            i++;
+        } else if (!strcmp(a, "--progress")) {
+            show = 1;
+        } else if (!strcmp(a, "--slurm")) {
+            slurm = 1;
+        } else if (a[0] == '-') {
+            return hs_cli_bad("study: unknown option", a);
+        } else if (!dir) {
+            dir = a;
+        } else {
+            return hs_cli_bad("study takes one directory; extra argument", a);
+        }
+    }
+    if (!dir) return hs_cli_bad("usage: hookswim study DIR [--jobs N] [--point K] [--progress] [--slurm]", NULL);
+    hs_study s;
+    hs_error err = {0};
+    if (hs_study_load(dir, &s, &err)) {
+        fprintf(stderr, "hookswim: %s\n", err.msg);
+        return HS_EXIT_INPUT;
+    }
+    if (only >= s.n) return hs_cli_bad("study --point: beyond the study's points", argv[argc - 1]);
+    char exe[1024];
+    ssize_t l = readlink("/proc/self/exe", exe, sizeof exe - 1);
+    if (l <= 0) {
+        fprintf(stderr, "hookswim: study: cannot find its own executable\n");
+        return HS_EXIT_COMPUTE;
+    }
+    exe[l] = 0;
+    if (slurm) return write_slurm(&s, exe);
+
+    int rank = 0, size = 1;
+#ifdef HS_HAVE_MPI
+    /* only under a launcher: a plain run stays a plain process */
+    int mpi = only < 0 && (getenv("OMPI_COMM_WORLD_SIZE") || getenv("PMI_SIZE") || getenv("PMIX_RANK"));
+    if (mpi) {
+        MPI_Init(&argc, &argv);
+        MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+        MPI_Comm_size(MPI_COMM_WORLD, &size);
+        if (!jobs_given) jobs = 1; /* a rank a core: mpirun -np sets the parallelism */
+        if (rank != 0) show = 0;
+    }
+#endif
+    (void)jobs_given;
+    struct sigaction sa = {0};
+    sa.sa_handler = on_signal;
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+
+    /* this process's share: point i belongs to rank i mod size */
+    int todo[HS_STUDY_MAX_POINTS], n_todo = 0, done = 0, failed = 0;
+    for (int i = 0; i < s.n; i++) {
+        hs_point_status ps = hs_study_point_status(&s, i);
+        if (ps.state == HS_POINT_DONE) done++;
+        else if (ps.state == HS_POINT_FAILED) failed++;
+        else if ((only < 0 || i == only) && i % size == rank) todo[n_todo++] = i;
+    }
+    child kids[256];
+    int running = 0, next = 0, rc = 0, finished_here = 0, forwarded = 0;
+    double spent = 0;
+    if (jobs > 256) jobs = 256;
+    while ((next < n_todo && !stop_signal) || running) {
+        while (!stop_signal && running < jobs && next < n_todo) {
+            int i = todo[next++];
+            hs_point_status ps = hs_study_point_status(&s, i);
+            if (ps.state == HS_POINT_DONE || ps.state == HS_POINT_FAILED) continue; /* another worker did it */
+            int resume = ps.state == HS_POINT_PARTIAL;
+            if (!resume && hs_study_write_point_scene(&s, i, &err)) {
+                fprintf(stderr, "\nhookswim: %s\n", err.msg);
+                rc = HS_EXIT_COMPUTE;
+                stop_signal = SIGTERM;
+                break;
+            }
+            pid_t pid = start_point(exe, &s, i, resume);
+            if (pid < 0) {
+                fprintf(stderr, "\nhookswim: study: cannot start %s for point %d\n", exe, i);
+                rc = HS_EXIT_COMPUTE;
+                stop_signal = SIGTERM;
+                break;
+            }
+            kids[running++] = (child){pid, i, now()};
+        }
+        if (show) progress(&s, done, failed, running, n_todo - next, finished_here ? spent / finished_here : NAN, jobs, 0);
+        if (!running) break;
+        if (stop_signal && !forwarded) { /* the running points checkpoint and stop */
+            for (int k = 0; k < running; k++) kill(kids[k].pid, SIGTERM);
+            forwarded = 1;
+        }
+        int status;
+        pid_t pid = waitpid(-1, &status, 0);
+        if (pid < 0) {
+            if (errno == EINTR) continue;
+            break;
+        }
+        for (int k = 0; k < running; k++) {
+            if (kids[k].pid != pid) continue;
+            hs_point_status ps = hs_study_point_status(&s, kids[k].point);
+            if (ps.state == HS_POINT_DONE) {
+                done++;
+                finished_here++;
+                spent += now() - kids[k].t0;
+            } else if (ps.state == HS_POINT_FAILED ||
+                       (!stop_signal && !(WIFEXITED(status) && WEXITSTATUS(status) == 0))) {
+                failed += ps.state == HS_POINT_FAILED;
+                if (ps.state != HS_POINT_FAILED)
+                    fprintf(stderr, "\nhookswim: study: point %d ended with status %d (see %s/points/%03d.log)\n",
+                            kids[k].point, WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), s.dir,
+                            kids[k].point);
+                rc = HS_EXIT_COMPUTE;
+            }
+            kids[k] = kids[--running];
+            break;
+        }
+        if (hs_study_write_index(&s, NULL, &err)) fprintf(stderr, "\nhookswim: %s\n", err.msg);
+    }
+#ifdef HS_HAVE_MPI
+    if (mpi) MPI_Barrier(MPI_COMM_WORLD);
+#endif
+    int counts[4];
+    if (hs_study_write_index(&s, counts, &err)) {
+        fprintf(stderr, "hookswim: %s\n", err.msg);
+        rc = HS_EXIT_COMPUTE;
+    }
+    if (show) progress(&s, counts[HS_POINT_DONE], counts[HS_POINT_FAILED], 0, 0, NAN, jobs, 1);
+    if (rank == 0)
+        printf("%s: %d of %d points done, %d partial, %d to do, %d failed (%s/index.csv)\n", s.dir,
+               counts[HS_POINT_DONE], s.n, counts[HS_POINT_PARTIAL], counts[HS_POINT_TODO], counts[HS_POINT_FAILED],
+               s.dir);
+#ifdef HS_HAVE_MPI
+    if (mpi) MPI_Finalize();
+#endif
+    if (stop_signal && rc == 0) rc = 128 + stop_signal;
+    else if (!rc && counts[HS_POINT_FAILED]) rc = HS_EXIT_COMPUTE;
+    return rc;
+}

@@ -1,0 +1,239 @@
+/* study.c - a study's files: study.ini, the points' scenes and states, index.csv. */
+#include "hookswim/study.h"
+
+#include <cJSON.h>
+#include <ini.h>
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+typedef struct parse_ctx {
+    hs_study *s;
+    char msg[512];
+    int have_vary, have_values;
+} parse_ctx;
+
+static int parse_values(const char *v, hs_study *s, char *msg, size_t n)
+{
+    s->n = 0;
+    const char *p = v;
+    while (*p) {
+        char *end;
+        errno = 0;
+        double x = strtod(p, &end);
+        if (end == p || errno || !isfinite(x)) {
+            snprintf(msg, n, "values: '%s' is not a list of numbers separated by commas", v);
+            return -1;
+        }
+        if (s->n == HS_STUDY_MAX_POINTS) {
+            snprintf(msg, n, "values: more than %d", HS_STUDY_MAX_POINTS);
+            return -1;
+        }
+        s->values[s->n++] = x;
+        p = end;
+        while (*p == ' ' || *p == '\t') p++;
+        if (*p == ',') p++;
+        else if (*p) {
+            snprintf(msg, n, "values: unexpected '%s'", p);
+            return -1;
+        }
+        while (*p == ' ' || *p == '\t') p++;
+    }
+    return 0;
+}
+
+static int on_entry(void *user, const char *section, const char *name, const char *value)
+{
+    parse_ctx *c = user;
+    hs_study *s = c->s;
+    if (c->msg[0]) return 0;
+    if (strcmp(section, "study")) {
+        snprintf(c->msg, sizeof c->msg, "section [%s]: expected [study]", section);
+        return 0;
+    }
+    if (!strcmp(name, "scene")) {
+        if (value[0] == '/') snprintf(s->scene, sizeof s->scene, "%s", value);
+        else snprintf(s->scene, sizeof s->scene, "%s/%s", s->dir, value);
+    } else if (!strcmp(name, "vary")) {
+        snprintf(s->key, sizeof s->key, "%s", value);
+        c->have_vary = 1;
+    } else if (!strcmp(name, "values")) {
+        char m[256];
+        if (parse_values(value, s, m, sizeof m)) snprintf(c->msg, sizeof c->msg, "%s", m);
+        c->have_values = 1;
+    } else if (!strcmp(name, "set")) {
+        if (s->n_sets == HS_STUDY_MAX_SETS || !strchr(value, '='))
+            snprintf(c->msg, sizeof c->msg, "set = '%s': expected section.key=value (at most %d)", value,
+                     HS_STUDY_MAX_SETS);
+        else snprintf(s->sets[s->n_sets++], sizeof s->sets[0], "%s", value);
+    } else {
+        snprintf(c->msg, sizeof c->msg, "[study] %s: unknown key (scene, vary, values, set)", name);
+    }
+    return 1;
+}
+
+hs_status hs_study_load(const char *dir, hs_study *s, hs_error *err)
+{
+    memset(s, 0, sizeof *s);
+    snprintf(s->dir, sizeof s->dir, "%s", dir);
+    char path[1100];
+    snprintf(path, sizeof path, "%s/study.ini", dir);
+    FILE *f = fopen(path, "r");
+    if (!f) return hs_error_set(err, HS_EIO, "%s: %s", path, strerror(errno));
+    parse_ctx c = {.s = s};
+    int rc = ini_parse_file(f, on_entry, &c);
+    fclose(f);
+    if (rc > 0 && !c.msg[0]) snprintf(c.msg, sizeof c.msg, "line %d: not an INI line", rc);
+    if (c.msg[0]) return hs_error_set(err, HS_EINPUT, "%s: %s", path, c.msg);
+    if (!c.have_vary || !c.have_values || s->n == 0)
+        return hs_error_set(err, HS_EINPUT, "%s: needs vary = KEY and values = V1, V2, ...", path);
+    for (int i = 0; i < s->n; i++) {
+        hs_scene sc;
+        hs_status st = hs_study_point_scene(s, i, &sc, err);
+        if (st) return st;
+    }
+    return HS_OK;
+}
+
+hs_status hs_study_point_scene(const hs_study *s, int i, hs_scene *sc, hs_error *err)
+{
+    const char *sets[HS_STUDY_MAX_SETS + 1];
+    for (int k = 0; k < s->n_sets; k++) sets[k] = s->sets[k];
+    char v[300];
+    snprintf(v, sizeof v, "%s=%.17g", s->key, s->values[i]);
+    sets[s->n_sets] = v;
+    hs_error e = {0};
+    hs_status st = hs_scene_load(sc, s->scene[0] ? s->scene : NULL, sets, s->n_sets + 1, &e);
+    if (st) return hs_error_set(err, st, "study %s, point %d (%s): %s", s->dir, i, v, e.msg);
+    return HS_OK;
+}
+
+void hs_study_point_dir(const hs_study *s, int i, char *buf, size_t n) { snprintf(buf, n, "%s/points/%03d", s->dir, i); }
+
+void hs_study_point_ini(const hs_study *s, int i, char *buf, size_t n)
+{
+    snprintf(buf, n, "%s/points/%03d.ini", s->dir, i);
+}
+
+/* Writes text to path whole or not at all: a temporary file of this process, renamed
+ * (several workers or ranks may rewrite the index at once). */
+static hs_status write_atomic(const char *path, const char *text, hs_error *err)
+{
+    char tmp[1300];
+    snprintf(tmp, sizeof tmp, "%s.%ld.part", path, (long)getpid());
+    FILE *f = fopen(tmp, "w");
+    if (!f) return hs_error_set(err, HS_EIO, "%s: cannot write: %s", tmp, strerror(errno));
+    int bad = fputs(text, f) < 0;
+    bad |= fclose(f) != 0;
+    if (bad || rename(tmp, path)) {
+        remove(tmp);
+        return hs_error_set(err, HS_EIO, "%s: writing failed", path);
+    }
+    return HS_OK;
+}
+
+hs_status hs_study_write_point_scene(const hs_study *s, int i, hs_error *err)
+{
+    char dir[1100], path[1200];
+    snprintf(dir, sizeof dir, "%s/points", s->dir);
+    if (mkdir(dir, 0777) && errno != EEXIST) return hs_error_set(err, HS_EIO, "%s: cannot create: %s", dir, strerror(errno));
+    hs_scene sc;
+    hs_status st = hs_study_point_scene(s, i, &sc, err);
+    if (st) return st;
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&buf, &len);
+    if (!f) return hs_error_set(err, HS_ENOMEM, "study: out of memory");
+    fprintf(f, "; study %s, point %d: %s = %.17g\n", s->dir, i, s->key, s->values[i]);
+    hs_scene_write(&sc, f);
+    fclose(f);
+    hs_study_point_ini(s, i, path, sizeof path);
+    st = write_atomic(path, buf, err);
+    free(buf);
+    return st;
+}
+
+const char *hs_point_state_name(hs_point_state st)
+{
+    static const char *names[4] = {"todo", "partial", "done", "failed"};
+    return st >= 0 && st < 4 ? names[st] : "?";
+}
+
+static char *read_all(const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f) return NULL;
+    char *buf = NULL;
+    size_t len = 0, cap = 0;
+    int ch;
+    while ((ch = fgetc(f)) != EOF) {
+        if (len + 2 > cap) {
+            cap = cap ? 2 * cap : 4096;
+            char *b = realloc(buf, cap);
+            if (!b) {
+                free(buf);
+                fclose(f);
+                return NULL;
+            }
+            buf = b;
+        }
+        buf[len++] = (char)ch;
+    }
+    fclose(f);
+    if (buf) buf[len] = 0;
+    return buf;
+}
+
+hs_point_status hs_study_point_status(const hs_study *s, int i)
+{
+    hs_point_status ps = {.state = HS_POINT_TODO, .t_end = NAN, .wall_seconds = NAN};
+    char dir[1100], path[1200];
+    hs_study_point_dir(s, i, dir, sizeof dir);
+    snprintf(path, sizeof path, "%s/summary.json", dir);
+    char *text = read_all(path);
+    cJSON *j = text ? cJSON_Parse(text) : NULL;
+    free(text);
+    const cJSON *status = cJSON_GetObjectItemCaseSensitive(j, "status");
+    const char *st = cJSON_IsString(status) ? status->valuestring : "";
+    const cJSON *oc = cJSON_GetObjectItemCaseSensitive(j, "outcome"), *t = cJSON_GetObjectItemCaseSensitive(j, "t_end"),
+                *w = cJSON_GetObjectItemCaseSensitive(j, "wall_seconds");
+    if (cJSON_IsString(oc)) snprintf(ps.outcome, sizeof ps.outcome, "%s", oc->valuestring);
+    if (cJSON_IsNumber(t)) ps.t_end = t->valuedouble;
+    if (cJSON_IsNumber(w)) ps.wall_seconds = w->valuedouble;
+    struct stat sb;
+    snprintf(path, sizeof path, "%s/checkpoint", dir);
+    int have_ckpt = !stat(path, &sb);
+    if (!strcmp(st, "completed")) ps.state = HS_POINT_DONE;
+    else if (!strcmp(st, "failed") || !strcmp(st, "io-error")) ps.state = HS_POINT_FAILED;
+    else if (have_ckpt) ps.state = HS_POINT_PARTIAL; /* interrupted, or killed: summary old or absent */
+    cJSON_Delete(j);
+    return ps;
+}
+
+hs_status hs_study_write_index(const hs_study *s, int counts[4], hs_error *err)
+{
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&buf, &len);
+    if (!f) return hs_error_set(err, HS_ENOMEM, "study: out of memory");
+    int c[4] = {0, 0, 0, 0};
+    fprintf(f, "point,%s,state,outcome,t_end,wall_seconds\n", s->key);
+    for (int i = 0; i < s->n; i++) {
+        hs_point_status ps = hs_study_point_status(s, i);
+        c[ps.state]++;
+        fprintf(f, "%d,%.12g,%s,%s,%.10g,%.6g\n", i, s->values[i], hs_point_state_name(ps.state), ps.outcome,
+                ps.t_end, ps.wall_seconds);
+    }
+    fclose(f);
+    char path[1100];
+    snprintf(path, sizeof path, "%s/index.csv", s->dir);
+    hs_status st = write_atomic(path, buf, err);
+    free(buf);
+    if (counts) memcpy(counts, c, sizeof c);
+    return st;
+}
