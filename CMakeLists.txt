@@ -53,9 +53,9 @@ target_link_libraries(hookswim_scene PUBLIC hookswim_core PkgConfig::INIH)
 # A run's persistence: checkpoints (file I/O above the core).
 # Studies and sweeps: drive the core over many scenes (above scene files, below the CLI).
 add_library(hookswim_study STATIC src/study/sweep.c src/study/study.c)
-target_link_libraries(hookswim_study PUBLIC hookswim_scene hookswim_core PkgConfig::CJSON PkgConfig::INIH)
+target_link_libraries(hookswim_study PUBLIC hookswim_run hookswim_scene hookswim_core PkgConfig::CJSON PkgConfig::INIH)
 
-add_library(hookswim_run STATIC src/run/checkpoint.c)
+add_library(hookswim_run STATIC src/run/checkpoint.c src/run/fileio.c)
 target_link_libraries(hookswim_run PUBLIC hookswim_core)
 
 add_executable(hookswim src/cli/main.c src/cli/cli.c src/cli/csv.c src/cli/cmd_resistance.c
@@ -134,7 +134,7 @@ if(HS_PLOT)
     # the paper's figures: drive the core (sweeps, studies) and plot
     add_library(hookswim_figure STATIC src/figure/figure.c src/figure/fig_steady.c)
     target_include_directories(hookswim_figure PRIVATE src/figure)
-    target_link_libraries(hookswim_figure PUBLIC hookswim_study hookswim_plot hookswim_scene hookswim_core)
+    target_link_libraries(hookswim_figure PUBLIC hookswim_study hookswim_run hookswim_plot hookswim_scene hookswim_core)
     target_sources(hookswim PRIVATE src/cli/cmd_plot.c src/cli/cmd_figure.c)
     target_link_libraries(hookswim PRIVATE hookswim_figure hookswim_plot)
     target_compile_definitions(hookswim PRIVATE HS_HAVE_PLOT)

@@ -1,6 +1,8 @@
 /* cli.c - argument parsing, scene loading and reporting shared by the commands. */
 #include "cli.h"
 
+#include "hookswim/fileio.h"
+
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -121,21 +123,10 @@ int hs_cli_emit(cJSON *root, const hs_scene *sc)
 
 int hs_cli_write_file(const char *dir, const char *name, const char *text)
 {
-    char path[4096], tmp[4200];
+    char path[4096];
     snprintf(path, sizeof path, "%s/%s", dir, name);
-    snprintf(tmp, sizeof tmp, "%s.tmp", path);
-    FILE *f = fopen(tmp, "w");
-    if (!f) return -1;
-    int ok = fputs(text, f) >= 0;
-    ok = (fflush(f) == 0) && ok;
-    ok = (fclose(f) == 0) && ok;
-    if (!ok || rename(tmp, path)) {
-        int e = errno;
-        remove(tmp);
-        errno = e;
-        return -1;
-    }
-    return 0;
+    hs_error err;
+    return hs_file_write_atomic(path, text, strlen(text), &err) ? -1 : 0;
 }
 
 int hs_cli_make_dir(const char *dir)

@@ -2,6 +2,8 @@
  * timing.  The figures themselves are in fig_*.c. */
 #include "figure_impl.h"
 
+#include "hookswim/fileio.h"
+
 #include <errno.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -65,27 +67,11 @@ void fig_path(const fig_ctx *c, const char *suffix, char *buf, size_t n)
     snprintf(buf, n, "%s/%s%s", c->o->out_dir, c->name, suffix);
 }
 
-/* Writes text to path through a temporary file and a rename. */
-static hs_status write_atomic(const char *path, const char *text, hs_error *err)
-{
-    char tmp[1200];
-    snprintf(tmp, sizeof tmp, "%s.part", path);
-    FILE *f = fopen(tmp, "w");
-    if (!f) return hs_error_set(err, HS_EIO, "%s: cannot write: %s", tmp, strerror(errno));
-    int bad = fputs(text, f) < 0;
-    bad |= fclose(f) != 0;
-    if (bad || rename(tmp, path)) {
-        remove(tmp);
-        return hs_error_set(err, HS_EIO, "%s: writing failed", path);
-    }
-    return HS_OK;
-}
-
 hs_status fig_write_text(const fig_ctx *c, const char *suffix, const char *text, hs_error *err)
 {
     char path[1100];
     fig_path(c, suffix, path, sizeof path);
-    return write_atomic(path, text, err);
+    return hs_file_write_atomic(path, text, strlen(text), err);
 }
 
 hs_status fig_write_scene(const fig_ctx *c, const char *suffix, const hs_scene *sc, const char *comment,

@@ -1,6 +1,8 @@
 /* study.c - a study's files: study.ini, the points' scenes and states, index.csv. */
 #include "hookswim/study.h"
 
+#include "hookswim/fileio.h"
+
 #include <cJSON.h>
 #include <ini.h>
 
@@ -120,23 +122,6 @@ void hs_study_point_ini(const hs_study *s, int i, char *buf, size_t n)
     snprintf(buf, n, "%s/points/%03d.ini", s->dir, i);
 }
 
-/* Writes text to path whole or not at all: a temporary file of this process, renamed
- * (several workers or ranks may rewrite the index at once). */
-static hs_status write_atomic(const char *path, const char *text, hs_error *err)
-{
-    char tmp[1300];
-    snprintf(tmp, sizeof tmp, "%s.%ld.part", path, (long)getpid());
-    FILE *f = fopen(tmp, "w");
-    if (!f) return hs_error_set(err, HS_EIO, "%s: cannot write: %s", tmp, strerror(errno));
-    int bad = fputs(text, f) < 0;
-    bad |= fclose(f) != 0;
-    if (bad || rename(tmp, path)) {
-        remove(tmp);
-        return hs_error_set(err, HS_EIO, "%s: writing failed", path);
-    }
-    return HS_OK;
-}
-
 hs_status hs_study_write_point_scene(const hs_study *s, int i, hs_error *err)
 {
     char dir[1100], path[1200];
@@ -153,7 +138,7 @@ hs_status hs_study_write_point_scene(const hs_study *s, int i, hs_error *err)
     hs_scene_write(&sc, f);
     fclose(f);
     hs_study_point_ini(s, i, path, sizeof path);
-    st = write_atomic(path, buf, err);
+    st = hs_file_write_atomic(path, buf, strlen(buf), err);
     free(buf);
     return st;
 }
@@ -232,7 +217,7 @@ hs_status hs_study_write_index(const hs_study *s, int counts[4], hs_error *err)
     fclose(f);
     char path[1100];
     snprintf(path, sizeof path, "%s/index.csv", s->dir);
-    hs_status st = write_atomic(path, buf, err);
+    hs_status st = hs_file_write_atomic(path, buf, strlen(buf), err);
     free(buf);
     if (counts) memcpy(counts, c, sizeof c);
     return st;
