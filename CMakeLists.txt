@@ -55,10 +55,10 @@ target_link_libraries(hookswim_scene PUBLIC hookswim_core PkgConfig::INIH)
 add_library(hookswim_study STATIC src/study/sweep.c src/study/study.c)
 target_link_libraries(hookswim_study PUBLIC hookswim_run hookswim_scene hookswim_core PkgConfig::CJSON PkgConfig::INIH)
 
-add_library(hookswim_run STATIC src/run/checkpoint.c src/run/fileio.c)
+add_library(hookswim_run STATIC src/run/checkpoint.c src/run/fileio.c src/run/csv.c)
 target_link_libraries(hookswim_run PUBLIC hookswim_core)
 
-add_executable(hookswim src/cli/main.c src/cli/cli.c src/cli/csv.c src/cli/cmd_resistance.c
+add_executable(hookswim src/cli/main.c src/cli/cli.c src/cli/cmd_resistance.c
   src/cli/cmd_steady.c src/cli/cmd_run.c src/cli/cmd_study.c)
 # Studies over MPI (mpirun -np N hookswim study DIR): optional, Open MPI from Debian.
 option(HS_MPI "Share a study's points among MPI ranks (libopenmpi-dev)" ON)
@@ -132,7 +132,7 @@ if(HS_PLOT)
     add_library(hookswim_plot STATIC src/plot/plot.c)
     target_link_libraries(hookswim_plot PUBLIC hookswim_core PkgConfig::PLPLOT m)
     # the paper's figures: drive the core (sweeps, studies) and plot
-    add_library(hookswim_figure STATIC src/figure/figure.c src/figure/fig_steady.c)
+    add_library(hookswim_figure STATIC src/figure/figure.c src/figure/fig_steady.c src/figure/fig_runs.c)
     target_include_directories(hookswim_figure PRIVATE src/figure)
     target_link_libraries(hookswim_figure PUBLIC hookswim_study hookswim_run hookswim_plot hookswim_scene hookswim_core)
     target_sources(hookswim PRIVATE src/cli/cmd_plot.c src/cli/cmd_figure.c)

@@ -18,6 +18,10 @@ typedef struct hs_figure_opts {
     /* progress: what is being done and the fraction of the figure done (0..1); may be NULL */
     void (*progress)(void *user, const char *figure, const char *what, double fraction);
     void *user;
+    /* runs the study in dir (study.h) to its end, resuming what an earlier call left:
+     * figures made of runs need it (the command line's `hookswim study`); returns 0 when
+     * every point is done */
+    int (*run_study)(void *user, const char *dir);
 } hs_figure_opts;
 
 typedef struct hs_figure_result {

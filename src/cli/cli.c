@@ -143,3 +143,12 @@ int hs_cli_make_dir(const char *dir)
     }
     return 0;
 }
+
+int hs_cli_read_csv(const char *path, const char *const *names, int n, int flags, hs_csv *out)
+{
+    hs_error err;
+    hs_status st = hs_csv_read(path, names, n, flags, out, &err);
+    if (!st) return 0;
+    fprintf(stderr, "hookswim: %s\n", err.msg);
+    return st == HS_ENOMEM ? HS_EXIT_COMPUTE : HS_EXIT_INPUT;
+}

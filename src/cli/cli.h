@@ -6,6 +6,7 @@
 #ifndef HOOKSWIM_CLI_H
 #define HOOKSWIM_CLI_H
 
+#include "hookswim/csv.h"
 #include "hookswim/scene.h"
 
 #include <cjson/cJSON.h>
@@ -31,19 +32,7 @@ typedef struct hs_args {
 /* Which options a command takes. */
 enum { HS_OPT_HEIGHT = 1, HS_OPT_OUT = 2, HS_OPT_SWEEP = 4, HS_OPT_PROGRESS = 8, HS_OPT_RESUME = 16 };
 
-/* Named numeric columns of a CSV file: v holds ncols doubles per row, in the order the
- * names were asked for. */
-typedef struct hs_csv {
-    double *v;
-    long rows, cap;
-    int ncols;
-} hs_csv;
-enum { HS_CSV_FINITE = 1,     /* the asked-for columns must be finite */
-       HS_CSV_INCREASING = 2  /* the first asked-for column must not decrease */ };
-
-/* Reads the columns names[n] of the CSV file path (a header line of names, then rows of
- * numbers); on bad input prints "path:line: what" and returns HS_EXIT_INPUT (out empty);
- * free out->v. */
+/* hs_csv_read, its error printed: 0, or HS_EXIT_INPUT / HS_EXIT_COMPUTE. */
 int hs_cli_read_csv(const char *path, const char *const *names, int n, int flags, hs_csv *out);
 
 /* Reports a bad command line on stderr; returns HS_EXIT_INPUT. */
@@ -76,6 +65,11 @@ int hs_cmd_resistance(int argc, char **argv);
 int hs_cmd_steady(int argc, char **argv);
 int hs_cmd_run(int argc, char **argv);
 int hs_cmd_study(int argc, char **argv);
+
+/* Runs the study in dir (cmd_study.c): jobs at a time (jobs_given: as asked, else one per
+ * MPI rank under mpirun), the progress line when show, only point `only` (>= 0), or
+ * writes the Slurm script (slurm).  Returns the exit status. */
+int hs_cli_study_run(const char *dir, int jobs, int jobs_given, int show, int only, int slurm);
 int hs_cmd_plot(int argc, char **argv);
 int hs_cmd_figure(int argc, char **argv);
 #ifdef HS_HAVE_RENDER

@@ -8,6 +8,13 @@
 #include <string.h>
 #include <unistd.h>
 
+static int run_study(void *user, const char *dir)
+{
+    int show = *(const int *)user;
+    if (show) fprintf(stderr, "\n");
+    return hs_cli_study_run(dir, 0, 0, show, -1, 0);
+}
+
 static void on_progress(void *user, const char *figure, const char *what, double fraction)
 {
     if (!*(const int *)user) return;
@@ -52,7 +59,8 @@ int hs_cmd_figure(int argc, char **argv)
     if (rc) return rc;
     for (int i = 0; i < n && !rc; i++) {
         if (!all && strcmp(figs[i].name, name)) continue;
-        hs_figure_opts o = {.out_dir = out, .quick = quick, .progress = on_progress, .user = &show};
+        hs_figure_opts o = {.out_dir = out, .quick = quick, .progress = on_progress, .user = &show,
+                            .run_study = run_study};
         hs_figure_result r;
         hs_error err = {0};
         hs_status st = hs_figure_make(figs[i].name, &o, &r, &err);

@@ -104,42 +104,18 @@ static int write_slurm(const hs_study *s, const char *exe)
     return 0;
 }
 
-int hs_cmd_study(int argc, char **argv)
+int hs_cli_study_run(const char *dir, int jobs, int jobs_given, int show, int only, int slurm)
 {
-    const char *dir = NULL;
-    int jobs = (int)sysconf(_SC_NPROCESSORS_ONLN), show = isatty(2), slurm = 0, only = -1, jobs_given = 0;
-    for (int i = 2; i < argc; i++) {
-        const char *a = argv[i];
-        if (!strcmp(a, "--jobs") || !strcmp(a, "--point")) {
-            char *end;
-            long v = i + 1 < argc ? strtol(argv[i + 1], &end, 10) : -1;
-            if (i + 1 >= argc || *end || v < (a[2] == 'j' ? 1 : 0) || v > 4096)
-                return hs_cli_bad(a[2] == 'j' ? "study --jobs: expected a whole number >= 1, got"
-                                              : "study --point: expected a point number, got",
-                                  i + 1 < argc ? argv[i + 1] : "nothing");
-            if (a[2] == 'j') jobs = (int)v, jobs_given = 1;
-            else only = (int)v;
-            i++;
-        } else if (!strcmp(a, "--progress")) {
-            show = 1;
-        } else if (!strcmp(a, "--slurm")) {
-            slurm = 1;
-        } else if (a[0] == '-') {
-            return hs_cli_bad("study: unknown option", a);
-        } else if (!dir) {
-            dir = a;
-        } else {
-            return hs_cli_bad("study takes one directory; extra argument", a);
-        }
-    }
-    if (!dir) return hs_cli_bad("usage: hookswim study DIR [--jobs N] [--point K] [--progress] [--slurm]", NULL);
     hs_study s;
     hs_error err = {0};
     if (hs_study_load(dir, &s, &err)) {
         fprintf(stderr, "hookswim: %s\n", err.msg);
         return HS_EXIT_INPUT;
     }
-    if (only >= s.n) return hs_cli_bad("study --point: beyond the study's points", argv[argc - 1]);
+    if (only >= s.n) {
+        fprintf(stderr, "hookswim: study --point %d: the study has points 0 to %d\n", only, s.n - 1);
+        return HS_EXIT_INPUT;
+    }
     char exe[1024];
     ssize_t l = readlink("/proc/self/exe", exe, sizeof exe - 1);
     if (l <= 0) {
@@ -148,13 +124,14 @@ int hs_cmd_study(int argc, char **argv)
     }
     exe[l] = 0;
     if (slurm) return write_slurm(&s, exe);
+    if (jobs <= 0) jobs = (int)sysconf(_SC_NPROCESSORS_ONLN);
 
     int rank = 0, size = 1;
 #ifdef HS_HAVE_MPI
     /* only under a launcher: a plain run stays a plain process */
     int mpi = only < 0 && (getenv("OMPI_COMM_WORLD_SIZE") || getenv("PMI_SIZE") || getenv("PMIX_RANK"));
     if (mpi) {
-        MPI_Init(&argc, &argv);
+        MPI_Init(NULL, NULL);
         MPI_Comm_rank(MPI_COMM_WORLD, &rank);
         MPI_Comm_size(MPI_COMM_WORLD, &size);
         if (!jobs_given) jobs = 1; /* a rank a core: mpirun -np sets the parallelism */
@@ -252,4 +229,36 @@ int hs_cmd_study(int argc, char **argv)
     if (stop_signal && rc == 0) rc = 128 + stop_signal;
     else if (!rc && counts[HS_POINT_FAILED]) rc = HS_EXIT_COMPUTE;
     return rc;
+}
+
+int hs_cmd_study(int argc, char **argv)
+{
+    const char *dir = NULL;
+    int jobs = (int)sysconf(_SC_NPROCESSORS_ONLN), show = isatty(2), slurm = 0, only = -1, jobs_given = 0;
+    for (int i = 2; i < argc; i++) {
+        const char *a = argv[i];
+        if (!strcmp(a, "--jobs") || !strcmp(a, "--point")) {
+            char *end;
+            long v = i + 1 < argc ? strtol(argv[i + 1], &end, 10) : -1;
+            if (i + 1 >= argc || *end || v < (a[2] == 'j' ? 1 : 0) || v > 4096)
+                return hs_cli_bad(a[2] == 'j' ? "study --jobs: expected a whole number >= 1, got"
+                                              : "study --point: expected a point number, got",
+                                  i + 1 < argc ? argv[i + 1] : "nothing");
+            if (a[2] == 'j') jobs = (int)v, jobs_given = 1;
+            else only = (int)v;
+            i++;
+        } else if (!strcmp(a, "--progress")) {
+            show = 1;
+        } else if (!strcmp(a, "--slurm")) {
+            slurm = 1;
+        } else if (a[0] == '-') {
+            return hs_cli_bad("study: unknown option", a);
+        } else if (!dir) {
+            dir = a;
+        } else {
+            return hs_cli_bad("study takes one directory; extra argument", a);
+        }
+    }
+    if (!dir) return hs_cli_bad("usage: hookswim study DIR [--jobs N] [--point K] [--progress] [--slurm]", NULL);
+    return hs_cli_study_run(dir, jobs, jobs_given, show, only, slurm);
 }

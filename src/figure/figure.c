@@ -15,8 +15,10 @@ static const struct {
     hs_figure_info info;
     hs_status (*make)(fig_ctx *c, hs_error *err);
 } FIGURES[] = {
+    {{"fig3", "psi against time from the straight hook at k^H = 0.5, 0.6, 1 (shape A, free space)"}, hs_fig3},
     {{"fig5", "steady hook against k^H: psi*, the stability Lambda, U*/U_R; shapes A and B"}, hs_fig5},
     {{"fig6", "steady psi* and U* against the hook length L^H at k^H = 1, shape A"}, hs_fig6},
+    {{"fig7", "h and psi against time of the k^H = 1 swimmer above the wall (shape A)"}, hs_fig7},
 };
 enum { N_FIGURES = (int)(sizeof FIGURES / sizeof FIGURES[0]) };
 
@@ -48,7 +50,7 @@ hs_status hs_figure_make(const char *name, const hs_figure_opts *o, hs_figure_re
         r->seconds = now() - t0;
         return st;
     }
-    return hs_error_set(err, HS_EINPUT, "figure %s: no such figure (fig5, fig6; hookswim figure --list)", name);
+    return hs_error_set(err, HS_EINPUT, "figure %s: no such figure (hookswim figure --list)", name);
 }
 
 void fig_progress(fig_ctx *c, double fraction, const char *fmt, ...)

@@ -27,7 +27,9 @@ hs_status fig_write_text(const fig_ctx *c, const char *suffix, const char *text,
 hs_status fig_write_scene(const fig_ctx *c, const char *suffix, const hs_scene *sc, const char *comment,
                           hs_error *err);
 
+hs_status hs_fig3(fig_ctx *c, hs_error *err);
 hs_status hs_fig5(fig_ctx *c, hs_error *err);
 hs_status hs_fig6(fig_ctx *c, hs_error *err);
+hs_status hs_fig7(fig_ctx *c, hs_error *err);
 
 #endif

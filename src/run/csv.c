@@ -1,6 +1,5 @@
-/* csv.c - reading named numeric columns of a CSV file (trajectory.csv, sweep.csv) for the
- * commands that redraw or plot a saved run. */
-#include "cli.h"
+/* csv.c - reading named numeric columns of a CSV file (trajectory.csv, sweep.csv). */
+#include "hookswim/csv.h"
 
 #include <errno.h>
 #include <math.h>
@@ -8,23 +7,21 @@
 #include <stdlib.h>
 #include <string.h>
 
-int hs_cli_read_csv(const char *path, const char *const *names, int n, int flags, hs_csv *out)
+hs_status hs_csv_read(const char *path, const char *const *names, int n, int flags, hs_csv *out, hs_error *err)
 {
     memset(out, 0, sizeof *out);
     out->ncols = n;
     FILE *f = fopen(path, "r");
-    if (!f) {
-        fprintf(stderr, "hookswim: %s: cannot open: %s\n", path, strerror(errno));
-        return HS_EXIT_INPUT;
-    }
-    int rc = HS_EXIT_INPUT, ncol = 0, *col = malloc(sizeof(int) * (size_t)(n > 0 ? n : 1));
+    if (!f) return hs_error_set(err, HS_EIO, "%s: cannot open: %s", path, strerror(errno));
+    hs_status rc = HS_EINPUT;
+    int ncol = 0, *col = malloc(sizeof(int) * (size_t)(n > 0 ? n : 1));
     char *line = NULL;
     size_t len = 0;
     long lineno = 1;
     double *row = NULL;
     if (!col) goto oom;
     if (getline(&line, &len, f) < 0) {
-        fprintf(stderr, "hookswim: %s:1: empty file (expected the header line)\n", path);
+        hs_error_set(err, HS_EINPUT, "%s:1: empty file (expected the header line)", path);
         goto end;
     }
     for (int k = 0; k < n; k++) col[k] = -1;
@@ -33,7 +30,7 @@ int hs_cli_read_csv(const char *path, const char *const *names, int n, int flags
             if (!strcmp(tok, names[k])) col[k] = ncol;
     for (int k = 0; k < n; k++)
         if (col[k] < 0) {
-            fprintf(stderr, "hookswim: %s:1: no column '%s' in the header\n", path, names[k]);
+            hs_error_set(err, HS_EINPUT, "%s:1: no column '%s' in the header", path, names[k]);
             goto end;
         }
     if (!(row = malloc(sizeof(double) * (size_t)ncol))) goto oom;
@@ -49,14 +46,14 @@ int hs_cli_read_csv(const char *path, const char *const *names, int n, int flags
             for (int k = 0; k < n; k++) needed |= col[k] == c;
             if (endp == p || (errno && errno != ERANGE) || ((flags & HS_CSV_FINITE) && needed && !isfinite(row[c])) ||
                 (c + 1 < ncol && *endp != ',') || (c + 1 == ncol && *endp != '\n' && *endp != '\r' && *endp)) {
-                fprintf(stderr, "hookswim: %s:%ld: field %d: expected %d comma-separated numbers\n", path, lineno,
-                        c + 1, ncol);
+                hs_error_set(err, HS_EINPUT, "%s:%ld: field %d: expected %d comma-separated numbers", path, lineno,
+                             c + 1, ncol);
                 goto end;
             }
             p = endp + 1;
         }
         if ((flags & HS_CSV_INCREASING) && n > 0 && out->rows && row[col[0]] < out->v[(size_t)n * (out->rows - 1)]) {
-            fprintf(stderr, "hookswim: %s:%ld: %s = %g goes back\n", path, lineno, names[0], row[col[0]]);
+            hs_error_set(err, HS_EINPUT, "%s:%ld: %s = %g goes back", path, lineno, names[0], row[col[0]]);
             goto end;
         }
         if (out->rows == out->cap) {
@@ -70,18 +67,17 @@ int hs_cli_read_csv(const char *path, const char *const *names, int n, int flags
         out->rows++;
     }
     if (ferror(f)) {
-        fprintf(stderr, "hookswim: %s: read error\n", path);
+        rc = hs_error_set(err, HS_EIO, "%s: read error", path);
         goto end;
     }
     if (!out->rows) {
-        fprintf(stderr, "hookswim: %s:%ld: no rows after the header\n", path, lineno);
+        hs_error_set(err, HS_EINPUT, "%s:%ld: no rows after the header", path, lineno);
         goto end;
     }
-    rc = 0;
+    rc = HS_OK;
     goto end;
 oom:
-    fprintf(stderr, "hookswim: %s: out of memory\n", path);
-    rc = HS_EXIT_COMPUTE;
+    rc = hs_error_set(err, HS_ENOMEM, "%s: out of memory", path);
 end:
     if (rc) {
         free(out->v);
@@ -93,4 +89,11 @@ end:
     free(line);
     fclose(f);
     return rc;
+}
+
+void hs_csv_free(hs_csv *c)
+{
+    free(c->v);
+    c->v = NULL;
+    c->rows = c->cap = 0;
 }
