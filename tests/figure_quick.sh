@@ -12,7 +12,7 @@ ok() { echo "PASS: $*"; pass=$((pass + 1)); }
 bad() { echo "FAIL: $*"; fail=$((fail + 1)); }
 png_size() { python3 -c "import struct,sys;d=open(sys.argv[1],'rb').read(24);assert d[:8]==b'\x89PNG\r\n\x1a\n';print('%dx%d'%struct.unpack('>II',d[16:24]))" "$1" 2>/dev/null; }
 
-for spec in fig3:1500x480:3 fig5:1500x520:2 fig6:1000x700:1 fig7:1200x480:1; do
+for spec in fig3:1500x480:3 fig5:1500x520:2 fig6:1000x700:1 fig7:1200x480:1 fig8:1200x500:1 fig9:1200x500:1; do
   IFS=: read -r name size nscenes <<< "$spec"
   if ! out=$("$exe" figure "$name" --quick --out "$dir" 2>&1); then bad "$name --quick: $out"; continue; fi
   echo "$out"

@@ -58,8 +58,9 @@ typedef struct hs_plot_opts {
 } hs_plot_opts;
 
 /* Draws the panels into png_path (written under a temporary name in its directory and
- * renamed when complete, like the SVG).  Errors: HS_EINPUT for bad panels (no series,
- * n < 0, no finite point, a bad palette index), HS_EIO when a file cannot be written,
+ * renamed when complete, like the SVG).  A panel needs a finite point or a horizontal
+ * reference line (a figure of runs that have no statistics yet still draws).  Errors:
+ * HS_EINPUT for bad panels (no series, n < 0, nothing finite, a bad palette index), HS_EIO when a file cannot be written,
  * HS_EFAIL when PLplot fails. */
 hs_status hs_plot_write(const char *png_path, const hs_plot_panel *panels, int n_panels,
                         const hs_plot_opts *opts, hs_error *err);

@@ -64,6 +64,8 @@ typedef struct hs_point_status {
     char outcome[32];   /* summary.json's outcome (near a wall), else "" */
     double t_end;       /* tau-bar reached (NAN if unknown) */
     double wall_seconds;/* of computing (the last session's, NAN if unknown) */
+    /* near a wall, summary.json's near_wall statistics over the last periods (NAN if absent) */
+    double h_min, h_max, h_mean, psi_min, psi_max, gap_min, orbit_radius;
 } hs_point_status;
 
 const char *hs_point_state_name(hs_point_state st);

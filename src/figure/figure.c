@@ -19,6 +19,8 @@ static const struct {
     {{"fig5", "steady hook against k^H: psi*, the stability Lambda, U*/U_R; shapes A and B"}, hs_fig5},
     {{"fig6", "steady psi* and U* against the hook length L^H at k^H = 1, shape A"}, hs_fig6},
     {{"fig7", "h and psi against time of the k^H = 1 swimmer above the wall (shape A)"}, hs_fig7},
+    {{"fig8", "near-wall swimming against k^H, shape A: psi and h over the last periods, verdicts"}, hs_fig8},
+    {{"fig9", "near-wall swimming against k^H, shape B: psi and h over the last periods, verdicts"}, hs_fig9},
 };
 enum { N_FIGURES = (int)(sizeof FIGURES / sizeof FIGURES[0]) };
 

@@ -31,5 +31,7 @@ hs_status hs_fig3(fig_ctx *c, hs_error *err);
 hs_status hs_fig5(fig_ctx *c, hs_error *err);
 hs_status hs_fig6(fig_ctx *c, hs_error *err);
 hs_status hs_fig7(fig_ctx *c, hs_error *err);
+hs_status hs_fig8(fig_ctx *c, hs_error *err);
+hs_status hs_fig9(fig_ctx *c, hs_error *err);
 
 #endif

@@ -51,6 +51,7 @@ static hs_status check(const hs_plot_panel *p, int n, hs_error *err)
                                     i + 1, s->colour);
             any |= finite_points(s) > 0;
         }
+        for (int i = 0; i < p[k].n_refs; i++) any |= isfinite(p[k].refs[i].value) && !p[k].refs[i].vertical;
         if (!any) return hs_error_set(err, HS_EINPUT, "plot: panel %d has no finite point", k + 1);
     }
     return HS_OK;

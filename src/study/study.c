@@ -176,7 +176,8 @@ static char *read_all(const char *path)
 
 hs_point_status hs_study_point_status(const hs_study *s, int i)
 {
-    hs_point_status ps = {.state = HS_POINT_TODO, .t_end = NAN, .wall_seconds = NAN};
+    hs_point_status ps = {.state = HS_POINT_TODO, .t_end = NAN, .wall_seconds = NAN, .h_min = NAN, .h_max = NAN,
+                          .h_mean = NAN, .psi_min = NAN, .psi_max = NAN, .gap_min = NAN, .orbit_radius = NAN};
     char dir[1100], path[1200];
     hs_study_point_dir(s, i, dir, sizeof dir);
     snprintf(path, sizeof path, "%s/summary.json", dir);
@@ -190,6 +191,13 @@ hs_point_status hs_study_point_status(const hs_study *s, int i)
     if (cJSON_IsString(oc)) snprintf(ps.outcome, sizeof ps.outcome, "%s", oc->valuestring);
     if (cJSON_IsNumber(t)) ps.t_end = t->valuedouble;
     if (cJSON_IsNumber(w)) ps.wall_seconds = w->valuedouble;
+    const cJSON *nw = cJSON_GetObjectItemCaseSensitive(j, "near_wall");
+    const char *nw_keys[7] = {"h_min", "h_max", "h_mean", "psi_min", "psi_max", "gap_min", "orbit_radius"};
+    double *nw_dst[7] = {&ps.h_min, &ps.h_max, &ps.h_mean, &ps.psi_min, &ps.psi_max, &ps.gap_min, &ps.orbit_radius};
+    for (int k = 0; k < 7; k++) {
+        const cJSON *v = cJSON_GetObjectItemCaseSensitive(nw, nw_keys[k]);
+        if (cJSON_IsNumber(v)) *nw_dst[k] = v->valuedouble;
+    }
     struct stat sb;
     snprintf(path, sizeof path, "%s/checkpoint", dir);
     int have_ckpt = !stat(path, &sb);

@@ -1,0 +1,138 @@
+/* fig_wall.c - Figs. 8 and 9: near-wall swimming after the transient against k^H, shapes
+ * A and B: a study of runs above the wall (each ends by itself: collided, escaped,
+ * accumulating) and the statistics of their last periods (summary.json's near_wall). */
+#include "figure_impl.h"
+
+#include "hookswim/fileio.h"
+#include "hookswim/study.h"
+#include "hookswim/sweep.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+enum { MAX_K = 32 };
+
+typedef struct free_psi {
+    double k[64], psi[64];
+    int n;
+} free_psi;
+
+static int keep(const hs_sweep_point *p, void *user)
+{
+    free_psi *f = user;
+    if (f->n < 64 && p->steady.converged) f->k[f->n] = p->value, f->psi[f->n++] = p->steady.psi_star;
+    return 0;
+}
+
+/* The near-wall study of shape `shape` at the stiffnesses ks, and its figure. */
+static hs_status near_wall(fig_ctx *c, char shape, const double *ks, int nk, double h_paper, const char *paper,
+                           hs_error *err)
+{
+    int quick = c->o->quick;
+    char values[512] = "", dir[1100], path[1200], ini[2048];
+    for (int i = 0; i < nk; i++)
+        snprintf(values + strlen(values), sizeof values - strlen(values), "%s%g", i ? ", " : "", ks[i]);
+    snprintf(ini, sizeof ini,
+             "; %s: shape %c above the wall from its free steady hook at h = 1, to a verdict\n[study]\n"
+             "vary = hook.stiffness\nvalues = %s\nset = swimmer.shape=%c\nset = wall.enabled=1\n"
+             "set = initial.hook=steady\nset = initial.height=1.0\nset = mesh.nodes=%d\nset = mesh.body_fraction=%g\n"
+             "set = time.duration=%g\nset = run.checkpoint_every=120\n",
+             c->name, shape, values, shape, quick ? 200 : 750, quick ? 0.3 : 0.48, quick ? 0.05 : 60.0);
+    fig_path(c, quick ? ".quick.study" : ".study", dir, sizeof dir);
+    if (mkdir(dir, 0777) && errno != EEXIST) return hs_error_set(err, HS_EIO, "%s: cannot create: %s", dir, strerror(errno));
+    snprintf(path, sizeof path, "%s/study.ini", dir);
+    hs_study s;
+    hs_status st = hs_file_write_atomic(path, ini, strlen(ini), err);
+    if (!st) st = hs_study_load(dir, &s, err);
+    if (st) return st;
+    if (!c->o->run_study) return hs_error_set(err, HS_EINPUT, "figure %s: needs a way to run studies", c->name);
+    fig_progress(c, 0.05, "running the study %s (%d points)", dir, s.n);
+    if (c->o->run_study(c->o->user, dir))
+        return hs_error_set(err, HS_EFAIL, "figure %s: the study %s did not finish (see its index.csv)", c->name, dir);
+
+    /* the free swimmer's psi* along k^H (the thick curve) */
+    fig_progress(c, 0.85, "free-space steady states");
+    free_psi fp = {0};
+    char shape_set[32], mesh[32];
+    snprintf(shape_set, sizeof shape_set, "swimmer.shape=%c", shape);
+    snprintf(mesh, sizeof mesh, "mesh.nodes=%d", quick ? 200 : 550);
+    const char *sets[2] = {shape_set, mesh};
+    double kmin = ks[0], kmax = ks[0];
+    for (int i = 1; i < nk; i++) kmin = fmin(kmin, ks[i]), kmax = fmax(kmax, ks[i]);
+    double step = quick ? 0.5 : 0.05;
+    hs_sweep_spec down = {.sets = sets, .n_sets = 2, .key = "hook.stiffness", .start = 1, .stop = fmin(1, kmin), .step = -step};
+    hs_sweep_spec up = {.sets = sets, .n_sets = 2, .key = "hook.stiffness", .start = 1 + step, .stop = kmax, .step = step};
+    if ((st = hs_sweep_steady(&down, keep, &fp, err))) return st;
+    if (kmax >= 1 + step && (st = hs_sweep_steady(&up, keep, &fp, err))) return st;
+    for (int i = 1; i < fp.n; i++) /* sort by k */
+        for (int j = i; j > 0 && fp.k[j] < fp.k[j - 1]; j--) {
+            double a = fp.k[j], b = fp.psi[j];
+            fp.k[j] = fp.k[j - 1], fp.psi[j] = fp.psi[j - 1], fp.k[j - 1] = a, fp.psi[j - 1] = b;
+        }
+
+    double k[MAX_K], pmin[MAX_K], pmax[MAX_K], hmin[MAX_K], hmax[MAX_K], gmin[MAX_K];
+    hs_plot_ref refs_a[MAX_K + 1], refs_b[MAX_K + 1];
+    int nra = 0, nrb = 0;
+    char outcomes[1024] = "", *csv = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&csv, &len);
+    if (!f) return hs_error_set(err, HS_ENOMEM, "%s: out of memory", c->name);
+    fprintf(f, "k_H,outcome,h_min,h_max,h_mean,psi_min,psi_max,gap_min,orbit_radius,t_end\n");
+    static char labels[MAX_K][32];
+    for (int i = 0; i < s.n && i < MAX_K; i++) {
+        hs_point_status ps = hs_study_point_status(&s, i);
+        const char *oc = ps.outcome[0] ? ps.outcome : hs_point_state_name(ps.state);
+        k[i] = s.values[i];
+        pmin[i] = ps.psi_min, pmax[i] = ps.psi_max, hmin[i] = ps.h_min, hmax[i] = ps.h_max, gmin[i] = ps.gap_min;
+        fprintf(f, "%g,%s,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g\n", k[i], oc, ps.h_min, ps.h_max, ps.h_mean,
+                ps.psi_min, ps.psi_max, ps.gap_min, ps.orbit_radius, ps.t_end);
+        snprintf(outcomes + strlen(outcomes), sizeof outcomes - strlen(outcomes), "%s%g %s (t %.3g)", i ? ", " : "",
+                 k[i], oc, ps.t_end);
+        if (strcmp(oc, "accumulating")) { /* the paper's dashed verticals: no orbit there */
+            snprintf(labels[i], sizeof labels[i], "%s", oc);
+            refs_a[nra++] = (hs_plot_ref){k[i], 1, labels[i]};
+            refs_b[nrb++] = (hs_plot_ref){k[i], 1, ""};
+        }
+    }
+    fclose(f);
+    st = fig_write_text(c, ".csv", csv, err);
+    free(csv);
+    hs_scene sc;
+    if (!st) st = hs_study_point_scene(&s, 0, &sc, err);
+    if (!st) st = fig_write_scene(c, "_point0.ini", &sc, "the study's point 0; the others differ in hook.stiffness", err);
+    if (st) return st;
+    refs_b[nrb++] = (hs_plot_ref){h_paper, 0, shape == 'A' ? "h*/ā ≈ 0.94 (rigid)" : "h*/ā ≈ 0.92 (rigid)"};
+    int n = s.n < MAX_K ? s.n : MAX_K;
+    hs_plot_series sa[3] = {{fp.k, fp.psi, fp.n, "ψ* (free space)", HS_PLOT_LINE, 6, 0},
+                            {k, pmin, n, "ψ min", HS_PLOT_LINE_POINTS, 0, 0},
+                            {k, pmax, n, "ψ max", HS_PLOT_LINE_POINTS, 1, 0}};
+    hs_plot_series sb[3] = {{k, hmin, n, "h min", HS_PLOT_LINE_POINTS, 0, 0},
+                            {k, hmax, n, "h max", HS_PLOT_LINE_POINTS, 1, 0},
+                            {k, gmin, n, "least gap", HS_PLOT_POINTS, 2, 0}};
+    hs_plot_panel p[2] = {{"k#uH#d", "ψ (rad)", "(a)", sa, 3, refs_a, nra, NAN, NAN, 0, NAN, HS_LEGEND_TOP_LEFT},
+                          {"k#uH#d", "h, gap (ā)", "(b)", sb, 3, refs_b, nrb, NAN, NAN, 0, NAN, HS_LEGEND_TOP_LEFT}};
+    char svg[1100];
+    fig_path(c, ".svg", svg, sizeof svg);
+    hs_plot_opts po = {.width = 1200, .height = 500, .cols = 2, .svg_path = svg};
+    if ((st = hs_plot_write(c->r->png, p, 2, &po, err))) return st;
+    snprintf(c->r->summary, sizeof c->r->summary, "shape %c above the wall, k^H: %s; paper: %s", shape, outcomes, paper);
+    return HS_OK;
+}
+
+hs_status hs_fig8(fig_ctx *c, hs_error *err)
+{
+    static const double full[] = {0.6, 0.65, 0.7, 0.8, 0.9, 1, 1.25, 1.5, 1.75, 2}, quick[] = {1};
+    return c->o->quick ? near_wall(c, 'A', quick, 1, 0.94, "accumulation for 0.65 <= k^H <= 2, collision at 0.6", err)
+                       : near_wall(c, 'A', full, 10, 0.94, "accumulation for 0.65 <= k^H <= 2, collision at 0.6", err);
+}
+
+hs_status hs_fig9(fig_ctx *c, hs_error *err)
+{
+    static const double full[] = {0.9, 0.975, 1, 1.25, 1.5, 2, 2.25, 2.5}, quick[] = {1};
+    const char *paper = "accumulation only for about 1 < k^H < 2.5, escape at k^H <= 0.975 and >= 2.5";
+    return c->o->quick ? near_wall(c, 'B', quick, 1, 0.92, paper, err) : near_wall(c, 'B', full, 8, 0.92, paper, err);
+}
