@@ -81,8 +81,11 @@ int main(int argc, char **argv)
     hs_plot_panel pn = panels[0];
     pn.series = &sn;
     pn.n_series = 1;
+    st = hs_plot_write("plot_refs_only.png", &pn, 1, NULL, &err);
+    hs_test(st == HS_OK, "a panel of no finite point but reference lines is drawn%s%s", st ? ": " : "", st ? err.msg : "");
+    pn.n_refs = 0;
     st = hs_plot_write("plot_never.png", &pn, 1, NULL, &err);
-    hs_test(st == HS_EINPUT, "a panel without a finite point is refused: %s", err.msg);
+    hs_test(st == HS_EINPUT, "a panel with nothing finite is refused: %s", err.msg);
     st = hs_plot_write("no_such_dir/plot.png", panels, 1, NULL, &err);
     hs_test(st == HS_EIO && strstr(err.msg, "no_such_dir"), "an unwritable place: %s", err.msg);
     struct stat sb;
