@@ -72,6 +72,7 @@ int main(int argc, char **argv)
     }
 
     /* refusals */
+    remove("plot_never.png");
     hs_plot_panel empty = panels[0];
     empty.n_series = 0;
     st = hs_plot_write("plot_never.png", &empty, 1, NULL, &err);
