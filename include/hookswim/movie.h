@@ -30,6 +30,15 @@ typedef struct hs_movie_sample {
     hs_hook_state h; /* hook state (n^B, m^B in the frame d_i^B; phi^H) */
 } hs_movie_sample;
 
+/* The columns of trajectory.csv a frame needs, in the order hs_movie_sample_from_row
+ * reads them. */
+enum { HS_MOVIE_COLUMNS = 17 };
+extern const char *const hs_movie_columns[HS_MOVIE_COLUMNS];
+
+/* The sample of one trajectory row r (the columns hs_movie_columns, in order); the axes
+ * are re-orthonormalised (the CSV keeps 12 digits). */
+void hs_movie_sample_from_row(const double *r, hs_movie_sample *s);
+
 /* The state at time t between a (t = a->t) and b (t = b->t), t clamped to [a->t, b->t]:
  * linear in x^B, n^B, m^B and phi^H; the orientation turns from Q_a towards Q_b about the
  * fixed axis of Q_a^T Q_b at a constant rate (quaternion slerp), so it stays a rotation.

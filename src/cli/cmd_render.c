@@ -61,34 +61,8 @@ static double wall_now(void)
     return t.tv_sec + 1e-9 * t.tv_nsec;
 }
 
-/* The columns a frame needs, in the order of a row of `traj`. */
-static const char *const need[] = {"t", "x", "y", "z", "eB_x", "eB_y", "eB_z", "eP_x", "eP_y", "eP_z",
-                                   "n1", "n2", "n3", "m1", "m2", "m3", "phi_H"};
-enum { NEED = (int)(sizeof need / sizeof need[0]) };
-
-typedef hs_csv traj; /* NEED doubles per row, in the order of need[] */
-
-/* Row i as a sample; the axes re-orthonormalised (the CSV keeps 12 digits). */
-static void row_sample(const traj *tr, long i, hs_movie_sample *s)
-{
-    const double *r = tr->v + NEED * i;
-    memset(s, 0, sizeof *s);
-    s->t = r[0];
-    hs_v3_set(s->x, r[1], r[2], r[3]);
-    double e1[3] = {r[4], r[5], r[6]}, e2[3] = {r[7], r[8], r[9]}, e3[3];
-    hs_v3_normalize(e1);
-    hs_v3_axpy(e2, -hs_v3_dot(e1, e2), e1);
-    hs_v3_normalize(e2);
-    hs_v3_cross(e3, e1, e2);
-    for (int k = 0; k < 3; k++) {
-        s->Q[3 * k] = e1[k];
-        s->Q[3 * k + 1] = e2[k];
-        s->Q[3 * k + 2] = e3[k];
-    }
-    hs_v3_set(s->h.n, r[10], r[11], r[12]);
-    hs_v3_set(s->h.m, r[13], r[14], r[15]);
-    s->h.phi = r[16];
-}
+enum { NEED = HS_MOVIE_COLUMNS };
+typedef hs_csv traj; /* NEED doubles per row, in the order of hs_movie_columns */
 
 static void progress(long done, long total, double t0, int final)
 {
@@ -153,7 +127,7 @@ int hs_cmd_render(int argc, char **argv)
     hs_swimmer *s = NULL;
     hs_dynamics *d = NULL;
     hs_movie *m = NULL;
-    if ((rc = hs_cli_read_csv(csv_path, need, NEED, HS_CSV_FINITE | HS_CSV_INCREASING, &tr))) goto end;
+    if ((rc = hs_cli_read_csv(csv_path, hs_movie_columns, NEED, HS_CSV_FINITE | HS_CSV_INCREASING, &tr))) goto end;
     double t_first = tr.v[0], t_last = tr.v[NEED * (tr.rows - 1)];
     if (frame_t && (T < t_first - 1e-12 || T > t_last + 1e-12)) {
         fprintf(stderr, "hookswim: --frame %s: outside the run's times [%g, %g] tau (%s)\n", frame_t, t_first,
@@ -200,7 +174,7 @@ int hs_cmd_render(int argc, char **argv)
     hs_status st = HS_OK;
     for (long i = 0; i < tr.rows && !st && !stop_signal; i++) {
         hs_movie_sample smp;
-        row_sample(&tr, i, &smp);
+        hs_movie_sample_from_row(tr.v + (size_t)NEED * i, &smp);
         st = hs_movie_feed(m, &smp, &err);
         if (frame_t && hs_movie_stills(m) > 0) break; /* the still is written: no need to read on */
         double now = wall_now();
