@@ -12,15 +12,19 @@ ok() { echo "PASS: $*"; pass=$((pass + 1)); }
 bad() { echo "FAIL: $*"; fail=$((fail + 1)); }
 png_size() { python3 -c "import struct,sys;d=open(sys.argv[1],'rb').read(24);assert d[:8]==b'\x89PNG\r\n\x1a\n';print('%dx%d'%struct.unpack('>II',d[16:24]))" "$1" 2>/dev/null; }
 
-for spec in fig3:1500x480:3 fig5:1500x520:2 fig6:1000x700:1 fig7:1200x480:1 fig8:1200x500:1 fig9:1200x500:1; do
-  IFS=: read -r name size nscenes <<< "$spec"
+# name:PNG size:resolved scenes:least CSV rows (the pictures' CSVs are small)
+for spec in fig1:800x500:1:1 fig2:1600x500:2:2 fig3:1500x480:3:3 fig4:1600x1000:2:0 fig5:1500x520:2:3 \
+            fig6:1000x700:1:3 fig7:1200x480:1:3 fig8:1200x500:1:1 fig9:1200x500:1:1 fig10:800x500:0:0; do
+  IFS=: read -r name size nscenes minrows <<< "$spec"
   if ! out=$("$exe" figure "$name" --quick --out "$dir" 2>&1); then bad "$name --quick: $out"; continue; fi
   echo "$out"
   s=$(png_size "$dir/$name.png")
   [ "$s" = "$size" ] && ok "$name: PNG $s" || bad "$name: PNG '$s' (expected $size)"
-  head -c 100 "$dir/$name.svg" | grep -q "<svg\|<?xml" && ok "$name: SVG" || bad "$name: no SVG"
+  case $name in fig1|fig2|fig4|fig10) ;; # renders: PNG only
+  *) head -c 100 "$dir/$name.svg" | grep -q "<svg\|<?xml" && ok "$name: SVG" || bad "$name: no SVG" ;;
+  esac
   rows=$(($(wc -l < "$dir/$name.csv") - 1))
-  [ "$rows" -ge 3 ] && ok "$name: CSV with $rows rows" || bad "$name: CSV with $rows rows"
+  [ "$rows" -ge "$minrows" ] && ok "$name: CSV with $rows rows" || bad "$name: CSV with $rows rows"
   n=$(ls "$dir/${name}"_*.ini 2>/dev/null | wc -l)
   [ "$n" -eq "$nscenes" ] && ok "$name: $n resolved scenes" || bad "$name: $n scenes (expected $nscenes)"
   grep -q "computed in" "$dir/$name.txt" && ok "$name: summary and time in $name.txt" || bad "$name: no $name.txt"

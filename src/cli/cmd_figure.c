@@ -54,7 +54,7 @@ int hs_cmd_figure(int argc, char **argv)
     if (!name) return hs_cli_bad("usage: hookswim figure NAME|all [--out DIR] [--quick] [--progress] | --list", NULL);
     int all = !strcmp(name, "all"), found = all;
     for (int i = 0; i < n && !found; i++) found = !strcmp(figs[i].name, name);
-    if (!found) return hs_cli_bad("figure: no such figure (hookswim figure --list):", name);
+    if (!found) return hs_cli_bad("figure: no such figure (hookswim figure --list)", name);
     int rc = hs_cli_make_dir(out);
     if (rc) return rc;
     for (int i = 0; i < n && !rc; i++) {

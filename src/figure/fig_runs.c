@@ -15,12 +15,10 @@
 #include <string.h>
 #include <sys/stat.h>
 
-/* Writes OUT/NAME.study/study.ini (OUT/NAME.quick.study with quick) and runs the study:
- * points already done there are kept. */
-static hs_status run_study(fig_ctx *c, const char *ini_text, hs_study *s, hs_error *err)
+hs_status fig_run_study(fig_ctx *c, const char *stem, const char *ini_text, hs_study *s, hs_error *err)
 {
     char dir[1100], path[1200];
-    fig_path(c, c->o->quick ? ".quick.study" : ".study", dir, sizeof dir); /* a study's finished points stay */
+    snprintf(dir, sizeof dir, "%s/%s%s", c->o->out_dir, stem, c->o->quick ? ".quick.study" : ".study");
     if (mkdir(dir, 0777) && errno != EEXIST) return hs_error_set(err, HS_EIO, "%s: cannot create: %s", dir, strerror(errno));
     snprintf(path, sizeof path, "%s/study.ini", dir);
     hs_status st = hs_file_write_atomic(path, ini_text, strlen(ini_text), err);
@@ -79,19 +77,24 @@ static double psi_star(const steady_at *s, double k)
     return NAN;
 }
 
+void fig3_study_ini(int quick, char *buf, size_t n)
+{
+    snprintf(buf, n,
+             "; fig3 (and fig4): psi from the straight hook, shape A, unbounded fluid\n[study]\n"
+             "vary = hook.stiffness\nvalues = 0.5, 0.6, 1\nset = mesh.nodes=%d\nset = initial.hook=straight\n"
+             "set = time.duration=%g\nset = run.checkpoint_every=60\n",
+             quick ? 200 : 300, quick ? 0.05 : 4.0);
+}
+
 hs_status hs_fig3(fig_ctx *c, hs_error *err)
 {
     int quick = c->o->quick;
     const double ks[3] = {0.5, 0.6, 1.0};
     const char *mesh = quick ? "mesh.nodes=200" : "mesh.nodes=300";
     char ini[1024];
-    snprintf(ini, sizeof ini,
-             "; fig3: psi from the straight hook, shape A, unbounded fluid\n[study]\nvary = hook.stiffness\n"
-             "values = 0.5, 0.6, 1\nset = %s\nset = initial.hook=straight\nset = time.duration=%g\n"
-             "set = run.checkpoint_every=60\n",
-             mesh, quick ? 0.05 : 4.0);
+    fig3_study_ini(quick, ini, sizeof ini);
     hs_study s;
-    hs_status st = run_study(c, ini, &s, err);
+    hs_status st = fig_run_study(c, "fig3", ini, &s, err);
     if (st) return st;
     /* the steady angles (dashed lines): k^H = 1, 0.9, ..., 0.5 continued */
     fig_progress(c, 0.8, "steady states for the dashed lines");
@@ -174,7 +177,7 @@ hs_status hs_fig7(fig_ctx *c, hs_error *err)
              "set = run.checkpoint_every=120\n",
              quick ? 200 : 750, quick ? 0.3 : 0.48, quick ? 0.05 : 40.0);
     hs_study s;
-    hs_status st = run_study(c, ini, &s, err);
+    hs_status st = fig_run_study(c, "fig7", ini, &s, err);
     if (st) return st;
     hs_csv tr = {0};
     const char *names[3] = {"t", "h", "psi"};

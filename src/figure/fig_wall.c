@@ -28,31 +28,31 @@ static int keep(const hs_sweep_point *p, void *user)
     return 0;
 }
 
+void fig_wall_study_ini(const char *name, int quick, char shape, const double *ks, int nk, char *buf, size_t n)
+{
+    char values[512] = "";
+    for (int i = 0; i < nk; i++)
+        snprintf(values + strlen(values), sizeof values - strlen(values), "%s%g", i ? ", " : "", ks[i]);
+    snprintf(buf, n,
+             "; %s: shape %c above the wall from its free steady hook at h = 1, to a verdict\n[study]\n"
+             "vary = hook.stiffness\nvalues = %s\nset = swimmer.shape=%c\nset = wall.enabled=1\n"
+             "set = initial.hook=steady\nset = initial.height=1.0\nset = mesh.nodes=%d\nset = mesh.body_fraction=%g\n"
+             "set = time.duration=%g\nset = run.checkpoint_every=120\n",
+             name, shape, values, shape, quick ? 200 : 750, quick ? 0.3 : 0.48, quick ? 0.05 : 60.0);
+}
+
+const double fig8_k_full[10] = {0.6, 0.65, 0.7, 0.8, 0.9, 1, 1.25, 1.5, 1.75, 2}, fig8_k_quick[1] = {1};
+
 /* The near-wall study of shape `shape` at the stiffnesses ks, and its figure. */
 static hs_status near_wall(fig_ctx *c, char shape, const double *ks, int nk, double h_paper, const char *paper,
                            hs_error *err)
 {
     int quick = c->o->quick;
-    char values[512] = "", dir[1100], path[1200], ini[2048];
-    for (int i = 0; i < nk; i++)
-        snprintf(values + strlen(values), sizeof values - strlen(values), "%s%g", i ? ", " : "", ks[i]);
-    snprintf(ini, sizeof ini,
-             "; %s: shape %c above the wall from its free steady hook at h = 1, to a verdict\n[study]\n"
-             "vary = hook.stiffness\nvalues = %s\nset = swimmer.shape=%c\nset = wall.enabled=1\n"
-             "set = initial.hook=steady\nset = initial.height=1.0\nset = mesh.nodes=%d\nset = mesh.body_fraction=%g\n"
-             "set = time.duration=%g\nset = run.checkpoint_every=120\n",
-             c->name, shape, values, shape, quick ? 200 : 750, quick ? 0.3 : 0.48, quick ? 0.05 : 60.0);
-    fig_path(c, quick ? ".quick.study" : ".study", dir, sizeof dir);
-    if (mkdir(dir, 0777) && errno != EEXIST) return hs_error_set(err, HS_EIO, "%s: cannot create: %s", dir, strerror(errno));
-    snprintf(path, sizeof path, "%s/study.ini", dir);
+    char ini[2048];
+    fig_wall_study_ini(c->name, quick, shape, ks, nk, ini, sizeof ini);
     hs_study s;
-    hs_status st = hs_file_write_atomic(path, ini, strlen(ini), err);
-    if (!st) st = hs_study_load(dir, &s, err);
+    hs_status st = fig_run_study(c, c->name, ini, &s, err);
     if (st) return st;
-    if (!c->o->run_study) return hs_error_set(err, HS_EINPUT, "figure %s: needs a way to run studies", c->name);
-    fig_progress(c, 0.05, "running the study %s (%d points)", dir, s.n);
-    if (c->o->run_study(c->o->user, dir))
-        return hs_error_set(err, HS_EFAIL, "figure %s: the study %s did not finish (see its index.csv)", c->name, dir);
 
     /* the free swimmer's psi* along k^H (the thick curve) */
     fig_progress(c, 0.85, "free-space steady states");
@@ -125,9 +125,9 @@ static hs_status near_wall(fig_ctx *c, char shape, const double *ks, int nk, dou
 
 hs_status hs_fig8(fig_ctx *c, hs_error *err)
 {
-    static const double full[] = {0.6, 0.65, 0.7, 0.8, 0.9, 1, 1.25, 1.5, 1.75, 2}, quick[] = {1};
-    return c->o->quick ? near_wall(c, 'A', quick, 1, 0.94, "accumulation for 0.65 <= k^H <= 2, collision at 0.6", err)
-                       : near_wall(c, 'A', full, 10, 0.94, "accumulation for 0.65 <= k^H <= 2, collision at 0.6", err);
+    const char *paper = "accumulation for 0.65 <= k^H <= 2, collision at 0.6";
+    return c->o->quick ? near_wall(c, 'A', fig8_k_quick, 1, 0.94, paper, err)
+                       : near_wall(c, 'A', fig8_k_full, 10, 0.94, paper, err);
 }
 
 hs_status hs_fig9(fig_ctx *c, hs_error *err)

@@ -15,12 +15,22 @@ static const struct {
     hs_figure_info info;
     hs_status (*make)(fig_ctx *c, hs_error *err);
 } FIGURES[] = {
+#ifdef HS_FIGURE_PICTURES
+    {{"fig1", "the model's geometry: body, hook, helix, e^B and e^T (renderer)"}, hs_fig1},
+    {{"fig2", "rigid hook against the flexible hook at its steady state, psi between e^B and e^T (renderer)"}, hs_fig2},
+#endif
     {{"fig3", "psi against time from the straight hook at k^H = 0.5, 0.6, 1 (shape A, free space)"}, hs_fig3},
+#ifdef HS_FIGURE_PICTURES
+    {{"fig4", "swimmers of Fig. 3 (k^H = 1 and 0.5) at the start and the end, the path of x^B (renderer)"}, hs_fig4},
+#endif
     {{"fig5", "steady hook against k^H: psi*, the stability Lambda, U*/U_R; shapes A and B"}, hs_fig5},
     {{"fig6", "steady psi* and U* against the hook length L^H at k^H = 1, shape A"}, hs_fig6},
     {{"fig7", "h and psi against time of the k^H = 1 swimmer above the wall (shape A)"}, hs_fig7},
     {{"fig8", "near-wall swimming against k^H, shape A: psi and h over the last periods, verdicts"}, hs_fig8},
     {{"fig9", "near-wall swimming against k^H, shape B: psi and h over the last periods, verdicts"}, hs_fig9},
+#ifdef HS_FIGURE_PICTURES
+    {{"fig10", "two near-wall orbits of Fig. 8's study (k^H = 0.7 and 2), drop-lines to the wall (renderer)"}, hs_fig10},
+#endif
 };
 enum { N_FIGURES = (int)(sizeof FIGURES / sizeof FIGURES[0]) };
 

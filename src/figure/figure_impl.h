@@ -27,11 +27,27 @@ hs_status fig_write_text(const fig_ctx *c, const char *suffix, const char *text,
 hs_status fig_write_scene(const fig_ctx *c, const char *suffix, const hs_scene *sc, const char *comment,
                           hs_error *err);
 
+struct hs_study;
+
+/* Writes OUT/STEM.study/study.ini (OUT/STEM.quick.study with quick; the points already
+ * done there are kept) and runs the study through the caller's run_study. */
+hs_status fig_run_study(fig_ctx *c, const char *stem, const char *ini_text, struct hs_study *s, hs_error *err);
+
+/* The studies figures share: fig3's runs (also fig4's), the near-wall sweeps of fig8 and
+ * fig9 (fig10 draws two of fig8's points). */
+void fig3_study_ini(int quick, char *buf, size_t n);
+void fig_wall_study_ini(const char *name, int quick, char shape, const double *ks, int nk, char *buf, size_t n);
+extern const double fig8_k_full[10], fig8_k_quick[1];
+
+hs_status hs_fig1(fig_ctx *c, hs_error *err);
+hs_status hs_fig2(fig_ctx *c, hs_error *err);
 hs_status hs_fig3(fig_ctx *c, hs_error *err);
+hs_status hs_fig4(fig_ctx *c, hs_error *err);
 hs_status hs_fig5(fig_ctx *c, hs_error *err);
 hs_status hs_fig6(fig_ctx *c, hs_error *err);
 hs_status hs_fig7(fig_ctx *c, hs_error *err);
 hs_status hs_fig8(fig_ctx *c, hs_error *err);
 hs_status hs_fig9(fig_ctx *c, hs_error *err);
+hs_status hs_fig10(fig_ctx *c, hs_error *err);
 
 #endif

@@ -1,0 +1,229 @@
+/* fig_pictures.c - the figures that are pictures, drawn by the off-screen renderer through
+ * the movie module: Fig. 1 (the model's geometry), Fig. 2 (rigid against flexible hook,
+ * e^B and e^T drawn), Fig. 4 (swimmers at the start and the end of Fig. 3's runs with the
+ * path of x^B) and Fig. 10 (two near-wall orbits of Fig. 8's study with drop-lines).
+ * Panels side by side are composed into one PNG. */
+#include "figure_impl.h"
+
+#include "hookswim/csv.h"
+#include "hookswim/movie.h"
+#include "hookswim/png.h"
+#include "hookswim/steady.h"
+#include "hookswim/study.h"
+#include "hookswim/swimmer.h"
+#include "hookswim/vec3.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+enum { PW = 800, PH = 500 };
+
+/* Draws the still at time t of the states samples[n] (in time order) of a swimmer of
+ * scene sc into png. */
+static hs_status still(const hs_scene *sc, const hs_movie_sample *samples, long n, double t, const char *png,
+                       hs_camera_mode cam, int axes, double drop_every, hs_error *err)
+{
+    hs_swimmer *s = NULL;
+    hs_dynamics *d = NULL;
+    hs_movie *m = NULL;
+    hs_status st = hs_swimmer_create(&sc->swimmer, &s, err);
+    if (!st) st = hs_dynamics_create_pose_only(s, &d, err);
+    hs_movie_opts o = {.width = PW, .height = PH, .camera = cam, .path = 1, .overlay = 1, .wall = sc->wall.enabled,
+                       .axes = axes, .drop_every = drop_every, .still_path = png, .still_time = t};
+    if (!st) st = hs_movie_create(&o, d, &m, err);
+    for (long i = 0; i < n && !st; i++) {
+        st = hs_movie_feed(m, &samples[i], err);
+        if (samples[i].t >= t) break;
+    }
+    if (m) {
+        hs_status st2 = hs_movie_close(m, 0, st ? NULL : err);
+        if (!st) st = st2;
+    }
+    hs_dynamics_free(d);
+    hs_swimmer_free(s);
+    return st;
+}
+
+/* The states of point i of study s (its trajectory.csv). */
+static hs_status point_samples(const hs_study *s, int i, hs_movie_sample **out, long *n, hs_error *err)
+{
+    char dir[1100], path[1200];
+    hs_study_point_dir(s, i, dir, sizeof dir);
+    snprintf(path, sizeof path, "%s/trajectory.csv", dir);
+    hs_csv t;
+    hs_status st = hs_csv_read(path, hs_movie_columns, HS_MOVIE_COLUMNS, HS_CSV_FINITE | HS_CSV_INCREASING, &t, err);
+    if (st) return st;
+    *out = malloc(sizeof **out * (size_t)t.rows);
+    if (!*out) {
+        hs_csv_free(&t);
+        return hs_error_set(err, HS_ENOMEM, "figure: out of memory");
+    }
+    for (long r = 0; r < t.rows; r++) hs_movie_sample_from_row(t.v + (size_t)HS_MOVIE_COLUMNS * r, &(*out)[r]);
+    *n = t.rows;
+    hs_csv_free(&t);
+    return HS_OK;
+}
+
+/* OUT/NAME.png := the panels pngs[n] in a grid of cols columns (all PW x PH). */
+static hs_status compose(fig_ctx *c, char pngs[][1200], int n, int cols, hs_error *err)
+{
+    int rows = (n + cols - 1) / cols, W = cols * PW, H = rows * PH;
+    uint8_t *img = malloc((size_t)3 * W * H);
+    if (!img) return hs_error_set(err, HS_ENOMEM, "figure: out of memory");
+    memset(img, 255, (size_t)3 * W * H);
+    hs_status st = HS_OK;
+    for (int k = 0; k < n && !st; k++) {
+        uint8_t *px = NULL;
+        int w, h, ch;
+        if ((st = hs_png_read(pngs[k], &px, &w, &h, &ch, err))) break;
+        int x0 = (k % cols) * PW, y0 = (k / cols) * PH;
+        for (int y = 0; y < h && y < PH; y++)
+            for (int x = 0; x < w && x < PW; x++)
+                memcpy(img + 3 * ((size_t)(y0 + y) * W + x0 + x), px + (size_t)ch * ((size_t)y * w + x), 3);
+        free(px);
+        remove(pngs[k]);
+    }
+    if (!st) st = hs_png_write(c->r->png, img, W, H, 3, 0, 6, err);
+    free(img);
+    return st;
+}
+
+/* The swimmer of scene sc at rest at the origin, its hook steady (Kirchhoff) or rigid. */
+static hs_status resting(const hs_scene *sc, hs_movie_sample *smp, double *psi, hs_error *err)
+{
+    memset(smp, 0, sizeof *smp);
+    hs_m3_identity(smp->Q);
+    smp->h.m[2] = -sc->swimmer.motor_torque;
+    *psi = 0;
+    if (sc->swimmer.hook_model == HS_HOOK_RIGID) return HS_OK;
+    hs_swimmer *s = NULL;
+    hs_dynamics *d = NULL;
+    hs_bem_opts bo = hs_bem_opts_default();
+    bo.layer = sc->quad;
+    hs_steady res;
+    int newton = 0;
+    const hs_hook_state guess = hs_steady_default_guess();
+    const hs_swimmer_params *p = &sc->swimmer;
+    hs_status st = hs_swimmer_create(p, &s, err);
+    if (!st) st = hs_dynamics_create(s, &bo, &d, err);
+    if (!st) st = hs_steady_continue(d, p->hook_gamma, p->hook_length, p->hook_stiffness, 1.0, &guess, &res, &newton, err);
+    if (!st) smp->h = res.h, *psi = res.psi_star;
+    hs_dynamics_free(d);
+    hs_swimmer_free(s);
+    return st;
+}
+
+/* Figs. 1 and 2: the swimmer at rest; fig2 adds the rigid-hook model beside it. */
+static hs_status geometry(fig_ctx *c, int both, hs_error *err)
+{
+    const char *models[2] = {"hook.model=kirchhoff", "hook.model=rigid"};
+    char pngs[2][1200];
+    double psi[2] = {0, 0};
+    hs_status st = HS_OK;
+    int n = both ? 2 : 1;
+    for (int k = 0; k < n && !st; k++) {
+        const char *sets[2] = {models[both ? 1 - k : 0], c->o->quick ? "mesh.nodes=200" : "mesh.nodes=550"};
+        hs_scene sc;
+        if ((st = hs_scene_load(&sc, NULL, sets, 2, err))) break;
+        hs_movie_sample smp;
+        if ((st = resting(&sc, &smp, &psi[both ? 1 - k : 0], err))) break;
+        char suffix[32];
+        snprintf(suffix, sizeof suffix, "_panel%d.png", k);
+        fig_path(c, suffix, pngs[k], sizeof pngs[k]);
+        if ((st = still(&sc, &smp, 1, 0, pngs[k], HS_CAMERA_FOLLOW, 1, 0, err))) break;
+        snprintf(suffix, sizeof suffix, "_%s.ini", sc.swimmer.hook_model == HS_HOOK_RIGID ? "rigid" : "kirchhoff");
+        st = fig_write_scene(c, suffix, &sc, "drawn at rest: x^B at the origin, e^B along x", err);
+    }
+    if (!st) st = compose(c, pngs, n, n, err);
+    if (!st) {
+        char csv[256];
+        snprintf(csv, sizeof csv, "model,psi\nkirchhoff,%.10g\nrigid,0\n", psi[0]);
+        st = fig_write_text(c, ".csv", csv, err);
+    }
+    if (!st)
+        snprintf(c->r->summary, sizeof c->r->summary,
+                 "%sshape A with the elastic hook at its steady state, k^H = 1: psi* = %.4f between e^B (purple) and "
+                 "e^T (teal) (paper ~0.13)%s",
+                 both ? "(a) the rigid hook, e^T = e^B; (b) " : "", psi[0], "");
+    return st;
+}
+
+hs_status hs_fig1(fig_ctx *c, hs_error *err) { return geometry(c, 0, err); }
+hs_status hs_fig2(fig_ctx *c, hs_error *err) { return geometry(c, 1, err); }
+
+/* Fig. 4: the k^H = 1 (stable) and 0.5 swimmers of Fig. 3 at its start and end. */
+hs_status hs_fig4(fig_ctx *c, hs_error *err)
+{
+    char ini[1024];
+    fig3_study_ini(c->o->quick, ini, sizeof ini);
+    hs_study s;
+    hs_status st = fig_run_study(c, "fig3", ini, &s, err);
+    if (st) return st;
+    const int points[2] = {2, 0}; /* k^H = 1, 0.5 */
+    char pngs[4][1200];
+    double t_end[2] = {0, 0};
+    for (int k = 0; k < 2 && !st; k++) {
+        hs_movie_sample *smp = NULL;
+        long n = 0;
+        hs_scene sc;
+        if ((st = point_samples(&s, points[k], &smp, &n, err))) break;
+        t_end[k] = smp[n - 1].t;
+        st = hs_study_point_scene(&s, points[k], &sc, err);
+        for (int j = 0; j < 2 && !st; j++) {
+            char suffix[32];
+            snprintf(suffix, sizeof suffix, "_panel%d.png", 2 * k + j);
+            fig_path(c, suffix, pngs[2 * k + j], sizeof pngs[2 * k + j]);
+            st = still(&sc, smp, n, j ? t_end[k] : 0, pngs[2 * k + j], HS_CAMERA_FIXED, 1, 0, err);
+        }
+        if (!st) {
+            char suffix[32];
+            snprintf(suffix, sizeof suffix, "_kH%g.ini", s.values[points[k]]);
+            st = fig_write_scene(c, suffix, &sc, "fig4: a point of fig3's study", err);
+        }
+        free(smp);
+    }
+    if (!st) st = compose(c, pngs, 4, 2, err);
+    if (!st) st = fig_write_text(c, ".csv", "row,k_H,t_left,t_right\n", err);
+    if (!st)
+        snprintf(c->r->summary, sizeof c->r->summary,
+                 "top: k^H = 1, bottom: k^H = 0.5, each at t = 0 (left, the straight hook) and t = %.3g tau (right, "
+                 "the path of x^B since 0); data: fig3.csv",
+                 t_end[0]);
+    return st;
+}
+
+/* Fig. 10: two near-wall orbits of fig8's study (k^H = 0.7 and 2; quick: its one point). */
+hs_status hs_fig10(fig_ctx *c, hs_error *err)
+{
+    int quick = c->o->quick;
+    char ini[2048];
+    fig_wall_study_ini("fig8", quick, 'A', quick ? fig8_k_quick : fig8_k_full, quick ? 1 : 10, ini, sizeof ini);
+    hs_study s;
+    hs_status st = fig_run_study(c, "fig8", ini, &s, err);
+    if (st) return st;
+    int points[2] = {quick ? 0 : 2, quick ? 0 : 9}, n_panels = quick ? 1 : 2;
+    char pngs[2][1200], line[512] = "";
+    for (int k = 0; k < n_panels && !st; k++) {
+        hs_movie_sample *smp = NULL;
+        long n = 0;
+        hs_scene sc;
+        if ((st = point_samples(&s, points[k], &smp, &n, err))) break;
+        st = hs_study_point_scene(&s, points[k], &sc, err);
+        char suffix[32];
+        snprintf(suffix, sizeof suffix, "_panel%d.png", k);
+        fig_path(c, suffix, pngs[k], sizeof pngs[k]);
+        double t = smp[n - 1].t;
+        if (!st) st = still(&sc, smp, n, t, pngs[k], HS_CAMERA_FIXED, 0, fmax(t / 40, 0.01), err);
+        hs_point_status ps = hs_study_point_status(&s, points[k]);
+        snprintf(line + strlen(line), sizeof line - strlen(line), "%sk^H = %g: %s at t = %.3g, orbit radius %.3g",
+                 k ? "; " : "", s.values[points[k]], ps.outcome[0] ? ps.outcome : "no verdict", t, ps.orbit_radius);
+        free(smp);
+    }
+    if (!st) st = compose(c, pngs, n_panels, n_panels, err);
+    if (!st) st = fig_write_text(c, ".csv", "see fig8.csv and the points' trajectory.csv in fig8.study\n", err);
+    if (!st)
+        snprintf(c->r->summary, sizeof c->r->summary, "%s (paper: both accumulate, the k^H = 2 orbit much smaller)", line);
+    return st;
+}
