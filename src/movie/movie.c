@@ -387,7 +387,7 @@ static hs_status draw(hs_movie *m, const hs_movie_sample *s, hs_error *err)
         hs_m3_apply(eT, pose.R, x1); /* the helix axis, body frame */
         hs_m3_apply(f.axis_tail, s->Q, eT);
         hs_m3_apply(f.axis_body, s->Q, x1);
-        f.axis_length = 0.4 * hx->z_end;
+        f.axis_length = hx->z_end; /* as long as the helix: psi shows at the tips */
     }
     f.time = s->t;
     /* the rigid hook has no k^H (NAN: not shown) */
