@@ -3,16 +3,13 @@
  * accumulating) and the statistics of their last periods (summary.json's near_wall). */
 #include "figure_impl.h"
 
-#include "hookswim/fileio.h"
 #include "hookswim/study.h"
 #include "hookswim/sweep.h"
 
-#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 
 enum { MAX_K = 32 };
 
