@@ -58,25 +58,6 @@ static void range_after(const double *t, const double *y, long n, double t0, dou
         if (t[i] >= t0 && isfinite(y[i])) *lo = fmin(*lo, y[i]), *hi = fmax(*hi, y[i]);
 }
 
-typedef struct steady_at {
-    double k[8], psi[8];
-    int n;
-} steady_at;
-
-static int keep_steady(const hs_sweep_point *p, void *user)
-{
-    steady_at *s = user;
-    if (s->n < 8 && p->steady.converged) s->k[s->n] = p->value, s->psi[s->n++] = p->steady.psi_star;
-    return 0;
-}
-
-static double psi_star(const steady_at *s, double k)
-{
-    for (int i = 0; i < s->n; i++)
-        if (fabs(s->k[i] - k) < 1e-9) return s->psi[i];
-    return NAN;
-}
-
 void fig3_study_ini(int quick, char *buf, size_t n)
 {
     snprintf(buf, n,
@@ -98,10 +79,10 @@ hs_status hs_fig3(fig_ctx *c, hs_error *err)
     if (st) return st;
     /* the steady angles (dashed lines): k^H = 1, 0.9, ..., 0.5 continued */
     fig_progress(c, 0.8, "steady states for the dashed lines");
-    steady_at sa = {0};
+    fig_psi_curve sa = {0};
     const char *sets[1] = {mesh};
     hs_sweep_spec sp = {.sets = sets, .n_sets = 1, .key = "hook.stiffness", .start = 1, .stop = 0.5, .step = -0.1};
-    if ((st = hs_sweep_steady(&sp, keep_steady, &sa, err))) return st;
+    if ((st = hs_sweep_steady(&sp, fig_psi_keep, &sa, err))) return st;
 
     hs_csv tr[3] = {{0}};
     double *t[3] = {0}, *psi[3] = {0}, ref[3][2], lo[3], hi[3];
@@ -120,7 +101,7 @@ hs_status hs_fig3(fig_ctx *c, hs_error *err)
         fprintf(f, "k_H,t,psi,psi_star\n");
         for (int i = 0; i < 3; i++)
             for (long r = 0; r < tr[i].rows; r++)
-                fprintf(f, "%g,%.10g,%.10g,%.10g\n", ks[i], t[i][r], psi[i][r], psi_star(&sa, ks[i]));
+                fprintf(f, "%g,%.10g,%.10g,%.10g\n", ks[i], t[i][r], psi[i][r], fig_psi_at(&sa, ks[i]));
         fclose(f);
         st = fig_write_text(c, ".csv", csv, err);
     }
@@ -141,7 +122,7 @@ hs_status hs_fig3(fig_ctx *c, hs_error *err)
         for (int i = 0; i < 3; i++) {
             double t_end = t[i][tr[i].rows - 1];
             range_after(t[i], psi[i], tr[i].rows, fmax(0, t_end - 1), &lo[i], &hi[i]);
-            ref[i][0] = psi_star(&sa, ks[i]);
+            ref[i][0] = fig_psi_at(&sa, ks[i]);
             ser[i] = (hs_plot_series){t[i], psi[i], (int)tr[i].rows, NULL, HS_PLOT_LINE, 0, 0};
             refs[i][0] = (hs_plot_ref){ref[i][0], 0, "ψ*"};
             p[i] = (hs_plot_panel){"t (τ̄)", "ψ (rad)", titles[i], &ser[i], 1, refs[i], 1, 0, NAN, 0, NAN,

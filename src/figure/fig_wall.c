@@ -13,18 +13,6 @@
 
 enum { MAX_K = 32 };
 
-typedef struct free_psi {
-    double k[64], psi[64];
-    int n;
-} free_psi;
-
-static int keep(const hs_sweep_point *p, void *user)
-{
-    free_psi *f = user;
-    if (f->n < 64 && p->steady.converged) f->k[f->n] = p->value, f->psi[f->n++] = p->steady.psi_star;
-    return 0;
-}
-
 void fig_wall_study_ini(const char *name, int quick, char shape, const double *ks, int nk, char *buf, size_t n)
 {
     char values[512] = "";
@@ -53,7 +41,7 @@ static hs_status near_wall(fig_ctx *c, char shape, const double *ks, int nk, dou
 
     /* the free swimmer's psi* along k^H (the thick curve) */
     fig_progress(c, 0.85, "free-space steady states");
-    free_psi fp = {0};
+    fig_psi_curve fp = {0};
     char shape_set[32], mesh[32];
     snprintf(shape_set, sizeof shape_set, "swimmer.shape=%c", shape);
     snprintf(mesh, sizeof mesh, "mesh.nodes=%d", quick ? 200 : 550);
@@ -63,13 +51,8 @@ static hs_status near_wall(fig_ctx *c, char shape, const double *ks, int nk, dou
     double step = quick ? 0.5 : 0.05;
     hs_sweep_spec down = {.sets = sets, .n_sets = 2, .key = "hook.stiffness", .start = 1, .stop = fmin(1, kmin), .step = -step};
     hs_sweep_spec up = {.sets = sets, .n_sets = 2, .key = "hook.stiffness", .start = 1 + step, .stop = kmax, .step = step};
-    if ((st = hs_sweep_steady(&down, keep, &fp, err))) return st;
-    if (kmax >= 1 + step && (st = hs_sweep_steady(&up, keep, &fp, err))) return st;
-    for (int i = 1; i < fp.n; i++) /* sort by k */
-        for (int j = i; j > 0 && fp.k[j] < fp.k[j - 1]; j--) {
-            double a = fp.k[j], b = fp.psi[j];
-            fp.k[j] = fp.k[j - 1], fp.psi[j] = fp.psi[j - 1], fp.k[j - 1] = a, fp.psi[j - 1] = b;
-        }
+    if ((st = hs_sweep_steady(&down, fig_psi_keep, &fp, err))) return st;
+    if (kmax >= 1 + step && (st = hs_sweep_steady(&up, fig_psi_keep, &fp, err))) return st;
 
     double k[MAX_K], pmin[MAX_K], pmax[MAX_K], hmin[MAX_K], hmax[MAX_K], gmin[MAX_K];
     hs_plot_ref refs_a[MAX_K + 1], refs_b[MAX_K + 1];

@@ -3,8 +3,10 @@
 #include "figure_impl.h"
 
 #include "hookswim/fileio.h"
+#include "hookswim/sweep.h"
 
 #include <errno.h>
+#include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -101,4 +103,22 @@ hs_status fig_write_scene(const fig_ctx *c, const char *suffix, const hs_scene *
     hs_status st = fig_write_text(c, suffix, buf, err);
     free(buf);
     return st;
+}
+
+int fig_psi_keep(const hs_sweep_point *p, void *user)
+{
+    fig_psi_curve *c = user;
+    if (c->n == 64 || !p->steady.converged) return 0;
+    int i = c->n++;
+    for (; i > 0 && c->k[i - 1] > p->value; i--) c->k[i] = c->k[i - 1], c->psi[i] = c->psi[i - 1];
+    c->k[i] = p->value;
+    c->psi[i] = p->steady.psi_star;
+    return 0;
+}
+
+double fig_psi_at(const fig_psi_curve *c, double k)
+{
+    for (int i = 0; i < c->n; i++)
+        if (fabs(c->k[i] - k) < 1e-9) return c->psi[i];
+    return NAN;
 }

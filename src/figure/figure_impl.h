@@ -28,6 +28,17 @@ hs_status fig_write_scene(const fig_ctx *c, const char *suffix, const hs_scene *
                           hs_error *err);
 
 struct hs_study;
+struct hs_sweep_point;
+
+/* Converged steady psi* of sweeps, in increasing k (a sweep down from 1 and one up fill
+ * one curve): fig_psi_keep is the sweeps' observer, fig_psi_at looks a value up (NAN if
+ * absent). */
+typedef struct fig_psi_curve {
+    double k[64], psi[64];
+    int n;
+} fig_psi_curve;
+int fig_psi_keep(const struct hs_sweep_point *p, void *user);
+double fig_psi_at(const fig_psi_curve *c, double k);
 
 /* Writes OUT/STEM.study/study.ini (OUT/STEM.quick.study with quick; the points already
  * done there are kept) and runs the study through the caller's run_study. */
