@@ -40,9 +40,35 @@ typedef struct child {
     double t0;
 } child;
 
+/* The points' environment: this one, plus OPENBLAS_NUM_THREADS and OMP_NUM_THREADS (unless
+ * set) sharing the cores among the points running at once on this machine (jobs, times the
+ * MPI ranks on this node).  Without it each point's LU takes every core, and two points on
+ * two cores run four busy-waiting BLAS threads.  Returns NULL when out of memory. */
+static char **point_environ(int jobs)
+{
+    int local = 1;
+    const char *ls = getenv("OMPI_COMM_WORLD_LOCAL_SIZE");
+    if (ls && atoi(ls) > 0) local = atoi(ls);
+    long cores = sysconf(_SC_NPROCESSORS_ONLN);
+    long share = cores / ((long)jobs * local);
+    if (share < 1) share = 1;
+    static char blas[48], omp[48];
+    snprintf(blas, sizeof blas, "OPENBLAS_NUM_THREADS=%ld", share);
+    snprintf(omp, sizeof omp, "OMP_NUM_THREADS=%ld", share);
+    size_t n = 0;
+    while (environ[n]) n++;
+    char **env = malloc(sizeof(char *) * (n + 3));
+    if (!env) return NULL;
+    memcpy(env, environ, sizeof(char *) * n);
+    if (!getenv("OPENBLAS_NUM_THREADS")) env[n++] = blas;
+    if (!getenv("OMP_NUM_THREADS")) env[n++] = omp;
+    env[n] = NULL;
+    return env;
+}
+
 /* Starts point i: `run POINT.ini --out POINTDIR`, or `run --resume POINTDIR` when it has a
  * checkpoint; its stdout and stderr go to DIR/points/NNN.log.  Returns the pid or -1. */
-static pid_t start_point(char *exe, const hs_study *s, int i, int resume)
+static pid_t start_point(char *exe, const hs_study *s, int i, int resume, char **env)
 {
     char ini[1200], dir[1100], log[1200], run[] = "run", out[] = "--out", res[] = "--resume";
     hs_study_point_ini(s, i, ini, sizeof ini);
@@ -55,7 +81,7 @@ static pid_t start_point(char *exe, const hs_study *s, int i, int resume)
     char *argv_run[] = {exe, run, ini, out, dir, NULL};
     char *argv_resume[] = {exe, run, res, dir, NULL};
     pid_t pid;
-    int rc = posix_spawn(&pid, exe, &fa, NULL, resume ? argv_resume : argv_run, environ);
+    int rc = posix_spawn(&pid, exe, &fa, NULL, resume ? argv_resume : argv_run, env);
     posix_spawn_file_actions_destroy(&fa);
     return rc ? -1 : pid;
 }
@@ -156,6 +182,7 @@ int hs_cli_study_run(const char *dir, int jobs, int jobs_given, int show, int on
     int running = 0, next = 0, rc = 0, finished_here = 0, forwarded = 0;
     double spent = 0;
     if (jobs > 256) jobs = 256;
+    char **env = point_environ(jobs);
     while ((next < n_todo && !stop_signal) || running) {
         while (!stop_signal && running < jobs && next < n_todo) {
             int i = todo[next++];
@@ -168,7 +195,7 @@ int hs_cli_study_run(const char *dir, int jobs, int jobs_given, int show, int on
                 stop_signal = SIGTERM;
                 break;
             }
-            pid_t pid = start_point(exe, &s, i, resume);
+            pid_t pid = env ? start_point(exe, &s, i, resume, env) : -1;
             if (pid < 0) {
                 fprintf(stderr, "\nhookswim: study: cannot start %s for point %d\n", exe, i);
                 rc = HS_EXIT_COMPUTE;
@@ -213,6 +240,7 @@ int hs_cli_study_run(const char *dir, int jobs, int jobs_given, int show, int on
 #ifdef HS_HAVE_MPI
     if (mpi) MPI_Barrier(MPI_COMM_WORLD);
 #endif
+    free(env);
     int counts[4];
     if (hs_study_write_index(&s, counts, &err)) {
         fprintf(stderr, "hookswim: %s\n", err.msg);
