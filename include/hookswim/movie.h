@@ -53,6 +53,8 @@ typedef struct hs_movie_opts {
     int fps;                 /* movie frames per second; 0: 30 */
     double time_per_second;  /* tau-bar per second of movie; required when movie_path is set */
     hs_camera_mode camera;   /* fixed: the follow view of the first frame, kept */
+    const hs_camera *view;   /* non-NULL: this camera, as given, for every frame (camera
+                              * is then ignored); for views fitted to a whole run */
     hs_gl_backend gl;
     int samples;             /* multisampling, 1 or 4; 0: 4 (softpipe offers only 1) */
     int path;                /* draw the path of x^B so far */

@@ -23,14 +23,14 @@ enum { PW = 800, PH = 500 };
 /* Draws the still at time t of the states samples[n] (in time order) of a swimmer of
  * scene sc into png. */
 static hs_status still(const hs_scene *sc, const hs_movie_sample *samples, long n, double t, const char *png,
-                       hs_camera_mode cam, int axes, double drop_every, hs_error *err)
+                       hs_camera_mode cam, const hs_camera *view, int axes, double drop_every, hs_error *err)
 {
     hs_swimmer *s = NULL;
     hs_dynamics *d = NULL;
     hs_movie *m = NULL;
     hs_status st = hs_swimmer_create(&sc->swimmer, &s, err);
     if (!st) st = hs_dynamics_create_pose_only(s, &d, err);
-    hs_movie_opts o = {.width = PW, .height = PH, .camera = cam, .path = 1, .overlay = 1, .wall = sc->wall.enabled,
+    hs_movie_opts o = {.width = PW, .height = PH, .camera = cam, .view = view, .path = 1, .overlay = 1, .wall = sc->wall.enabled,
                        .axes = axes, .drop_every = drop_every, .still_path = png, .still_time = t};
     if (!st) st = hs_movie_create(&o, d, &m, err);
     for (long i = 0; i < n && !st; i++) {
@@ -64,6 +64,28 @@ static hs_status point_samples(const hs_study *s, int i, hs_movie_sample **out, 
     *n = t.rows;
     hs_csv_free(&t);
     return HS_OK;
+}
+
+/* A fixed camera from azimuth -65 and elevation 30 degrees that takes in the whole path
+ * of x^B in samples[n] with the swimmer at either end (reach: its length from x^B) and
+ * the wall below it. */
+static hs_camera orbit_view(const hs_movie_sample *smp, long n, double reach)
+{
+    double lo[3] = {INFINITY, INFINITY, 0}, hi[3] = {-INFINITY, -INFINITY, 0};
+    for (long i = 0; i < n; i++)
+        for (int k = 0; k < 3; k++) lo[k] = fmin(lo[k], smp[i].x[k]), hi[k] = fmax(hi[k], smp[i].x[k]);
+    hs_camera c = {.mode = HS_CAMERA_FIXED, .fov = 30};
+    double r = 0;
+    for (int k = 0; k < 3; k++) {
+        c.target[k] = 0.5 * (lo[k] + hi[k]);
+        r += 0.25 * (hi[k] - lo[k]) * (hi[k] - lo[k]);
+    }
+    double d = 0.8 * (sqrt(r) + reach) / tan(0.5 * c.fov * M_PI / 180); /* the frame is wider than high */
+    const double az = -65 * M_PI / 180, el = 30 * M_PI / 180;
+    hs_v3_set(c.eye, c.target[0] + d * cos(el) * cos(az), c.target[1] + d * cos(el) * sin(az),
+              c.target[2] + d * sin(el));
+    hs_v3_set(c.up, 0, 0, 1);
+    return c;
 }
 
 /* OUT/NAME.png := the panels pngs[n] in a grid of cols columns (all PW x PH). */
@@ -132,7 +154,7 @@ static hs_status geometry(fig_ctx *c, int both, hs_error *err)
         char suffix[32];
         snprintf(suffix, sizeof suffix, "_panel%d.png", k);
         fig_path(c, suffix, pngs[k], sizeof pngs[k]);
-        if ((st = still(&sc, &smp, 1, 0, pngs[k], HS_CAMERA_FOLLOW, 1, 0, err))) break;
+        if ((st = still(&sc, &smp, 1, 0, pngs[k], HS_CAMERA_FOLLOW, NULL, 1, 0, err))) break;
         snprintf(suffix, sizeof suffix, "_%s.ini", sc.swimmer.hook_model == HS_HOOK_RIGID ? "rigid" : "kirchhoff");
         st = fig_write_scene(c, suffix, &sc, "drawn at rest: x^B at the origin, e^B along x", err);
     }
@@ -175,7 +197,7 @@ hs_status hs_fig4(fig_ctx *c, hs_error *err)
             char suffix[32];
             snprintf(suffix, sizeof suffix, "_panel%d.png", 2 * k + j);
             fig_path(c, suffix, pngs[2 * k + j], sizeof pngs[2 * k + j]);
-            st = still(&sc, smp, n, j ? t_end[k] : 0, pngs[2 * k + j], HS_CAMERA_FIXED, 1, 0, err);
+            st = still(&sc, smp, n, j ? t_end[k] : 0, pngs[2 * k + j], HS_CAMERA_FIXED, NULL, 1, 0, err);
         }
         if (!st) {
             char suffix[32];
@@ -215,7 +237,12 @@ hs_status hs_fig10(fig_ctx *c, hs_error *err)
         snprintf(suffix, sizeof suffix, "_panel%d.png", k);
         fig_path(c, suffix, pngs[k], sizeof pngs[k]);
         double t = smp[n - 1].t;
-        if (!st) st = still(&sc, smp, n, t, pngs[k], HS_CAMERA_FIXED, 0, fmax(t / 40, 0.01), err);
+        if (!st) {
+            double a, b;
+            hs_swimmer_body_axes(sc.swimmer.body_aspect, &a, &b);
+            hs_camera view = orbit_view(smp, n, 0.6 * fmax(2 * a, sc.swimmer.hook_length + sc.swimmer.flag_length));
+            st = still(&sc, smp, n, t, pngs[k], HS_CAMERA_FIXED, &view, 0, fmax(t / 40, 0.01), err);
+        }
         hs_point_status ps = hs_study_point_status(&s, points[k]);
         snprintf(line + strlen(line), sizeof line - strlen(line), "%sk^H = %g: %s at t = %.3g, orbit radius %.3g",
                  k ? "; " : "", s.values[points[k]], ps.outcome[0] ? ps.outcome : "no verdict", t, ps.orbit_radius);

@@ -234,6 +234,10 @@ hs_status hs_movie_create(const hs_movie_opts *o, const hs_dynamics *d, hs_movie
     ro.camera.mode = o->camera == HS_CAMERA_FIXED ? HS_CAMERA_FOLLOW : o->camera;
     if (o->camera == HS_CAMERA_ORBIT && m->o.time_per_second > 0)
         ro.camera.orbit_rate = ORBIT_DEG_PER_SECOND / m->o.time_per_second;
+    if (o->view) {
+        ro.camera = *o->view;
+        m->cam_fixed = 1; /* nothing to fit at the first frame */
+    }
     m->cam = ro.camera;
     if ((st = hs_render_create(&ro, &m->r, err))) goto fail;
     if (o->movie_path) {
