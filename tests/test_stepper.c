@@ -80,9 +80,10 @@ int main(void)
             st ? err.msg : "ok");
 
     /* step halving over the first motor revolution (0.2 tau) of the perturbed hook, for
-     * both schemes: the paper's backward Euler is first order, BDF2 second */
-    const char *names[2] = {"BDF2", "backward Euler"};
-    for (int sch = 0; sch < 2; sch++) {
+     * the three schemes: BDF2 is second order, the paper's (backward Euler for n^B) and
+     * backward Euler for all of the hook first */
+    const char *names[3] = {"BDF2", "paper's (backward Euler for n)", "backward Euler"};
+    for (int sch = 0; sch < 3; sch++) {
         static record rh;
         st = run(d, &h, 0.01, 0.2, &r, (hs_scheme)sch, &err);
         if (!st) st = run(d, &h, 0.005, 0.2, &r2, (hs_scheme)sch, &err);
@@ -98,7 +99,10 @@ int main(void)
             hs_test(st == HS_OK && e2 < 5e-3, "BDF2: psi(t) at dt = 0.005 and 0.0025 agree to 5e-3 (%.1e)", e2);
             hs_test(e1 / e2 > 3, "BDF2 is second order: the difference falls %.1fx when dt halves", e1 / e2);
         } else {
-            hs_test(st == HS_OK && e1 / e2 > 1.6, "backward Euler is first order: %.1fx when dt halves", e1 / e2);
+            /* full backward Euler is not yet asymptotic at dt = 0.01 (1.5x, approaching 2) */
+            double lo = sch == 1 ? 1.6 : 1.3;
+            hs_test(st == HS_OK && e1 / e2 > lo && e1 / e2 < 3, "%s is first order: %.1fx when dt halves", names[sch],
+                    e1 / e2);
         }
     }
     hs_dynamics_free(d);

@@ -75,8 +75,11 @@ typedef int (*hs_observer)(const hs_state *s, void *user);
  * n^B, the trapezoidal rule for m_1^B, m_2^B (first order; and the trapezoidal rule,
  * A- but not L-stable, lets the stiff moment modes ring from step to step after a start
  * out of equilibrium).  HS_SCHEME_BDF2: BDF2 for all five (second order, L-stable;
- * backward Euler on the first step and after a change of step). */
-typedef enum hs_scheme { HS_SCHEME_BDF2 = 0, HS_SCHEME_EULER } hs_scheme;
+ * backward Euler on the first step and after a change of step).  HS_SCHEME_BACKWARD:
+ * backward Euler for all five (first order, L-stable; it damps the hook's slow,
+ * oscillating mode by about its eigenvalue's |Im|^2 dt / 2 per unit time: a check of how
+ * much a result owes to the integrator's damping). */
+typedef enum hs_scheme { HS_SCHEME_BDF2 = 0, HS_SCHEME_EULER, HS_SCHEME_BACKWARD } hs_scheme;
 
 typedef struct hs_stepper_opts {
     hs_scheme scheme;

@@ -135,7 +135,8 @@ hs_status hs_run(hs_dynamics *d, hs_state *s, const hs_stepper_opts *o, hs_obser
         if (M->have_prev) /* on the slow manifold the hook state is smooth: extrapolate */
             for (int k = 0; k < 5; k++) z[k] = z0[k] + (z0[k] - M->zprev[k]) * dt / M->dtprev;
         const double phi = s->h.phi + dt * s->r.omega_M;
-        const int mode = o->scheme == HS_SCHEME_EULER ? STEP_PAPER
+        const int mode = o->scheme == HS_SCHEME_EULER      ? STEP_PAPER
+                         : o->scheme == HS_SCHEME_BACKWARD ? STEP_EULER
                          : (M->have_prev && fabs(M->dtprev - dt) <= 1e-12 * dt) ? STEP_BDF2 : STEP_EULER;
         hs_dynamics_renew_solver(d); /* each step factorises once, whatever came before */
         if (hs_dynamics_wall(d)) { /* the image part at the predicted end of the step */

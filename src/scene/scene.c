@@ -80,9 +80,10 @@ static const key keys[] = {
      "length of a run"},
     {"time.dt", K_DOUBLE, offsetof(hs_scene, time.dt), 0, 10, 1, NULL, "tau",
      "time step (cut where Newton needs it, then grown back)"},
-    {"time.scheme", K_ENUM, offsetof(hs_scene, time.scheme), 0, 0, 0, "bdf2|paper", "-",
-     "how the hook state advances: bdf2 (second order, L-stable) or paper (backward Euler for "
-     "n^B, trapezoidal for m^B, as Sec. II F: first order)"},
+    {"time.scheme", K_ENUM, offsetof(hs_scene, time.scheme), 0, 0, 0, "bdf2|paper|euler", "-",
+     "how the hook state advances: bdf2 (second order, L-stable), paper (backward Euler for "
+     "n^B, trapezoidal for m^B, as Sec. II F: first order) or euler (backward Euler for all of "
+     "the hook: first order, L-stable, strongly damping; a check of the integrator's share)"},
     {"initial.hook", K_ENUM, offsetof(hs_scene, initial.hook), 0, 0, 0, "straight|steady|given", "-",
      "the hook at t = 0: straight and at rest (n = 0, m = -tau^M d3, and a bend m_1 = 1e-3 tau^M: "
      "the exactly straight inextensible rod leaves its axial force undetermined), at its steady "
