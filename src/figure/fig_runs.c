@@ -150,13 +150,9 @@ hs_status hs_fig3(fig_ctx *c, hs_error *err)
 hs_status hs_fig7(fig_ctx *c, hs_error *err)
 {
     int quick = c->o->quick;
-    char ini[1024];
-    snprintf(ini, sizeof ini,
-             "; fig7: the k^H = 1 swimmer of shape A above the wall, from its free steady hook at h = 1\n"
-             "[study]\nvary = hook.stiffness\nvalues = 1\nset = wall.enabled=1\nset = initial.hook=steady\n"
-             "set = initial.height=1.0\nset = mesh.nodes=%d\nset = mesh.body_fraction=%g\nset = time.duration=%g\n"
-             "set = run.checkpoint_every=120\n",
-             quick ? 200 : 750, quick ? 0.3 : 0.48, quick ? 0.05 : 40.0);
+    char ini[2048];
+    const double k1[1] = {1};
+    fig_wall_study_ini("fig7", quick, 'A', k1, 1, ini, sizeof ini); /* as fig8's points */
     hs_study s;
     hs_status st = fig_run_study(c, "fig7", ini, &s, err);
     if (st) return st;

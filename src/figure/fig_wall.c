@@ -19,11 +19,12 @@ void fig_wall_study_ini(const char *name, int quick, char shape, const double *k
     for (int i = 0; i < nk; i++)
         snprintf(values + strlen(values), sizeof values - strlen(values), "%s%g", i ? ", " : "", ks[i]);
     snprintf(buf, n,
-             "; %s: shape %c above the wall from its free steady hook at h = 1, to a verdict\n[study]\n"
+             "; %s: shape %c above the wall from its free steady hook at h = 1, to a verdict.\n"
+             "; dt = 0.005: at 0.01 the elastic hook's drift towards the wall ran 30 %% fast (README)\n[study]\n"
              "vary = hook.stiffness\nvalues = %s\nset = swimmer.shape=%c\nset = wall.enabled=1\n"
-             "set = initial.hook=steady\nset = initial.height=1.0\nset = mesh.nodes=%d\nset = mesh.body_fraction=%g\n"
-             "set = time.duration=%g\nset = run.checkpoint_every=120\n",
-             name, shape, values, shape, quick ? 200 : 750, quick ? 0.3 : 0.48, quick ? 0.05 : 60.0);
+             "set = initial.hook=steady\nset = initial.height=1.0\nset = mesh.nodes=%d\nset = mesh.body_fraction=0.3\n"
+             "set = time.dt=%g\nset = time.duration=%g\nset = run.checkpoint_every=120\n",
+             name, shape, values, shape, quick ? 200 : 550, quick ? 0.01 : 0.005, quick ? 0.05 : 60.0);
 }
 
 const double fig8_k_full[10] = {0.6, 0.65, 0.7, 0.8, 0.9, 1, 1.25, 1.5, 1.75, 2}, fig8_k_quick[1] = {1};

@@ -45,7 +45,8 @@ double fig_psi_at(const fig_psi_curve *c, double k);
 hs_status fig_run_study(fig_ctx *c, const char *stem, const char *ini_text, struct hs_study *s, hs_error *err);
 
 /* The studies figures share: fig3's runs (also fig4's), the near-wall sweeps of fig8 and
- * fig9 (fig10 draws two of fig8's points). */
+ * fig9 (fig10 draws two of fig8's points; fig7's one run has their settings: 550 nodes,
+ * dt = 0.005 tau, from the free steady hook at h = 1 abar). */
 void fig3_study_ini(int quick, char *buf, size_t n);
 void fig_wall_study_ini(const char *name, int quick, char shape, const double *ks, int nk, char *buf, size_t n);
 extern const double fig8_k_full[10], fig8_k_quick[1];
