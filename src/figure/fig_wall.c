@@ -20,7 +20,7 @@ void fig_wall_study_ini(const char *name, int quick, char shape, const double *k
         snprintf(values + strlen(values), sizeof values - strlen(values), "%s%g", i ? ", " : "", ks[i]);
     snprintf(buf, n,
              "; %s: shape %c above the wall from its free steady hook at h = 1, to a verdict.\n"
-             "; dt = 0.005: at 0.01 the elastic hook's drift towards the wall ran 30 %% fast (README)\n[study]\n"
+             "; dt = 0.005: at 0.01 the elastic hook's drift towards the wall runs too fast (README)\n[study]\n"
              "vary = hook.stiffness\nvalues = %s\nset = swimmer.shape=%c\nset = wall.enabled=1\n"
              "set = initial.hook=steady\nset = initial.height=1.0\nset = mesh.nodes=%d\nset = mesh.body_fraction=0.3\n"
              "set = time.dt=%g\nset = time.duration=%g\nset = run.checkpoint_every=120\n",

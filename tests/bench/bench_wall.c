@@ -1,10 +1,10 @@
 /* bench_wall - seconds of computing per motor revolution above the wall (shape A, default
- * resolution, dt = 0.01 tau, x^B at 1.2 abar, body axis level), for the rigid hook and
+ * resolution, dt = 0.01 tau (or DT), x^B at 1.2 abar, body axis level), for the rigid hook and
  * the elastic hook (k^H = 1, from the free steady state), after one revolution of
  * settling, on one core and on two; with the breakdown: the wall's image part, the
  * other assembly, the linear solves, solves and factorisations per step, Newton
  * iterations per step.  A benchmark: it prints figures, it asserts nothing.
- * Usage: bench_wall [REVOLUTIONS] */
+ * Usage: bench_wall [REVOLUTIONS [DT]]   (the elastic wall scenes use DT = 0.005) */
 #include "hookswim/steady.h"
 #include "hookswim/stepper.h"
 #include "bench_util.h"
@@ -27,10 +27,14 @@ static void read_counts(const hs_dynamics *d, counts *c)
 
 int main(int argc, char **argv)
 {
-    double revs = argc > 1 ? atof(argv[1]) : 1.0;
+    double revs = argc > 1 ? atof(argv[1]) : 1.0, dt = argc > 2 ? atof(argv[2]) : 0.01;
+    if (!(revs > 0) || !(dt > 0) || dt > 0.1) {
+        fprintf(stderr, "usage: bench_wall [REVOLUTIONS (> 0) [DT (tau, 0 < DT <= 0.1)]]\n");
+        return 2;
+    }
     hs_error err;
-    printf("hookswim near-wall benchmark: shape A, x^B at 1.2 abar, dt = 0.01 tau, BDF2, %.2g revolutions "
-           "after one of settling\n\n", revs);
+    printf("hookswim near-wall benchmark: shape A, x^B at 1.2 abar, dt = %g tau, BDF2, %.2g revolutions "
+           "after one of settling\n\n", dt, revs);
     printf("%-10s %7s %8s %7s %7s %7s %9s %9s %9s\n", "hook", "threads", "s/rev", "image%", "asm%", "solve%",
            "solves/st", "factor/st", "newton/st");
     for (int model = 0; model < 2; model++) {
@@ -64,7 +68,7 @@ int main(int argc, char **argv)
             const double x0[3] = {0, 0, 1.2}, Q0[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
             hs_state st;
             hs_stepper_opts so2 = hs_stepper_opts_default();
-            so2.dt = 0.01;
+            so2.dt = dt;
             so2.duration = 2 * M_PI / omega; /* settling */
             long newton = 0;
             if (hs_state_init(d, x0, Q0, &h, &st, &err) || hs_run(d, &st, &so2, NULL, NULL, &err)) {
