@@ -55,26 +55,16 @@ for model in rigid kirchhoff; do
         bad "$model: resumed after SIGTERM differs from the uninterrupted run"
     fi
 
-    # a finished run extended by --resume --set time.duration
-    if [ $model = rigid ]; then
-        rm -rf rr_ext
-        "$exe" run "${base[@]}" --set time.duration=0.6 --out rr_ext 2>/dev/null
-        "$exe" run --resume rr_ext --set time.duration=$dur 2>/dev/null
-        # the shorter run's last step landed on t = 0.6 exactly (a rounding shorter than
-        # dt), so the continuation is not the longer run bit for bit; a change at rounding
-        # level can flip a quadrature rule's choice (7 or 16 points, a subdivision) for
-        # some element pair, a jump of ~1e-6 in the rates: measured 4.8e-6 at most
-        d=$(python3 -c "
-import sys
-a=[l.split(',') for l in open(sys.argv[1]).read().split()[1:]]
-b=[l.split(',') for l in open(sys.argv[2]).read().split()[1:]]
-assert len(a)==len(b)
-print(max(abs(float(x)-float(y))/(1+abs(float(y))) for r,q in zip(a,b) for x,y in zip(r,q) if x!='nan'))" \
-            rr_full_$model/trajectory.csv rr_ext/trajectory.csv 2>/dev/null)
-        python3 -c "import sys;sys.exit(0 if float(sys.argv[1])<1e-4 else 1)" "${d:-1}" &&
-            ok "$model: a finished run extended by --resume = the longer run to $d" ||
-            bad "$model: a finished run extended by --resume differs from the longer run: '$d'"
-    fi
+    # a finished run extended by --resume --set time.duration: its last step was a whole
+    # step (t reaches the old end only up to rounding), so BDF2 goes on as in one run
+    # straight through, byte for byte
+    rm -rf rr_ext
+    half=$(python3 -c "print($dur / 2)")
+    "$exe" run "${base[@]}" --set time.duration=$half --out rr_ext 2>/dev/null
+    "$exe" run --resume rr_ext --set time.duration=$dur 2>/dev/null
+    cmp -s rr_full_$model/trajectory.csv rr_ext/trajectory.csv &&
+        ok "$model: a finished run (to $half) extended by --resume = the longer run, byte for byte" ||
+        bad "$model: a finished run extended by --resume differs from the longer run"
 
     # kill -9 with a checkpoint every second
     "$exe" run "${base[@]}" --set run.checkpoint_every=1 --out rr_kill_$model 2>/dev/null &

@@ -123,7 +123,11 @@ hs_status hs_run(hs_dynamics *d, hs_state *s, const hs_stepper_opts *o, hs_obser
     if (s->step == 0 && obs && obs(s, user)) return HS_OK;
     while (s->t < o->duration - 1e-12 * o->duration) {
         double dt = fmin(M->h, o->duration - s->t);
-        if (o->duration - s->t - dt < 0.01 * dt) dt = o->duration - s->t; /* no sliver at the end */
+        if (fabs(o->duration - s->t - M->h) <= 1e-9 * M->h)
+            dt = M->h; /* the last step, t off by rounding: the same step (BDF2 goes on), so that
+                        * a run continued past its old end matches one run straight through */
+        else if (o->duration - s->t - dt < 0.01 * dt)
+            dt = o->duration - s->t; /* no sliver at the end */
         const double z0[5] = {s->h.n[0], s->h.n[1], s->h.n[2], s->h.m[0], s->h.m[1]};
         double f0[5], z[5], f[5], G[5], sc[5];
         rates5(&s->r, f0);
