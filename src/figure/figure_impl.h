@@ -49,6 +49,8 @@ hs_status fig_run_study(fig_ctx *c, const char *stem, const char *ini_text, stru
  * dt = 0.005 tau, from the free steady hook at h = 1 abar). */
 void fig3_study_ini(int quick, char *buf, size_t n);
 void fig_wall_study_ini(const char *name, int quick, char shape, const double *ks, int nk, char *buf, size_t n);
+static inline int fig_wall_nodes(int quick) { return quick ? 200 : 550; }
+static inline double fig_wall_dt(int quick) { return quick ? 0.01 : 0.005; }
 extern const double fig8_k_full[10], fig8_k_quick[1];
 
 hs_status hs_fig1(fig_ctx *c, hs_error *err);
