@@ -30,8 +30,9 @@ static hs_status still(const hs_scene *sc, const hs_movie_sample *samples, long 
     hs_movie *m = NULL;
     hs_status st = hs_swimmer_create(&sc->swimmer, &s, err);
     if (!st) st = hs_dynamics_create_pose_only(s, &d, err);
-    hs_movie_opts o = {.width = PW, .height = PH, .camera = cam, .view = view, .path = 1, .overlay = 1, .wall = sc->wall.enabled,
-                       .axes = axes, .drop_every = drop_every, .still_path = png, .still_time = t};
+    hs_movie_opts o = {.width = PW, .height = PH, .camera = cam, .view = view, .path = 1, .overlay = 1,
+                       .wall = sc->wall.enabled, .axes = axes, .drop_every = drop_every, .still_path = png,
+                       .still_time = t};
     if (!st) st = hs_movie_create(&o, d, &m, err);
     for (long i = 0; i < n && !st; i++) {
         st = hs_movie_feed(m, &samples[i], err);

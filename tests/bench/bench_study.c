@@ -83,7 +83,10 @@ int main(int argc, char **argv)
     struct {
         int jobs, threads;
         const char *what;
-    } v[4] = {{1, 1, "1 (forced)"}, {1, 0, "study's share"}, {2, 0, "study's share"}, {2, (int)cores, "all cores (forced)"}};
+    } v[4] = {{1, 1, "1 (forced)"},
+              {1, 0, "study's share"},
+              {2, 0, "study's share"},
+              {2, (int)cores, "all cores (forced)"}};
     double base = 0;
     for (int k = 0; k < 4; k++) {
         char dir[1100];
