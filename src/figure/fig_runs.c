@@ -32,6 +32,14 @@ hs_status fig_run_study(fig_ctx *c, const char *stem, const char *ini_text, hs_s
     return HS_OK;
 }
 
+hs_status fig_write_point_scene(const fig_ctx *c, const hs_study *s, int i, const char *suffix, const char *comment,
+                                hs_error *err)
+{
+    hs_scene sc;
+    hs_status st = hs_study_point_scene(s, i, &sc, err);
+    return st ? st : fig_write_scene(c, suffix, &sc, comment, err);
+}
+
 /* Columns of point i's trajectory. */
 static hs_status point_columns(const hs_study *s, int i, const char *const *names, int n, hs_csv *t, hs_error *err)
 {
@@ -107,12 +115,10 @@ hs_status hs_fig3(fig_ctx *c, hs_error *err)
     }
     free(csv);
     for (int i = 0; i < 3 && !st; i++) {
-        hs_scene sc;
         char suffix[32], note[128];
         snprintf(suffix, sizeof suffix, "_kH%g.ini", ks[i]);
         snprintf(note, sizeof note, "fig3 (%c): point %d of %s.study", 'a' + i, i, c->name);
-        st = hs_study_point_scene(&s, i, &sc, err);
-        if (!st) st = fig_write_scene(c, suffix, &sc, note, err);
+        st = fig_write_point_scene(c, &s, i, suffix, note, err);
     }
     if (!st) {
         hs_plot_series ser[3];
@@ -172,9 +178,7 @@ hs_status hs_fig7(fig_ctx *c, hs_error *err)
         st = fig_write_text(c, ".csv", csv, err);
     }
     free(csv);
-    hs_scene sc;
-    if (!st) st = hs_study_point_scene(&s, 0, &sc, err);
-    if (!st) st = fig_write_scene(c, "_kH1.ini", &sc, "fig7: point 0 of fig7.study", err);
+    if (!st) st = fig_write_point_scene(c, &s, 0, "_kH1.ini", "fig7: point 0 of fig7.study", err);
     if (!st) {
         hs_plot_series sh = {t, h, (int)tr.rows, NULL, HS_PLOT_LINE, 0, 0};
         hs_plot_series sp = {t, psi, (int)tr.rows, NULL, HS_PLOT_LINE, 1, 0};

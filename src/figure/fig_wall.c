@@ -82,9 +82,9 @@ static hs_status near_wall(fig_ctx *c, char shape, const double *ks, int nk, dou
     fclose(f);
     st = fig_write_text(c, ".csv", csv, err);
     free(csv);
-    hs_scene sc;
-    if (!st) st = hs_study_point_scene(&s, 0, &sc, err);
-    if (!st) st = fig_write_scene(c, "_point0.ini", &sc, "the study's point 0; the others differ in hook.stiffness", err);
+    if (!st)
+        st = fig_write_point_scene(c, &s, 0, "_point0.ini", "the study's point 0; the others differ in hook.stiffness",
+                                   err);
     if (st) return st;
     refs_b[nrb++] = (hs_plot_ref){h_paper, 0, shape == 'A' ? "h*/ā ≈ 0.94 (rigid)" : "h*/ā ≈ 0.92 (rigid)"};
     int n = s.n < MAX_K ? s.n : MAX_K;

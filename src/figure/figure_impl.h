@@ -44,6 +44,10 @@ double fig_psi_at(const fig_psi_curve *c, double k);
  * done there are kept) and runs the study through the caller's run_study. */
 hs_status fig_run_study(fig_ctx *c, const char *stem, const char *ini_text, struct hs_study *s, hs_error *err);
 
+/* OUT/NAME<suffix> := the resolved scene of point i of study s, after a comment line. */
+hs_status fig_write_point_scene(const fig_ctx *c, const struct hs_study *s, int i, const char *suffix,
+                                const char *comment, hs_error *err);
+
 /* The studies figures share: fig3's runs (also fig4's), the near-wall sweeps of fig8 and
  * fig9 (fig10 draws two of fig8's points; fig7's one run has their settings: 550 nodes,
  * dt = 0.005 tau, from the free steady hook at h = 1 abar). */
