@@ -357,17 +357,22 @@ static double max_abs(const double *v, int n)
  * refines x <- x + LU^-1 (rhs - A x) until the correction is below 1e-11 of x (max
  * norms; at most 12 times, about the cost of one factorisation); where it does not get
  * there, or a correction grows, it factorises A afresh and keeps the factors for the
- * next solves. */
+ * next solves.  The back-substitutions skip LAPACKE's NaN check (dgetrs_work): it read
+ * all of the factors on every call, 9 % of a near-wall step; A is checked once per
+ * factorisation by LAPACKE_dgetrf, the right-hand side here. */
 static hs_status solve_system(hs_dynamics *d, int n, hs_error *err)
 {
     double *A = d->A, *b = d->rhs, *x = d->x0, *r = d->res;
+    for (int i = 0; i < n; i++)
+        if (!isfinite(b[i]))
+            return hs_error_set(err, HS_EFAIL, "dynamics: right-hand side not finite (row %d)", i);
     if (d->lu_n == n) {
         const int max_it = 12; /* about the cost of a factorisation */
         memcpy(r, b, sizeof(double) * n);
         memset(x, 0, sizeof(double) * n);
         double last = INFINITY;
         for (int k = 0; k < max_it; k++) {
-            if (LAPACKE_dgetrs(LAPACK_COL_MAJOR, 'N', n, 1, d->LU, n, d->ipiv, r, n)) break;
+            if (LAPACKE_dgetrs_work(LAPACK_COL_MAJOR, 'N', n, 1, d->LU, n, d->ipiv, r, n)) break;
             for (int i = 0; i < n; i++) x[i] += r[i];
             double dx = max_abs(r, n), xn = max_abs(x, n);
             if (dx <= 1e-11 * xn) {
@@ -388,7 +393,7 @@ static hs_status solve_system(hs_dynamics *d, int n, hs_error *err)
     }
     d->lu_n = n;
     d->factorisations++;
-    if (LAPACKE_dgetrs(LAPACK_COL_MAJOR, 'N', n, 1, d->LU, n, d->ipiv, b, n))
+    if (LAPACKE_dgetrs_work(LAPACK_COL_MAJOR, 'N', n, 1, d->LU, n, d->ipiv, b, n))
         return hs_error_set(err, HS_ESING, "dynamics: solve failed (%d unknowns)", n);
     return HS_OK;
 }
