@@ -29,6 +29,7 @@ add_test(NAME scene_roundtrip COMMAND bash -c
 set_tests_properties(scene_roundtrip PROPERTIES LABELS e2e)
 hs_test(test_steady physics hookswim_core)
 hs_test(test_stepper physics hookswim_core)
+hs_test(test_held_geometry physics hookswim_core)
 hs_test(test_wall_dynamics physics hookswim_core)
 
 if(HS_RENDER)

@@ -1,5 +1,6 @@
 /* The time stepper: a steady state is a fixed point; the motor condition holds at every
- * step; a perturbed hook relaxes to the steady state at k^H = 1; step halving converges. */
+ * step; a perturbed hook relaxes to the steady state at k^H = 1; step halving converges;
+ * the corrected and predicted geometries approach the implicit scheme. */
 #include "hookswim/steady.h"
 #include "hookswim/stepper.h"
 #include "test_util.h"
@@ -26,8 +27,8 @@ static int keep(const hs_state *s, void *user)
     return 0;
 }
 
-static hs_status run(hs_dynamics *d, const hs_hook_state *h, double dt, double T, record *r,
-                     hs_scheme scheme, hs_error *err)
+static hs_status run_geometry(hs_dynamics *d, const hs_hook_state *h, double dt, double T, record *r,
+                              hs_scheme scheme, hs_geometry geometry, hs_error *err)
 {
     const double x0[3] = {0, 0, 0}, Q0[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
     hs_state s;
@@ -38,7 +39,21 @@ static hs_status run(hs_dynamics *d, const hs_hook_state *h, double dt, double T
     o.dt = dt;
     o.duration = T;
     o.scheme = scheme;
+    o.geometry = geometry;
     return hs_run(d, &s, &o, keep, r, err);
+}
+
+static hs_status run(hs_dynamics *d, const hs_hook_state *h, double dt, double T, record *r,
+                     hs_scheme scheme, hs_error *err)
+{
+    return run_geometry(d, h, dt, T, r, scheme, HS_GEOMETRY_CORRECTED, err);
+}
+
+static double max_diff(const record *a, const record *b)
+{
+    double e = 0;
+    for (int i = 0; i < a->n && i < b->n; i++) e = fmax(e, fabs(a->psi[i] - b->psi[i]));
+    return e;
 }
 
 int main(void)
@@ -98,6 +113,21 @@ int main(void)
         if (sch == 0) {
             hs_test(st == HS_OK && e2 < 5e-3, "BDF2: psi(t) at dt = 0.005 and 0.0025 agree to 5e-3 (%.1e)", e2);
             hs_test(e1 / e2 > 3, "BDF2 is second order: the difference falls %.1fx when dt halves", e1 / e2);
+            /* the geometry: corrected (r, r2 above) and predicted against the implicit scheme */
+            static record ri1, ri2, rp1, rp2;
+            st = run_geometry(d, &h, 0.01, 0.2, &ri1, HS_SCHEME_BDF2, HS_GEOMETRY_IMPLICIT, &err);
+            if (!st) st = run_geometry(d, &h, 0.005, 0.2, &ri2, HS_SCHEME_BDF2, HS_GEOMETRY_IMPLICIT, &err);
+            if (!st) st = run_geometry(d, &h, 0.01, 0.2, &rp1, HS_SCHEME_BDF2, HS_GEOMETRY_PREDICTED, &err);
+            if (!st) st = run_geometry(d, &h, 0.005, 0.2, &rp2, HS_SCHEME_BDF2, HS_GEOMETRY_PREDICTED, &err);
+            double c1 = max_diff(&r, &ri1), c2 = max_diff(&r2, &ri2), p1 = max_diff(&rp1, &ri1),
+                   p2 = max_diff(&rp2, &ri2);
+            printf("geometry against implicit: corrected %.2e, %.2e; predicted %.2e, %.2e (dt = 0.01, 0.005)\n",
+                   c1, c2, p1, p2);
+            hs_test(st == HS_OK && c2 < 0.5 * e2 && c1 / c2 > 5,
+                    "corrected geometry: within %.1e of the implicit scheme at dt = 0.005, below the step's own "
+                    "error %.1e, and falling %.1fx when dt halves (third order)", c2, e2, c1 / c2);
+            hs_test(p2 > c2 && p1 / p2 > 3,
+                    "predicted geometry: %.1e from implicit at dt = 0.005, falling %.1fx when dt halves", p2, p1 / p2);
         } else {
             /* full backward Euler is not yet asymptotic at dt = 0.01 (1.5x, approaching 2) */
             double lo = sch == 1 ? 1.6 : 1.3;

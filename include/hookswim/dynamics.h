@@ -131,6 +131,20 @@ long hs_dynamics_wall_totals(const hs_dynamics *d, double *seconds);
  * resumed runs repeat uninterrupted ones bit for bit). */
 void hs_dynamics_renew_solver(hs_dynamics *d);
 
+/* Holding the geometry (the stepper's default for the elastic hook, stepper.h).  The
+ * rates depend on the hook state through the rod (its load n^B, m^B and its linearised
+ * response) and through the geometry (where the flagellum's nodes are, and so the
+ * single-layer matrix).  hs_dynamics_hold_geometry places the flagellum for hook state h
+ * and factorises the single-layer part S (3N x 3N) with the columns of the 12 rigid-motion
+ * and hook unknowns; until released, hs_dynamics_rates keeps that geometry and takes only
+ * the rod's part from its hook state: a 12 x 12 solve instead of the 3N + 12 system, with
+ * the same numbers as hs_dynamics_rates at the held state itself (to rounding).  The phase
+ * phi must be the held one (HS_EINPUT otherwise).  Setting the wall pose or the hook
+ * releases it.  A no-op for the rigid hook. */
+hs_status hs_dynamics_hold_geometry(hs_dynamics *d, const hs_hook_state *h, hs_error *err);
+void hs_dynamics_release_geometry(hs_dynamics *d);
+int hs_dynamics_geometry_held(const hs_dynamics *d);
+
 /* Factorisations so far; *refined: solves by refinement. */
 long hs_dynamics_solver_counts(const hs_dynamics *d, long *refined);
 

@@ -31,6 +31,7 @@ typedef struct hs_scene {
         double duration;       /* tau-bar */
         double dt;             /* tau-bar */
         int scheme;            /* hs_scheme */
+        int geometry;          /* hs_geometry */
     } time;
     struct {
         int hook;              /* hs_initial_hook */

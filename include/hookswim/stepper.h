@@ -81,8 +81,29 @@ typedef int (*hs_observer)(const hs_state *s, void *user);
  * much a result owes to the integrator's damping). */
 typedef enum hs_scheme { HS_SCHEME_BDF2 = 0, HS_SCHEME_EULER, HS_SCHEME_BACKWARD } hs_scheme;
 
+/* Where the elastic hook's geometry is taken within a step.  The rates depend on the
+ * hook state through the rod (its load and linearised response, which carry the
+ * stiffness) and through the geometry (where the flagellum is, which sets the
+ * single-layer matrix); for a bend of the hook the geometry's share is large (about 40 %,
+ * test_held_geometry).
+ * HS_GEOMETRY_CORRECTED (default): the flagellum is placed at the predicted hook state
+ * (the extrapolation that starts Newton) and the geometry held there
+ * (hs_dynamics_hold_geometry) while Newton solves the rod implicitly with a 12 x 12 system
+ * per evaluation; then placed again at Newton's answer and Newton run once more: two
+ * factorisations per step.  It differs from the implicit scheme by O(dt^3) (free space,
+ * relaxing hook: 4.6e-3, 7.1e-4, 9.7e-5 in psi for dt = 0.01, 0.005, 0.0025, below the
+ * scheme's own error).
+ * HS_GEOMETRY_PREDICTED: the first pass only, one factorisation per step: the geometry is
+ * explicit, second order but 2-3 times the error of the others (the slow bend's damping
+ * is off by 10 % at dt = 0.01), for quick looks.
+ * HS_GEOMETRY_IMPLICIT: every evaluation places the flagellum at its own hook state (the
+ * full 3N + 12 system each time, solved by refinement with one step's factors): the
+ * fully implicit scheme, what runs made before this choice existed used. */
+typedef enum hs_geometry { HS_GEOMETRY_CORRECTED = 0, HS_GEOMETRY_PREDICTED, HS_GEOMETRY_IMPLICIT } hs_geometry;
+
 typedef struct hs_stepper_opts {
     hs_scheme scheme;
+    hs_geometry geometry;
     double dt;        /* tau-bar */
     double duration;  /* tau-bar */
     /* above a wall a step whose predicted pose reaches through it is cut by 4 (down to

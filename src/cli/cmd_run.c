@@ -288,6 +288,29 @@ static void add_outcome(cJSON *root, const run_log *log)
                                        "frame) before the verdict or the end");
 }
 
+
+/* 1 when the scene file at path has a line setting KEY (any section), 0 when not or
+ * unreadable (the load then reports it). */
+static int scene_sets_key(const char *path, const char *key)
+{
+    FILE *f = fopen(path, "r");
+    if (!f) return 0;
+    char line[1024];
+    int found = 0;
+    const size_t n = strlen(key);
+    while (!found && fgets(line, sizeof line, f)) {
+        const char *c = line;
+        while (*c == ' ' || *c == '\t') c++;
+        if (!strncmp(c, key, n)) {
+            c += n;
+            while (*c == ' ' || *c == '\t') c++;
+            found = *c == '=';
+        }
+    }
+    fclose(f);
+    return found;
+}
+
 int hs_cmd_run(int argc, char **argv)
 {
     hs_args a;
@@ -310,6 +333,11 @@ int hs_cmd_run(int argc, char **argv)
         snprintf(ckpt_path, sizeof ckpt_path, "%s/checkpoint", a.resume);
         a.scene = scene_path;
         a.out = a.resume;
+        /* a run saved before time.geometry existed was fully implicit: it goes on so */
+        if (!scene_sets_key(scene_path, "geometry")) {
+            if (a.n_sets == HS_MAX_SETS) return hs_cli_bad("run --resume: too many --set options", NULL);
+            a.sets[a.n_sets++] = "time.geometry=implicit";
+        }
     }
     if ((rc = hs_cli_load(&a, &sc))) return rc;
 #ifndef HS_HAVE_RENDER
@@ -460,6 +488,7 @@ int hs_cmd_run(int argc, char **argv)
     so.dt = sc.time.dt;
     so.duration = sc.time.duration;
     so.scheme = (hs_scheme)sc.time.scheme;
+    so.geometry = (hs_geometry)sc.time.geometry;
     double c0 = (double)clock() / CLOCKS_PER_SEC;
     const double x0[3] = {state.x[0], state.x[1], state.x[2]};
     hs_status st = log.verdict == HS_OUTCOME_RUNNING ? hs_run(d, &state, &so, observe, &log, &err) : HS_OK;

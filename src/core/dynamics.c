@@ -35,6 +35,11 @@ struct hs_dynamics {
     int lu_n;        /* its size; 0: none (factorise at the next solve) */
     double *x0, *res; /* refinement work space */
     long factorisations, refinements;
+    /* geometry held (hs_dynamics_hold_geometry): the single-layer part S (3N x 3N) factorised
+     * in LU, W = S^-1 C for the 13 columns C of rigid motion (U, Omega), the motor, and the
+     * far end's translation and rotation about XTh; Kh = the balance rows applied to W */
+    int held;
+    double *W, Kh[12 * 13], XTh[3], phih;
     double timing[4];
     double total[4]; /* sums of timing over all calls (the fourth: image part) */
     long calls, img_calls;
@@ -64,6 +69,7 @@ void hs_dynamics_free(hs_dynamics *d)
     free(d->ipiv);
     free(d->x0);
     free(d->res);
+    free(d->W);
     hs_mesh_clear(&d->lab);
     free(d);
 }
@@ -76,6 +82,7 @@ hs_status hs_dynamics_set_hook(hs_dynamics *d, double length, double stiffness, 
     if (!(length > 0) || !(stiffness > 0) || !(gamma > 0))
         return hs_error_set(err, HS_EINPUT, "hook: length %g, stiffness %g and gamma %g must be > 0",
                             length, stiffness, gamma);
+    d->held = 0; /* the far end moves */
     d->hook_length = length;
     d->hook_stiffness = stiffness;
     d->rod.length = length;
@@ -189,8 +196,9 @@ hs_status hs_dynamics_create(const hs_swimmer *s, const hs_bem_opts *o, hs_dynam
     d->ipiv = malloc(sizeof(int) * n);
     d->x0 = malloc(sizeof(double) * n);
     d->res = malloc(sizeof(double) * n);
+    if (!d->rigid) d->W = malloc(sizeof(double) * 3 * (size_t)N * 13);
     if (!d->yflag || !d->cflag || !d->A || !d->rhs || !d->w || !d->mom || !d->LU || !d->ipiv || !d->x0 ||
-        !d->res) {
+        !d->res || (!d->rigid && !d->W)) {
         st = hs_error_set(err, HS_ENOMEM, "dynamics: out of memory for %d nodes", N);
         goto fail;
     }
@@ -474,10 +482,65 @@ static hs_status rigid_rates(hs_dynamics *d, const hs_hook_state *h, hs_rates *r
     return HS_OK;
 }
 
+/* The far end's displacement dX[k] and rotation dT[k] per unit rate of the hook unknown
+ * k (n_1..3, m_1, m_2 in the frame dB), from the rod's 6 x 6 linearisation J. */
+static void hook_end_rates(const double J[36], const double dB[9], double dX[5][3], double dT[5][3])
+{
+    for (int k = 0; k < 5; k++) {
+        double dn[3] = {0, 0, 0}, dm[3] = {0, 0, 0};
+        const double *dir = dB + 3 * (k < 3 ? k : k - 3);
+        hs_v3_copy(k < 3 ? dn : dm, dir);
+        for (int a = 0; a < 3; a++) {
+            dX[k][a] = dT[k][a] = 0;
+            for (int b = 0; b < 3; b++) {
+                dX[k][a] += J[6 * a + b] * dn[b] + J[6 * a + 3 + b] * dm[b];
+                dT[k][a] += J[6 * (a + 3) + b] * dn[b] + J[6 * (a + 3) + 3 + b] * dm[b];
+            }
+        }
+    }
+}
+
+/* The rates r from the solution y = (U, Omega, zdot (5), omega_M) of the 12 rigid-motion and
+ * hook unknowns (model units). */
+static void rates_from(const double *y, double dX[5][3], double dT[5][3], hs_rates *r)
+{
+    for (int a = 0; a < 3; a++) {
+        r->U[a] = HS_TAU_BAR * y[a];
+        r->Omega[a] = HS_TAU_BAR * y[3 + a];
+        r->ndot[a] = HS_TAU_BAR * y[6 + a];
+    }
+    r->mdot[0] = HS_TAU_BAR * y[9];
+    r->mdot[1] = HS_TAU_BAR * y[10];
+    r->mdot[2] = 0;
+    r->omega_M = HS_TAU_BAR * y[11];
+    for (int a = 0; a < 3; a++) {
+        r->hook_dX[a] = r->hook_dTheta[a] = 0;
+        for (int k = 0; k < 5; k++) {
+            r->hook_dX[a] += HS_TAU_BAR * y[6 + k] * dX[k][a];
+            r->hook_dTheta[a] += HS_TAU_BAR * y[6 + k] * dT[k][a];
+        }
+    }
+}
+
+/* The right-hand side of the 12 balance rows: the hook's force and moment on the body
+ * (n^B, m^B) and on the flagellum (their negatives). */
+static void balance_rhs(const double nv[3], const double mv[3], double g[12])
+{
+    for (int a = 0; a < 3; a++) {
+        g[a] = nv[a];
+        g[3 + a] = mv[a];
+        g[6 + a] = -nv[a];
+        g[9 + a] = -mv[a];
+    }
+}
+
+static hs_status held_rates(hs_dynamics *d, const hs_hook_state *h, hs_rates *r, hs_error *err);
+
 hs_status hs_dynamics_rates(hs_dynamics *d, const hs_hook_state *h, hs_rates *r, hs_error *err)
 {
     if (!d->A) return hs_error_set(err, HS_EINPUT, "dynamics: built for poses only (no matrices)");
     if (d->rigid) return rigid_rates(d, h, r, err);
+    if (d->held) return held_rates(d, h, r, err);
     double t0 = now();
     hs_hook_pose p;
     hs_status st = hs_dynamics_pose(d, h, &p, NULL, err);
@@ -494,18 +557,7 @@ hs_status hs_dynamics_rates(hs_dynamics *d, const hs_hook_state *h, hs_rates *r,
     const int cU = 3 * N, cO = cU + 3, cZ = cU + 6, cM = cU + 11;
     /* columns of the five hook rates: the far end moves by dX and turns by dTheta */
     double dX[5][3], dT[5][3];
-    for (int k = 0; k < 5; k++) {
-        double dn[3] = {0, 0, 0}, dm[3] = {0, 0, 0};
-        const double *dir = p.dB + 3 * (k < 3 ? k : k - 3);
-        hs_v3_copy(k < 3 ? dn : dm, dir);
-        for (int a = 0; a < 3; a++) {
-            dX[k][a] = dT[k][a] = 0;
-            for (int b = 0; b < 3; b++) {
-                dX[k][a] += J[6 * a + b] * dn[b] + J[6 * a + 3 + b] * dm[b];
-                dT[k][a] += J[6 * (a + 3) + b] * dn[b] + J[6 * (a + 3) + 3 + b] * dm[b];
-            }
-        }
-    }
+    hook_end_rates(J, p.dB, dX, dT);
     rigid_motion_columns(d, A, n, cU, cO);
     motor_column(d, A, n, cM);
     for (int i = nb; i < N; i++) {
@@ -520,34 +572,121 @@ hs_status hs_dynamics_rates(hs_dynamics *d, const hs_hook_state *h, hs_rates *r,
     balance_rows(d, A, n, 0, nb, cU); /* the body's balance rows, then the flagellum's */
     balance_rows(d, A, n, nb, N, cZ);
     memset(d->rhs, 0, sizeof(double) * n);
-    for (int a = 0; a < 3; a++) {
-        d->rhs[cU + a] = nv[a];     /* int_B q = n^B */
-        d->rhs[cU + 3 + a] = mv[a]; /* int_B x ^ q = m^B */
-        d->rhs[cZ + a] = -nv[a];    /* int_T q = -n^B */
-        d->rhs[cZ + 3 + a] = -mv[a];
-    }
+    /* int_B q = n^B, int_B x ^ q = m^B; int_T q = -n^B, int_T x ^ q = -m^B */
+    balance_rhs(nv, mv, d->rhs + cU);
     double t2 = now();
     if ((st = solve_system(d, n, err))) return st;
-    const double *x = d->rhs;
-    for (int a = 0; a < 3; a++) {
-        r->U[a] = HS_TAU_BAR * x[cU + a];
-        r->Omega[a] = HS_TAU_BAR * x[cO + a];
-        r->ndot[a] = HS_TAU_BAR * x[cZ + a];
-    }
-    r->mdot[0] = HS_TAU_BAR * x[cZ + 3];
-    r->mdot[1] = HS_TAU_BAR * x[cZ + 4];
-    r->mdot[2] = 0;
-    r->omega_M = HS_TAU_BAR * x[cM];
-    for (int a = 0; a < 3; a++) {
-        r->hook_dX[a] = r->hook_dTheta[a] = 0;
-        for (int k = 0; k < 5; k++) {
-            r->hook_dX[a] += HS_TAU_BAR * x[cZ + k] * dX[k][a];
-            r->hook_dTheta[a] += HS_TAU_BAR * x[cZ + k] * dT[k][a];
-        }
-    }
+    rates_from(d->rhs + cU, dX, dT, r);
     d->timing[0] = t1 - t0;
     d->timing[1] = t2 - t1;
     d->timing[2] = now() - t2;
+    for (int k = 0; k < 3; k++) d->total[k] += d->timing[k];
+    d->calls++;
+    return HS_OK;
+}
+
+/* The 12 balance rows applied to a column q of 3N tractions: the body's force and torque
+ * about x^B (0..5), then the flagellum's (6..11). */
+static void balance_apply(const hs_dynamics *d, const double *q, double out[12])
+{
+    memset(out, 0, sizeof(double) * 12);
+    for (int j = 0; j < d->mesh.n_nodes; j++) {
+        double *o = out + (j < d->nb ? 0 : 6), t[3];
+        const double *qj = q + 3 * j;
+        hs_v3_cross(t, d->mom + 3 * j, qj);
+        for (int a = 0; a < 3; a++) {
+            o[a] += d->w[j] * qj[a];
+            o[3 + a] += t[a];
+        }
+    }
+}
+
+/* The held system.  With the single-layer part S and the columns C of the 12 unknowns y
+ * the system is S q + C y = 0, B q = g, so (B S^-1 C) y = -g.  The columns of the five
+ * hook rates are combinations of six fixed ones (the far end's translations and rotations
+ * about x^T), so B S^-1 C is a combination of the 13 columns of Kh. */
+hs_status hs_dynamics_hold_geometry(hs_dynamics *d, const hs_hook_state *h, hs_error *err)
+{
+    d->held = 0;
+    if (!d->A) return hs_error_set(err, HS_EINPUT, "dynamics: built for poses only (no matrices)");
+    if (d->rigid) return HS_OK;
+    double t0 = now();
+    hs_hook_pose p;
+    hs_status st = hs_dynamics_pose(d, h, &p, NULL, err);
+    if (st || (st = place_flagellum(d, &p, err))) return st;
+    const int nb = d->nb, N = nb + d->nt, m = 3 * N;
+    double *S = d->LU, *C = d->W;
+    d->lu_n = 0; /* the full system's factors are overwritten */
+    if ((st = fill_matrix(d, &p, S, m, err))) return st;
+    hs_mesh_node_weights(&d->mesh, d->w, d->mom, NULL);
+    memset(C, 0, sizeof(double) * (size_t)m * 13);
+    rigid_motion_columns(d, C, m, 0, 3);
+    motor_column(d, C, m, 6);
+    for (int i = nb; i < N; i++) {
+        double rel[3];
+        hs_v3_sub(rel, d->mesh.x + 3 * i, p.XT);
+        for (int c = 0; c < 3; c++) {
+            double e[3] = {0, 0, 0}, v[3];
+            e[c] = 1;
+            hs_v3_cross(v, e, rel);
+            C[(size_t)(7 + c) * m + 3 * i + c] = -1.0;
+            for (int a = 0; a < 3; a++) C[(size_t)(10 + c) * m + 3 * i + a] = -v[a];
+        }
+    }
+    double t1 = now();
+    if (LAPACKE_dgetrf(LAPACK_COL_MAJOR, m, m, S, m, d->ipiv))
+        return hs_error_set(err, HS_ESING, "dynamics: singular single-layer matrix (%d unknowns)", m);
+    d->factorisations++;
+    if (LAPACKE_dgetrs_work(LAPACK_COL_MAJOR, 'N', m, 13, S, m, d->ipiv, C, m))
+        return hs_error_set(err, HS_ESING, "dynamics: solve failed (%d unknowns)", m);
+    for (int c = 0; c < 13; c++) balance_apply(d, C + (size_t)c * m, d->Kh + 12 * c);
+    hs_v3_copy(d->XTh, p.XT);
+    d->phih = h->phi;
+    d->held = 1;
+    d->total[1] += t1 - t0;
+    d->total[2] += now() - t1;
+    return HS_OK;
+}
+
+void hs_dynamics_release_geometry(hs_dynamics *d) { d->held = 0; }
+
+int hs_dynamics_geometry_held(const hs_dynamics *d) { return d->held; }
+
+/* The rates with the geometry held: the rod's linearisation at h, a 12 x 12 solve. */
+static hs_status held_rates(hs_dynamics *d, const hs_hook_state *h, hs_rates *r, hs_error *err)
+{
+    if (fabs(h->phi - d->phih) > 1e-12 * (1 + fabs(d->phih)))
+        return hs_error_set(err, HS_EINPUT, "dynamics: rates asked at phi = %.17g, the geometry is held at %.17g",
+                            h->phi, d->phih);
+    double t0 = now();
+    double c = cos(h->phi), s = sin(h->phi);
+    const double dB[9] = {0, c, s, 0, -s, c, 1, 0, 0};
+    double nv[3], mv[3], J[36], dX[5][3], dT[5][3];
+    hook_vectors(h, dB, nv, mv);
+    hs_status st = hs_rod_linearize(&d->rod, dB, nv, mv, HS_ROD_H_REL, J, err);
+    if (st) return st;
+    hook_end_rates(J, dB, dX, dT);
+    double t1 = now();
+    const double *K = d->Kh;
+    double M[144], y[12];
+    lapack_int ipiv[12];
+    for (int i = 0; i < 12; i++) { /* columns: U, Omega, zdot (5), omega_M */
+        for (int c6 = 0; c6 < 6; c6++) M[12 * c6 + i] = K[12 * c6 + i];
+        for (int k = 0; k < 5; k++) {
+            double v = 0;
+            for (int a = 0; a < 3; a++) v += dX[k][a] * K[12 * (7 + a) + i] + dT[k][a] * K[12 * (10 + a) + i];
+            M[12 * (6 + k) + i] = v;
+        }
+        M[12 * 11 + i] = K[12 * 6 + i];
+    }
+    balance_rhs(nv, mv, y);
+    for (int i = 0; i < 12; i++) y[i] = -y[i];
+    if (LAPACKE_dgesv_work(LAPACK_COL_MAJOR, 12, 1, M, 12, ipiv, y, 12))
+        return hs_error_set(err, HS_ESING, "dynamics: singular held system at phi = %g", h->phi);
+    rates_from(y, dX, dT, r);
+    d->timing[0] = t1 - t0;
+    d->timing[1] = 0;
+    d->timing[2] = now() - t1;
     for (int k = 0; k < 3; k++) d->total[k] += d->timing[k];
     d->calls++;
     return HS_OK;
@@ -571,6 +710,7 @@ hs_status hs_dynamics_set_wall_pose(hs_dynamics *d, const double xB[3], const do
         hs_v3_add(C, C, xB);
     }
     d->have_img = 0;
+    d->held = 0; /* a held geometry had the old image part */
     d->lu_n = 0; /* the matrix changes: factorise afresh */
     memset(d->Aimg, 0, sizeof(double) * 9 * (size_t)N * N);
     if ((st = hs_bem_assemble_image(&d->lab, &d->o.layer, d->Aimg, 3 * N, err))) return st;

@@ -111,8 +111,19 @@ static void predict_pose(const hs_state *s, double dt, double x[3], double Q[9])
     rotate_body(Q, w);
 }
 
+static hs_status run_steps(hs_dynamics *d, hs_state *s, const hs_stepper_opts *o, hs_observer obs,
+                           void *user, hs_error *err);
+
 hs_status hs_run(hs_dynamics *d, hs_state *s, const hs_stepper_opts *o, hs_observer obs,
                  void *user, hs_error *err)
+{
+    hs_status st = run_steps(d, s, o, obs, user, err);
+    hs_dynamics_release_geometry(d); /* later calls get the rates of their own geometry */
+    return st;
+}
+
+static hs_status run_steps(hs_dynamics *d, hs_state *s, const hs_stepper_opts *o, hs_observer obs,
+                           void *user, hs_error *err)
 {
     hs_stepper_memory *M = &s->mem;
     double *J = M->J;
@@ -157,8 +168,17 @@ hs_status hs_run(hs_dynamics *d, hs_state *s, const hs_stepper_opts *o, hs_obser
             }
             if (st) return st;
         }
+        const int held = nz && o->geometry != HS_GEOMETRY_IMPLICIT;
+        const int passes = held ? (o->geometry == HS_GEOMETRY_CORRECTED ? 2 : 1) : 1;
         hs_rates r = s->r;
-        int it = 0, converged = 0, fresh = 0;
+        int it = 0, converged = 0, fresh = 0, newton = 0;
+        for (int pass = 0; pass < passes; pass++) {
+        if (held) { /* the flagellum placed at the prediction, then (pass 1) at Newton's answer */
+            const hs_hook_state hp = {{z[0], z[1], z[2]}, {z[3], z[4], -tau}, phi};
+            hs_status st = hs_dynamics_hold_geometry(d, &hp, err);
+            if (st) return st;
+        }
+        it = converged = 0;
         hs_status st0 = eval(d, z, phi, &r, err);
         if (st0) return st0;
         if (nz == 0) converged = it = 1; /* the rigid hook: no hook unknowns */
@@ -236,6 +256,10 @@ hs_status hs_run(hs_dynamics *d, hs_state *s, const hs_stepper_opts *o, hs_obser
                 break;
             }
         }
+        newton += it;
+        if (!converged) break;
+        }
+        it = newton;
         if (!converged) {
             if (M->have_prev) { /* first retry without the extrapolation */
                 M->have_prev = 0;

@@ -36,10 +36,15 @@ int main(int argc, char **argv)
     printf("hookswim run benchmark: shape A, k^H = 1, %d nodes, dt = 0.01 tau, BDF2, %.2g revolutions\n",
            s->body.n_nodes + s->flag.n_nodes, revs);
     printf("set-up (meshes, fixed blocks): %.2f s\n\n", t_setup);
-    printf("%-22s %7s %9s %8s %8s %8s %8s %9s\n", "start", "threads", "s/rev", "rod%", "asm%", "LU%",
-           "solves/st", "newton/st");
+    printf("%-22s %-10s %7s %9s %8s %8s %8s %8s %9s\n", "start", "geometry", "threads", "s/rev", "rod%", "asm%",
+           "LU%", "solves/st", "newton/st");
+    /* each placing of the geometry in a step (stepper.h) on one thread, the default on 2 */
+    static const struct { int th, geometry; } runs[4] = {
+        {1, HS_GEOMETRY_IMPLICIT}, {1, HS_GEOMETRY_PREDICTED}, {1, HS_GEOMETRY_CORRECTED}, {2, HS_GEOMETRY_CORRECTED}};
+    static const char *gname[] = {"corrected", "predicted", "implicit"};
     for (int start = 0; start < 2; start++)
-        for (int th = 1; th <= 2; th++) {
+        for (int g = 0; g < 4; g++) {
+            const int th = runs[g].th;
             threads(th);
             hs_hook_state h = ss.h;
             if (start) h.m[0] += 0.1;
@@ -47,6 +52,7 @@ int main(int argc, char **argv)
             hs_state st;
             hs_stepper_opts so2 = hs_stepper_opts_default();
             so2.dt = 0.01;
+            so2.geometry = (hs_geometry)runs[g].geometry;
             so2.duration = revs * 2 * M_PI / ss.r.omega_M;
             double tot0[3], tot1[3];
             long c0 = hs_dynamics_totals(d, tot0), newton = 0;
@@ -59,8 +65,8 @@ int main(int argc, char **argv)
             long c1 = hs_dynamics_totals(d, tot1);
             double sum = 0, part[3];
             for (int k = 0; k < 3; k++) sum += (part[k] = tot1[k] - tot0[k]);
-            printf("%-22s %7d %9.2f %7.1f%% %7.1f%% %7.1f%% %8.1f %9.2f\n",
-                   start ? "hook bent (m1 + 0.1)" : "steady state", th, wall / done, 100 * part[0] / sum,
+            printf("%-22s %-10s %7d %9.2f %7.1f%% %7.1f%% %7.1f%% %8.1f %9.2f\n",
+                   start ? "hook bent (m1 + 0.1)" : "steady state", gname[runs[g].geometry], th, wall / done, 100 * part[0] / sum,
                    100 * part[1] / sum, 100 * part[2] / sum, (double)(c1 - c0) / st.step,
                    (double)newton / st.step);
         }

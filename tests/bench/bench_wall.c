@@ -35,7 +35,7 @@ int main(int argc, char **argv)
     hs_error err;
     printf("hookswim near-wall benchmark: shape A, x^B at 1.2 abar, dt = %g tau, BDF2, %.2g revolutions "
            "after one of settling\n\n", dt, revs);
-    printf("%-10s %7s %8s %7s %7s %7s %9s %9s %9s\n", "hook", "threads", "s/rev", "image%", "asm%", "solve%",
+    printf("%-10s %-10s %7s %8s %7s %7s %7s %9s %9s %9s\n", "hook", "geometry", "threads", "s/rev", "image%", "asm%", "solve%",
            "solves/st", "factor/st", "newton/st");
     for (int model = 0; model < 2; model++) {
         hs_swimmer_params p;
@@ -63,12 +63,21 @@ int main(int argc, char **argv)
             h = ss.h;
             omega = ss.r.omega_M;
         }
-        for (int th = 1; th <= 2; th++) {
+        /* the rigid hook on 1 and 2 threads; the elastic hook with each placing of the
+         * geometry in a step (stepper.h) on one thread, the default also on 2 */
+        static const struct { int th, geometry; } runs[2][5] = {
+            {{1, HS_GEOMETRY_PREDICTED}, {2, HS_GEOMETRY_PREDICTED}},
+            {{1, HS_GEOMETRY_IMPLICIT}, {1, HS_GEOMETRY_PREDICTED}, {1, HS_GEOMETRY_CORRECTED},
+             {2, HS_GEOMETRY_CORRECTED}}};
+        static const char *gname[] = {"corrected", "predicted", "implicit"};
+        for (int k = 0; k < 5 && runs[model][k].th; k++) {
+            const int th = runs[model][k].th;
             threads(th);
             const double x0[3] = {0, 0, 1.2}, Q0[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
             hs_state st;
             hs_stepper_opts so2 = hs_stepper_opts_default();
             so2.dt = dt;
+            so2.geometry = (hs_geometry)runs[model][k].geometry;
             so2.duration = 2 * M_PI / omega; /* settling */
             long newton = 0;
             if (hs_state_init(d, x0, Q0, &h, &st, &err) || hs_run(d, &st, &so2, NULL, NULL, &err)) {
@@ -88,7 +97,8 @@ int main(int argc, char **argv)
             read_counts(d, &c1);
             int steps = st.step - step0;
             double img = c1.img - c0.img, as = c1.tot[1] - c0.tot[1], so = c1.tot[2] - c0.tot[2];
-            printf("%-10s %7d %8.2f %6.1f%% %6.1f%% %6.1f%% %9.2f %9.2f %9.2f\n", model ? "kirchhoff" : "rigid", th,
+            printf("%-10s %-10s %7d %8.2f %6.1f%% %6.1f%% %6.1f%% %9.2f %9.2f %9.2f\n", model ? "kirchhoff" : "rigid",
+                   model ? gname[runs[model][k].geometry] : "-", th,
                    wall / done, 100 * img / wall, 100 * as / wall, 100 * so / wall,
                    (double)(c1.solves - c0.solves) / steps, (double)(c1.factor - c0.factor) / steps,
                    (double)newton / steps);
