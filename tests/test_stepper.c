@@ -123,9 +123,9 @@ int main(void)
                    p2 = max_diff(&rp2, &ri2);
             printf("geometry against implicit: corrected %.2e, %.2e; predicted %.2e, %.2e (dt = 0.01, 0.005)\n",
                    c1, c2, p1, p2);
-            hs_test(st == HS_OK && c2 < 0.5 * e2 && c1 / c2 > 5,
-                    "corrected geometry: within %.1e of the implicit scheme at dt = 0.005, below the step's own "
-                    "error %.1e, and falling %.1fx when dt halves (third order)", c2, e2, c1 / c2);
+            hs_test(st == HS_OK && c1 < 0.1 * e1 && c2 < 0.1 * e2,
+                    "corrected geometry: within %.1e and %.1e of the implicit scheme at dt = 0.01 and 0.005, "
+                    "a tenth of the steps' own errors (%.1e, %.1e) or less", c1, c2, e1, e2);
             hs_test(p2 > c2 && p1 / p2 > 3,
                     "predicted geometry: %.1e from implicit at dt = 0.005, falling %.1fx when dt halves", p2, p1 / p2);
         } else {

@@ -27,7 +27,8 @@
  *
  * Cost: the free-space matrix blocks within the body and within the flagellum do not
  * change in their own frames (G(Qx, Qy) = Q G Q^T); they are assembled once and only
- * rotated; the body-flagellum blocks are assembled at every evaluation.
+ * rotated; the body-flagellum blocks are assembled at every evaluation, or once per
+ * placing when the geometry is held (hs_dynamics_hold_geometry below).
  *
  * The wall (opts.wall: the plane z = 0 of the lab frame, fluid above).  Blake's tensor
  * is the Stokeslet plus an image part; the image part depends on the swimmer's pose

@@ -88,17 +88,19 @@ typedef enum hs_scheme { HS_SCHEME_BDF2 = 0, HS_SCHEME_EULER, HS_SCHEME_BACKWARD
  * test_held_geometry).
  * HS_GEOMETRY_CORRECTED (default): the flagellum is placed at the predicted hook state
  * (the extrapolation that starts Newton) and the geometry held there
- * (hs_dynamics_hold_geometry) while Newton solves the rod implicitly with a 12 x 12 system
- * per evaluation; then placed again at Newton's answer and Newton run once more: two
- * factorisations per step.  It differs from the implicit scheme by O(dt^3) (free space,
- * relaxing hook: 4.6e-3, 7.1e-4, 9.7e-5 in psi for dt = 0.01, 0.005, 0.0025, below the
- * scheme's own error).
- * HS_GEOMETRY_PREDICTED: the first pass only, one factorisation per step: the geometry is
- * explicit, second order but 2-3 times the error of the others (the slow bend's damping
- * is off by 10 % at dt = 0.01), for quick looks.
+ * (hs_dynamics_hold_geometry) while Newton solves the rod implicitly, a 12 x 12 system per
+ * evaluation; then placed again at Newton's answer and Newton run again, until the next
+ * placing would move the answer by less than the Newton tolerance (the placings contract
+ * by about 10 each at dt = 0.005; at most 4, typically 3 near a wall).  That converges to
+ * the implicit scheme's answer: above the wall (k^H = 1, 548 nodes, dt = 0.005) the two
+ * agree to 1e-4 in h and psi over 3 tau, 20-50 times below the step's own error, at half
+ * the cost.
+ * HS_GEOMETRY_PREDICTED: the first placing only, one factorisation per step: the geometry
+ * is explicit; second order, but 3-10 times the error of the others (the slow bend's
+ * damping is off by 10 % at dt = 0.01), for quick looks.
  * HS_GEOMETRY_IMPLICIT: every evaluation places the flagellum at its own hook state (the
  * full 3N + 12 system each time, solved by refinement with one step's factors): the
- * fully implicit scheme, what runs made before this choice existed used. */
+ * fully implicit scheme, which runs made before this choice existed used. */
 typedef enum hs_geometry { HS_GEOMETRY_CORRECTED = 0, HS_GEOMETRY_PREDICTED, HS_GEOMETRY_IMPLICIT } hs_geometry;
 
 typedef struct hs_stepper_opts {

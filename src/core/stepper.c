@@ -34,6 +34,9 @@ static void rates5(const hs_rates *r, double f[5])
     f[3] = r->mdot[0]; f[4] = r->mdot[1];
 }
 
+/* HS_GEOMETRY_CORRECTED: at most this many placings of the geometry per step. */
+#define GEOMETRY_MAX_PLACINGS 4
+
 /* How a step treats the five hook unknowns. */
 enum { STEP_PAPER, STEP_EULER, STEP_BDF2 };
 
@@ -169,11 +172,13 @@ static hs_status run_steps(hs_dynamics *d, hs_state *s, const hs_stepper_opts *o
             if (st) return st;
         }
         const int held = nz && o->geometry != HS_GEOMETRY_IMPLICIT;
-        const int passes = held ? (o->geometry == HS_GEOMETRY_CORRECTED ? 2 : 1) : 1;
+        const int passes = held ? (o->geometry == HS_GEOMETRY_CORRECTED ? GEOMETRY_MAX_PLACINGS : 1) : 1;
         hs_rates r = s->r;
         int it = 0, converged = 0, fresh = 0, newton = 0;
+        double zg[5] = {0, 0, 0, 0, 0}, off_before = 0; /* where the geometry was placed; see below */
         for (int pass = 0; pass < passes; pass++) {
-        if (held) { /* the flagellum placed at the prediction, then (pass 1) at Newton's answer */
+        if (held) { /* the flagellum placed at the prediction, then at Newton's answer */
+            memcpy(zg, z, sizeof zg);
             const hs_hook_state hp = {{z[0], z[1], z[2]}, {z[3], z[4], -tau}, phi};
             hs_status st = hs_dynamics_hold_geometry(d, &hp, err);
             if (st) return st;
@@ -258,6 +263,16 @@ static hs_status run_steps(hs_dynamics *d, hs_state *s, const hs_stepper_opts *o
         }
         newton += it;
         if (!converged) break;
+        if (held && pass > 0) {
+            /* off: how far from the answer the geometry was placed; the placings contract
+             * (by about 10 per placing at dt = 0.005), so the next answer would move by about
+             * off^2 / off_before: stop when that, or off itself, is below the tolerance */
+            hs_dynamics_scales(d, z, sc);
+            double off = 0;
+            for (int k = 0; k < 5; k++) off = fmax(off, fabs(z[k] - zg[k]) / sc[k]);
+            if (off < o->tol || (pass > 1 && off * off < o->tol * off_before)) break;
+            off_before = off;
+        }
         }
         it = newton;
         if (!converged) {

@@ -86,10 +86,11 @@ static const key keys[] = {
      "the hook: first order, L-stable, strongly damping; a check of the integrator's share)"},
     {"time.geometry", K_ENUM, offsetof(hs_scene, time.geometry), 0, 0, 0, "corrected|predicted|implicit", "-",
      "where a step of the elastic hook places the flagellum (the rates depend on it): corrected "
-     "(at the extrapolated hook state while Newton solves the rod, then again at Newton's answer: "
-     "two factorisations per step, within O(dt^3) of implicit), predicted (the first placing only: "
-     "faster, 2-3 times the time-stepping error) or implicit (at every Newton iterate: the full "
-     "system each time; runs made before this key existed used it)"},
+     "(at the extrapolated hook state while Newton solves the rod, then again at Newton's answer "
+     "until that settles, typically 3 placings a step: the implicit answer to Newton's tolerance "
+     "at about half the cost), predicted (the first placing only: faster, several times the "
+     "time-stepping error) or implicit (at every Newton iterate: the full system each time; runs "
+     "made before this key existed used it, and --resume keeps it for them)"},
     {"initial.hook", K_ENUM, offsetof(hs_scene, initial.hook), 0, 0, 0, "straight|steady|given", "-",
      "the hook at t = 0: straight and at rest (n = 0, m = -tau^M d3, and a bend m_1 = 1e-3 tau^M: "
      "the exactly straight inextensible rod leaves its axial force undetermined), at its steady "
