@@ -263,9 +263,10 @@ static hs_status run_steps(hs_dynamics *d, hs_state *s, const hs_stepper_opts *o
         }
         newton += it;
         if (!converged) break;
-        if (held && pass > 0) {
-            /* off: how far from the answer the geometry was placed; the placings contract
-             * (by about 10 per placing at dt = 0.005), so the next answer would move by about
+        if (held) {
+            /* off: how far from the answer the geometry was placed (at a steady state the
+             * prediction is the answer: one placing); the placings contract (by about 10 per
+             * placing at dt = 0.005), so from the third on the next answer would move by about
              * off^2 / off_before: stop when that, or off itself, is below the tolerance */
             hs_dynamics_scales(d, z, sc);
             double off = 0;
