@@ -93,8 +93,8 @@ typedef enum hs_scheme { HS_SCHEME_BDF2 = 0, HS_SCHEME_EULER, HS_SCHEME_BACKWARD
  * placing would move the answer by less than the Newton tolerance (the placings contract
  * by about 10 each at dt = 0.005; at most 4, typically 3 near a wall).  That converges to
  * the implicit scheme's answer: above the wall (k^H = 1, 548 nodes, dt = 0.005) the two
- * agree to 1e-4 in h and psi over 3 tau, 20-50 times below the step's own error, at half
- * the cost.
+ * agree to 1.5e-4 in h and 2.8e-4 in psi over 3 tau, 14-60 times below the step's own
+ * error, at half the cost (two placings: a drift of 3e-3 in h by t = 3).
  * HS_GEOMETRY_PREDICTED: the first placing only, one factorisation per step: the geometry
  * is explicit; second order, but 3-10 times the error of the others (the slow bend's
  * damping is off by 10 % at dt = 0.01), for quick looks.
