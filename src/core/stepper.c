@@ -177,103 +177,103 @@ static hs_status run_steps(hs_dynamics *d, hs_state *s, const hs_stepper_opts *o
         int it = 0, converged = 0, fresh = 0, newton = 0;
         double zg[5] = {0, 0, 0, 0, 0}, off_before = 0; /* where the geometry was placed; see below */
         for (int pass = 0; pass < passes; pass++) {
-        if (held) { /* the flagellum placed at the prediction, then at Newton's answer */
-            memcpy(zg, z, sizeof zg);
-            const hs_hook_state hp = {{z[0], z[1], z[2]}, {z[3], z[4], -tau}, phi};
-            hs_status st = hs_dynamics_hold_geometry(d, &hp, err);
-            if (st) return st;
-        }
-        it = converged = 0;
-        hs_status st0 = eval(d, z, phi, &r, err);
-        if (st0) return st0;
-        if (nz == 0) converged = it = 1; /* the rigid hook: no hook unknowns */
-        for (; !converged && it < o->max_newton; it++) {
-            hs_status st = HS_OK;
-            rates5(&r, f);
-            residual(z, z0, M->zprev, mode, f0, f, dt, G);
-            if (!M->have_jacobian || (it >= 8 && !fresh)) { /* slow convergence: renew J */
-                if ((st = rate_jacobian(d, z, phi, J, err))) return st;
-                M->have_jacobian = 1;
-                fresh = 1;
-                s->jacobians++;
+            if (held) { /* the flagellum placed at the prediction, then at Newton's answer */
+                memcpy(zg, z, sizeof zg);
+                const hs_hook_state hp = {{z[0], z[1], z[2]}, {z[3], z[4], -tau}, phi};
+                hs_status st = hs_dynamics_hold_geometry(d, &hp, err);
+                if (st) return st;
             }
-            double A[25], dz[5];
-            lapack_int ipiv[5];
-            for (int k = 0; k < 5; k++)
-                for (int c = 0; c < 5; c++)
-                    A[5 * k + c] = (k == c) - dt * implicit_weight(k, mode) * J[5 * k + c];
-            for (int k = 0; k < 5; k++) dz[k] = -G[k];
-            if (LAPACKE_dgesv(LAPACK_ROW_MAJOR, 5, 1, A, 5, ipiv, dz, 1))
-                return hs_error_set(err, HS_ESING, "stepper: singular Newton matrix at t = %g", s->t);
-            hs_dynamics_scales(d, z, sc);
-            double upd = 0;
-            for (int k = 0; k < 5; k++) upd = fmax(upd, fabs(dz[k]) / sc[k]);
-            /* damping: a far start (a hook out of its quasi-static balance) makes the
-             * linear model poor; accept a step only where the hook is valid and the
-             * residual falls, halving it otherwise */
-            double gn = 0;
-            for (int k = 0; k < 5; k++) gn += (G[k] / sc[k]) * (G[k] / sc[k]);
-            double lam = upd > 0.2 ? 0.2 / upd : 1.0;
-            const int small = upd < o->tol; /* the full Newton update is below the tolerance */
-            int ok = 0;
-            for (int ls = 0; ls < 12 && !ok; ls++, lam *= 0.5) {
-                double zt[5], ft[5], Gt[5];
-                hs_rates rt;
-                hs_error e2;
-                for (int k = 0; k < 5; k++) zt[k] = z[k] + lam * dz[k];
-                if (eval(d, zt, phi, &rt, &e2)) continue;
-                rates5(&rt, ft);
-                residual(zt, z0, M->zprev, mode, f0, ft, dt, Gt);
-                double gt = 0;
-                for (int k = 0; k < 5; k++) gt += (Gt[k] / sc[k]) * (Gt[k] / sc[k]);
-                if (gt < gn || small) {
-                    /* Broyden's update of the rate Jacobian from the secant just taken */
-                    double dzz = 0, sdz[5], res5[5];
-                    for (int k = 0; k < 5; k++) {
-                        sdz[k] = (zt[k] - z[k]) / sc[k];
-                        dzz += sdz[k] * sdz[k];
-                    }
-                    for (int k = 0; k < 5; k++) {
-                        res5[k] = ft[k] - f[k];
-                        for (int c = 0; c < 5; c++) res5[k] -= J[5 * k + c] * (zt[c] - z[c]);
-                    }
-                    if (dzz > 0)
-                        for (int k = 0; k < 5; k++)
-                            for (int c = 0; c < 5; c++) J[5 * k + c] += res5[k] * sdz[c] / (dzz * sc[c]);
-                    memcpy(z, zt, sizeof z);
-                    r = rt;
-                    ok = 1;
-                    fresh = 0; /* the Jacobian is now from another point */
-                }
-            }
-            if (!ok) {
-                if (!fresh) { /* an old Jacobian may be the cause: renew it and retry */
+            it = converged = 0;
+            hs_status st0 = eval(d, z, phi, &r, err);
+            if (st0) return st0;
+            if (nz == 0) converged = it = 1; /* the rigid hook: no hook unknowns */
+            for (; !converged && it < o->max_newton; it++) {
+                hs_status st = HS_OK;
+                rates5(&r, f);
+                residual(z, z0, M->zprev, mode, f0, f, dt, G);
+                if (!M->have_jacobian || (it >= 8 && !fresh)) { /* slow convergence: renew J */
                     if ((st = rate_jacobian(d, z, phi, J, err))) return st;
+                    M->have_jacobian = 1;
                     fresh = 1;
                     s->jacobians++;
-                    continue;
                 }
-                break;
+                double A[25], dz[5];
+                lapack_int ipiv[5];
+                for (int k = 0; k < 5; k++)
+                    for (int c = 0; c < 5; c++)
+                        A[5 * k + c] = (k == c) - dt * implicit_weight(k, mode) * J[5 * k + c];
+                for (int k = 0; k < 5; k++) dz[k] = -G[k];
+                if (LAPACKE_dgesv(LAPACK_ROW_MAJOR, 5, 1, A, 5, ipiv, dz, 1))
+                    return hs_error_set(err, HS_ESING, "stepper: singular Newton matrix at t = %g", s->t);
+                hs_dynamics_scales(d, z, sc);
+                double upd = 0;
+                for (int k = 0; k < 5; k++) upd = fmax(upd, fabs(dz[k]) / sc[k]);
+                /* damping: a far start (a hook out of its quasi-static balance) makes the
+                 * linear model poor; accept a step only where the hook is valid and the
+                 * residual falls, halving it otherwise */
+                double gn = 0;
+                for (int k = 0; k < 5; k++) gn += (G[k] / sc[k]) * (G[k] / sc[k]);
+                double lam = upd > 0.2 ? 0.2 / upd : 1.0;
+                const int small = upd < o->tol; /* the full Newton update is below the tolerance */
+                int ok = 0;
+                for (int ls = 0; ls < 12 && !ok; ls++, lam *= 0.5) {
+                    double zt[5], ft[5], Gt[5];
+                    hs_rates rt;
+                    hs_error e2;
+                    for (int k = 0; k < 5; k++) zt[k] = z[k] + lam * dz[k];
+                    if (eval(d, zt, phi, &rt, &e2)) continue;
+                    rates5(&rt, ft);
+                    residual(zt, z0, M->zprev, mode, f0, ft, dt, Gt);
+                    double gt = 0;
+                    for (int k = 0; k < 5; k++) gt += (Gt[k] / sc[k]) * (Gt[k] / sc[k]);
+                    if (gt < gn || small) {
+                        /* Broyden's update of the rate Jacobian from the secant just taken */
+                        double dzz = 0, sdz[5], res5[5];
+                        for (int k = 0; k < 5; k++) {
+                            sdz[k] = (zt[k] - z[k]) / sc[k];
+                            dzz += sdz[k] * sdz[k];
+                        }
+                        for (int k = 0; k < 5; k++) {
+                            res5[k] = ft[k] - f[k];
+                            for (int c = 0; c < 5; c++) res5[k] -= J[5 * k + c] * (zt[c] - z[c]);
+                        }
+                        if (dzz > 0)
+                            for (int k = 0; k < 5; k++)
+                                for (int c = 0; c < 5; c++) J[5 * k + c] += res5[k] * sdz[c] / (dzz * sc[c]);
+                        memcpy(z, zt, sizeof z);
+                        r = rt;
+                        ok = 1;
+                        fresh = 0; /* the Jacobian is now from another point */
+                    }
+                }
+                if (!ok) {
+                    if (!fresh) { /* an old Jacobian may be the cause: renew it and retry */
+                        if ((st = rate_jacobian(d, z, phi, J, err))) return st;
+                        fresh = 1;
+                        s->jacobians++;
+                        continue;
+                    }
+                    break;
+                }
+                if (small) { /* converged: the last full update was below the tolerance */
+                    converged = 1;
+                    it++;
+                    break;
+                }
             }
-            if (small) { /* converged: the last full update was below the tolerance */
-                converged = 1;
-                it++;
-                break;
+            newton += it;
+            if (!converged) break;
+            if (held) {
+                /* off: how far from the answer the geometry was placed (at a steady state the
+                 * prediction is the answer: one placing); the placings contract (by about 10 per
+                 * placing at dt = 0.005), so from the third on the next answer would move by about
+                 * off^2 / off_before: stop when that, or off itself, is below the tolerance */
+                hs_dynamics_scales(d, z, sc);
+                double off = 0;
+                for (int k = 0; k < 5; k++) off = fmax(off, fabs(z[k] - zg[k]) / sc[k]);
+                if (off < o->tol || (pass > 1 && off * off < o->tol * off_before)) break;
+                off_before = off;
             }
-        }
-        newton += it;
-        if (!converged) break;
-        if (held) {
-            /* off: how far from the answer the geometry was placed (at a steady state the
-             * prediction is the answer: one placing); the placings contract (by about 10 per
-             * placing at dt = 0.005), so from the third on the next answer would move by about
-             * off^2 / off_before: stop when that, or off itself, is below the tolerance */
-            hs_dynamics_scales(d, z, sc);
-            double off = 0;
-            for (int k = 0; k < 5; k++) off = fmax(off, fabs(z[k] - zg[k]) / sc[k]);
-            if (off < o->tol || (pass > 1 && off * off < o->tol * off_before)) break;
-            off_before = off;
-        }
         }
         it = newton;
         if (!converged) {
