@@ -37,9 +37,10 @@ struct hs_dynamics {
     long factorisations, refinements;
     /* geometry held (hs_dynamics_hold_geometry): the single-layer part S (3N x 3N) factorised
      * in LU, W = S^-1 C for the 13 columns C of rigid motion (U, Omega), the motor, and the
-     * far end's translation and rotation about XTh; Kh = the balance rows applied to W */
+     * far end's translation and rotation about x^T; Kh = the balance rows applied to W; phih
+     * the phase it was placed at */
     int held;
-    double *W, Kh[12 * 13], XTh[3], phih;
+    double *W, Kh[12 * 13], phih;
     double timing[4];
     double total[4]; /* sums of timing over all calls (the fourth: image part) */
     long calls, img_calls;
@@ -640,7 +641,6 @@ hs_status hs_dynamics_hold_geometry(hs_dynamics *d, const hs_hook_state *h, hs_e
     if (LAPACKE_dgetrs_work(LAPACK_COL_MAJOR, 'N', m, 13, S, m, d->ipiv, C, m))
         return hs_error_set(err, HS_ESING, "dynamics: solve failed (%d unknowns)", m);
     for (int c = 0; c < 13; c++) balance_apply(d, C + (size_t)c * m, d->Kh + 12 * c);
-    hs_v3_copy(d->XTh, p.XT);
     d->phih = h->phi;
     d->held = 1;
     d->total[1] += t1 - t0;
