@@ -1,7 +1,8 @@
 #!/bin/bash
 # The figures in --quick form: each writes a PNG of the expected size, its SVG, the CSV of
 # the numbers drawn and the resolved scenes; a scene reproduces its CSV row; a bad name
-# or output directory exits 2.  Usage: figure_quick.sh HOOKSWIM
+# or output directory exits 2; --partial redraws a study without running it.  Usage:
+# figure_quick.sh HOOKSWIM
 set -u
 exe=$1
 export OPENBLAS_NUM_THREADS=1
@@ -35,6 +36,16 @@ want=$(awk -F, 'NR > 1 && $1 == 0.2 {print $2}' "$dir/fig6.csv")
 got=$("$exe" steady "$dir/fig6_A.ini" 2>/dev/null | python3 -c "import json,sys;print(json.load(sys.stdin)['psi_star'])")
 python3 -c "import sys;a,b=float(sys.argv[1]),float(sys.argv[2]);sys.exit(abs(a-b)>1e-6*abs(a))" "$want" "$got" \
   && ok "fig6_A.ini reproduces its row: psi* $got ($want in fig6.csv)" || bad "fig6_A.ini gives psi* '$got', fig6.csv '$want'"
+
+# --partial draws from the study as it is and runs nothing: the same CSV again; with no
+# study there yet it exits 2 and names the directory
+cp "$dir/fig8.csv" "$dir/fig8.before.csv"
+"$exe" figure fig8 --quick --partial --out "$dir" > /dev/null 2>&1 && cmp -s "$dir/fig8.csv" "$dir/fig8.before.csv" \
+  && ok "fig8 --partial redraws the finished study: the same CSV" || bad "fig8 --partial: CSV changed or failed"
+mkdir "$dir/empty"
+msg=$("$exe" figure fig9 --quick --partial --out "$dir/empty" 2>&1); rc=$?
+[ $rc -eq 2 ] && grep -q "no study to draw from" <<< "$msg" && [ ! -e "$dir/empty/fig9.quick.study" ] \
+  && ok "--partial without a study exits 2: $msg" || bad "--partial without a study: exit $rc, '$msg'"
 
 "$exe" figure fig99 --quick --out "$dir" > /dev/null 2>&1; rc=$?
 [ $rc -eq 2 ] && ok "unknown figure exits 2" || bad "unknown figure exits $rc"

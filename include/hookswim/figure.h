@@ -22,6 +22,10 @@ typedef struct hs_figure_opts {
      * figures made of runs need it (the command line's `hookswim study`); returns 0 when
      * every point is done */
     int (*run_study)(void *user, const char *dir);
+    /* draw from the points a figure's studies have finished and run none (a look at a
+     * study still running elsewhere); the figure's study must exist; figures drawn from
+     * every point's trajectory (fig3, fig7, fig10) then fail on a point not yet done */
+    int partial;
 } hs_figure_opts;
 
 typedef struct hs_figure_result {

@@ -191,7 +191,7 @@ hs_status hs_fig4(fig_ctx *c, hs_error *err)
         hs_movie_sample *smp = NULL;
         long n = 0;
         hs_scene sc;
-        if ((st = point_samples(&s, points[k], &smp, &n, err))) break;
+        if ((st = fig_point_done(c, &s, points[k], err)) || (st = point_samples(&s, points[k], &smp, &n, err))) break;
         t_end[k] = smp[n - 1].t;
         st = hs_study_point_scene(&s, points[k], &sc, err);
         for (int j = 0; j < 2 && !st; j++) {
@@ -232,7 +232,7 @@ hs_status hs_fig10(fig_ctx *c, hs_error *err)
         hs_movie_sample *smp = NULL;
         long n = 0;
         hs_scene sc;
-        if ((st = point_samples(&s, points[k], &smp, &n, err))) break;
+        if ((st = fig_point_done(c, &s, points[k], err)) || (st = point_samples(&s, points[k], &smp, &n, err))) break;
         st = hs_study_point_scene(&s, points[k], &sc, err);
         char suffix[32];
         snprintf(suffix, sizeof suffix, "_panel%d.png", k);

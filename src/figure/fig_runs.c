@@ -19,6 +19,13 @@ hs_status fig_run_study(fig_ctx *c, const char *stem, const char *ini_text, hs_s
 {
     char dir[1100], path[1200];
     snprintf(dir, sizeof dir, "%s/%s%s", c->o->out_dir, stem, c->o->quick ? ".quick.study" : ".study");
+    if (c->o->partial) { /* what is there, as it is */
+        hs_status st = hs_study_load(dir, s, err);
+        if (st == HS_EIO || st == HS_EINPUT)
+            return hs_error_set(err, HS_EINPUT, "--partial: no study to draw from at %s (run `hookswim figure %s` "
+                                "first)", dir, c->name);
+        return st;
+    }
     if (mkdir(dir, 0777) && errno != EEXIST) return hs_error_set(err, HS_EIO, "%s: cannot create: %s", dir, strerror(errno));
     snprintf(path, sizeof path, "%s/study.ini", dir);
     hs_status st = hs_file_write_atomic(path, ini_text, strlen(ini_text), err);
@@ -38,6 +45,14 @@ hs_status fig_write_point_scene(const fig_ctx *c, const hs_study *s, int i, cons
     hs_scene sc;
     hs_status st = hs_study_point_scene(s, i, &sc, err);
     return st ? st : fig_write_scene(c, suffix, &sc, comment, err);
+}
+
+hs_status fig_point_done(const fig_ctx *c, const hs_study *s, int i, hs_error *err)
+{
+    hs_point_status ps = hs_study_point_status(s, i);
+    if (ps.state == HS_POINT_DONE) return HS_OK;
+    return hs_error_set(err, HS_EINPUT, "figure %s: point %d (%s = %g) is %s, not done: this figure needs all of "
+                        "its points", c->name, i, s->key, s->values[i], hs_point_state_name(ps.state));
 }
 
 /* Columns of point i's trajectory. */
@@ -96,7 +111,7 @@ hs_status hs_fig3(fig_ctx *c, hs_error *err)
     double *t[3] = {0}, *psi[3] = {0}, ref[3][2], lo[3], hi[3];
     const char *names[2] = {"t", "psi"};
     for (int i = 0; i < 3 && !st; i++) {
-        if ((st = point_columns(&s, i, names, 2, &tr[i], err))) break;
+        if ((st = fig_point_done(c, &s, i, err)) || (st = point_columns(&s, i, names, 2, &tr[i], err))) break;
         t[i] = column(&tr[i], 0);
         psi[i] = column(&tr[i], 1);
         if (!t[i] || !psi[i]) st = hs_error_set(err, HS_ENOMEM, "fig3: out of memory");
@@ -164,7 +179,7 @@ hs_status hs_fig7(fig_ctx *c, hs_error *err)
     if (st) return st;
     hs_csv tr = {0};
     const char *names[3] = {"t", "h", "psi"};
-    if ((st = point_columns(&s, 0, names, 3, &tr, err))) return st;
+    if ((st = fig_point_done(c, &s, 0, err)) || (st = point_columns(&s, 0, names, 3, &tr, err))) return st;
     double *t = column(&tr, 0), *h = column(&tr, 1), *psi = column(&tr, 2);
     hs_point_status ps = hs_study_point_status(&s, 0);
     if (!t || !h || !psi) st = hs_error_set(err, HS_ENOMEM, "fig7: out of memory");

@@ -3,6 +3,7 @@
  * accumulating) and the statistics of their last periods (summary.json's near_wall). */
 #include "figure_impl.h"
 
+#include "hookswim/csv.h"
 #include "hookswim/study.h"
 #include "hookswim/sweep.h"
 
@@ -28,6 +29,35 @@ void fig_wall_study_ini(const char *name, int quick, char shape, const double *k
 }
 
 const double fig8_k_full[10] = {0.6, 0.65, 0.7, 0.8, 0.9, 1, 1.25, 1.5, 1.75, 2}, fig8_k_quick[1] = {1};
+
+/* Over the last tau-bar of point i's run (one that ended without an orbit): the range of
+ * h and psi and the least gap before the last 0.05 tau-bar (the contact itself; over the
+ * whole run if it is shorter). */
+static hs_status last_tau(const hs_study *s, int i, double *hmin, double *hmax, double *pmin, double *pmax,
+                          double *gmin, hs_error *err)
+{
+    static const char *const names[4] = {"t", "h", "psi", "gap"};
+    char dir[1100], path[1200];
+    hs_study_point_dir(s, i, dir, sizeof dir);
+    snprintf(path, sizeof path, "%s/trajectory.csv", dir);
+    hs_csv t;
+    hs_status st = hs_csv_read(path, names, 4, 0, &t, err);
+    if (st) return st;
+    *hmin = *pmin = *gmin = INFINITY;
+    *hmax = *pmax = -INFINITY;
+    double tend = t.rows ? t.v[4 * (t.rows - 1)] : 0;
+    for (long r = 0; r < t.rows; r++) {
+        const double *v = t.v + 4 * r;
+        if (v[0] < tend - 1) continue;
+        *hmin = fmin(*hmin, v[1]), *hmax = fmax(*hmax, v[1]);
+        *pmin = fmin(*pmin, v[2]), *pmax = fmax(*pmax, v[2]);
+        if (v[0] < tend - 0.05) *gmin = fmin(*gmin, v[3]);
+    }
+    if (isinf(*gmin)) /* a run shorter than that */
+        for (long r = 0; r < t.rows; r++) *gmin = fmin(*gmin, t.v[4 * r + 3]);
+    hs_csv_free(&t);
+    return HS_OK;
+}
 
 /* The near-wall study of shape `shape` at the stiffnesses ks, and its figure. */
 static hs_status near_wall(fig_ctx *c, char shape, const double *ks, int nk, double h_paper, const char *paper,
@@ -55,31 +85,56 @@ static hs_status near_wall(fig_ctx *c, char shape, const double *ks, int nk, dou
     if ((st = hs_sweep_steady(&down, fig_psi_keep, &fp, err))) return st;
     if (kmax >= 1 + step && (st = hs_sweep_steady(&up, fig_psi_keep, &fp, err))) return st;
 
+    /* accumulating points: the statistics of their orbit; the others (collided, escaped,
+     * undecided): over their last tau-bar, drawn apart (the paper draws only orbits) */
     double k[MAX_K], pmin[MAX_K], pmax[MAX_K], hmin[MAX_K], hmax[MAX_K], gmin[MAX_K];
+    double lpmin[MAX_K], lpmax[MAX_K], lhmin[MAX_K], lhmax[MAX_K], lgmin[MAX_K];
     hs_plot_ref refs_a[MAX_K + 1], refs_b[MAX_K + 1];
     int nra = 0, nrb = 0;
     char outcomes[1024] = "", *csv = NULL;
     size_t len = 0;
     FILE *f = open_memstream(&csv, &len);
     if (!f) return hs_error_set(err, HS_ENOMEM, "%s: out of memory", c->name);
-    fprintf(f, "k_H,outcome,h_min,h_max,h_mean,psi_min,psi_max,gap_min,orbit_radius,t_end\n");
+    fprintf(f, "k_H,outcome,h_min,h_max,h_mean,psi_min,psi_max,gap_min,orbit_radius,t_end,last_tau_h_min,"
+               "last_tau_h_max,last_tau_psi_min,last_tau_psi_max,last_tau_gap_min\n");
     static char labels[MAX_K][32];
+    int done = 0;
+    char prev_oc[32] = "";
     for (int i = 0; i < s.n && i < MAX_K; i++) {
         hs_point_status ps = hs_study_point_status(&s, i);
         const char *oc = ps.outcome[0] ? ps.outcome : hs_point_state_name(ps.state);
         k[i] = s.values[i];
+        if (ps.state != HS_POINT_DONE) { /* drawn --partial: nothing yet, no dashed line */
+            ps.h_min = ps.h_max = ps.h_mean = ps.psi_min = ps.psi_max = ps.gap_min = ps.orbit_radius = NAN;
+            oc = hs_point_state_name(ps.state);
+        } else {
+            done++;
+        }
+        lpmin[i] = lpmax[i] = lhmin[i] = lhmax[i] = lgmin[i] = NAN;
+        if (ps.state == HS_POINT_DONE && strcmp(oc, "accumulating")) {
+            if ((st = last_tau(&s, i, &lhmin[i], &lhmax[i], &lpmin[i], &lpmax[i], &lgmin[i], err))) break;
+            ps.h_min = ps.h_max = ps.psi_min = ps.psi_max = ps.gap_min = NAN; /* no orbit */
+        }
         pmin[i] = ps.psi_min, pmax[i] = ps.psi_max, hmin[i] = ps.h_min, hmax[i] = ps.h_max, gmin[i] = ps.gap_min;
-        fprintf(f, "%g,%s,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g\n", k[i], oc, ps.h_min, ps.h_max, ps.h_mean,
-                ps.psi_min, ps.psi_max, ps.gap_min, ps.orbit_radius, ps.t_end);
+        fprintf(f, "%g,%s,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g\n", k[i], oc, ps.h_min,
+                ps.h_max, ps.h_mean, ps.psi_min, ps.psi_max, ps.gap_min, ps.orbit_radius, ps.t_end, lhmin[i], lhmax[i],
+                lpmin[i], lpmax[i], lgmin[i]);
         snprintf(outcomes + strlen(outcomes), sizeof outcomes - strlen(outcomes), "%s%g %s (t %.3g)", i ? ", " : "",
                  k[i], oc, ps.t_end);
-        if (strcmp(oc, "accumulating")) { /* the paper's dashed verticals: no orbit there */
-            snprintf(labels[i], sizeof labels[i], "%s", oc);
-            refs_a[nra++] = (hs_plot_ref){k[i], 1, labels[i]};
+        if (ps.state == HS_POINT_DONE && strcmp(oc, "accumulating")) { /* dashed verticals: no orbit there */
+            /* a run of equal outcomes is labelled once, at its start */
+            snprintf(labels[nra], sizeof labels[nra], "%s", strcmp(prev_oc, oc) ? oc : "");
+            refs_a[nra] = (hs_plot_ref){k[i], 1, labels[nra]};
+            nra++;
             refs_b[nrb++] = (hs_plot_ref){k[i], 1, ""};
         }
+        snprintf(prev_oc, sizeof prev_oc, "%s", oc);
     }
     fclose(f);
+    if (st) {
+        free(csv);
+        return st;
+    }
     st = fig_write_text(c, ".csv", csv, err);
     free(csv);
     if (!st)
@@ -88,19 +143,27 @@ static hs_status near_wall(fig_ctx *c, char shape, const double *ks, int nk, dou
     if (st) return st;
     refs_b[nrb++] = (hs_plot_ref){h_paper, 0, shape == 'A' ? "h*/ā ≈ 0.94 (rigid)" : "h*/ā ≈ 0.92 (rigid)"};
     int n = s.n < MAX_K ? s.n : MAX_K;
-    hs_plot_series sa[3] = {{fp.k, fp.psi, fp.n, "ψ* (free space)", HS_PLOT_LINE, 6, 0},
-                            {k, pmin, n, "ψ min", HS_PLOT_LINE_POINTS, 0, 0},
-                            {k, pmax, n, "ψ max", HS_PLOT_LINE_POINTS, 1, 0}};
-    hs_plot_series sb[3] = {{k, hmin, n, "h min", HS_PLOT_LINE_POINTS, 0, 0},
-                            {k, hmax, n, "h max", HS_PLOT_LINE_POINTS, 1, 0},
-                            {k, gmin, n, "least gap", HS_PLOT_POINTS, 2, 0}};
-    hs_plot_panel p[2] = {{"k#uH#d", "ψ (rad)", "(a)", sa, 3, refs_a, nra, NAN, NAN, 0, NAN, HS_LEGEND_TOP_LEFT},
-                          {"k#uH#d", "h, gap (ā)", "(b)", sb, 3, refs_b, nrb, NAN, NAN, 0, NAN, HS_LEGEND_TOP_LEFT}};
+    hs_plot_series sa[5] = {{fp.k, fp.psi, fp.n, "ψ* (free space)", HS_PLOT_LINE, 6, 0},
+                            {k, pmin, n, "ψ min (orbit)", HS_PLOT_LINE_POINTS, 0, 0},
+                            {k, pmax, n, "ψ max (orbit)", HS_PLOT_LINE_POINTS, 1, 0},
+                            {k, lpmin, n, "ψ min, last τ̄ (no orbit)", HS_PLOT_POINTS, 5, 0},
+                            {k, lpmax, n, "ψ max, last τ̄ (no orbit)", HS_PLOT_POINTS, 3, 0}};
+    hs_plot_series sb[6] = {{k, hmin, n, "h min (orbit)", HS_PLOT_LINE_POINTS, 0, 0},
+                            {k, hmax, n, "h max (orbit)", HS_PLOT_LINE_POINTS, 1, 0},
+                            {k, gmin, n, "least gap (orbit)", HS_PLOT_POINTS, 2, 0},
+                            {k, lhmin, n, "h min, last τ̄", HS_PLOT_POINTS, 5, 0},
+                            {k, lhmax, n, "h max, last τ̄", HS_PLOT_POINTS, 3, 0},
+                            {k, lgmin, n, "least gap, last τ̄", HS_PLOT_POINTS, 4, 0}};
+    /* both panels over the whole sweep, whatever has been computed (--partial) */
+    double x0 = kmin < kmax ? kmin : NAN, x1 = kmin < kmax ? kmax : NAN;
+    hs_plot_panel p[2] = {{"k#uH#d", "ψ (rad)", "(a)", sa, 5, refs_a, nra, x0, x1, 0, NAN, HS_LEGEND_TOP_LEFT},
+                          {"k#uH#d", "h, gap (ā)", "(b)", sb, 6, refs_b, nrb, x0, x1, 0, NAN, HS_LEGEND_TOP_LEFT}};
     char svg[1100];
     fig_path(c, ".svg", svg, sizeof svg);
     hs_plot_opts po = {.width = 1200, .height = 500, .cols = 2, .svg_path = svg};
     if ((st = hs_plot_write(c->r->png, p, 2, &po, err))) return st;
-    snprintf(c->r->summary, sizeof c->r->summary, "shape %c above the wall, k^H: %s; paper: %s", shape, outcomes, paper);
+    snprintf(c->r->summary, sizeof c->r->summary, "shape %c above the wall%s, k^H: %s; paper: %s", shape,
+             done < s.n ? " (partial: not every point done)" : "", outcomes, paper);
     return HS_OK;
 }
 
