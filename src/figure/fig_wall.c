@@ -154,10 +154,19 @@ static hs_status near_wall(fig_ctx *c, char shape, const double *ks, int nk, dou
                             {k, lhmin, n, "h min, last τ̄", HS_PLOT_POINTS, 5, 0},
                             {k, lhmax, n, "h max, last τ̄", HS_PLOT_POINTS, 3, 0},
                             {k, lgmin, n, "least gap, last τ̄", HS_PLOT_POINTS, 4, 0}};
-    /* both panels over the whole sweep, whatever has been computed (--partial) */
-    double x0 = kmin < kmax ? kmin : NAN, x1 = kmin < kmax ? kmax : NAN;
-    hs_plot_panel p[2] = {{"k#uH#d", "ψ (rad)", "(a)", sa, 5, refs_a, nra, x0, x1, 0, NAN, HS_LEGEND_TOP_LEFT},
-                          {"k#uH#d", "h, gap (ā)", "(b)", sb, 6, refs_b, nrb, x0, x1, 0, NAN, HS_LEGEND_TOP_LEFT}};
+    /* both panels over the whole sweep, whatever has been computed (--partial), and tall
+     * enough that the legend sits above the data */
+    double x0 = kmin < kmax ? kmin : NAN, x1 = kmin < kmax ? kmax : NAN, ya = 0, yb = h_paper;
+    for (int j = 0; j < fp.n; j++) ya = fmax(ya, fp.psi[j]);
+    for (int j = 0; j < n; j++) {
+        const double va[4] = {pmin[j], pmax[j], lpmin[j], lpmax[j]}, vb[4] = {hmin[j], hmax[j], lhmin[j], lhmax[j]};
+        for (int q = 0; q < 4; q++) {
+            if (isfinite(va[q])) ya = fmax(ya, va[q]);
+            if (isfinite(vb[q])) yb = fmax(yb, vb[q]);
+        }
+    }
+    hs_plot_panel p[2] = {{"k#uH#d", "ψ (rad)", "(a)", sa, 5, refs_a, nra, x0, x1, 0, 1.7 * ya, HS_LEGEND_TOP_LEFT},
+                          {"k#uH#d", "h, gap (ā)", "(b)", sb, 6, refs_b, nrb, x0, x1, 0, 1.8 * yb, HS_LEGEND_TOP_LEFT}};
     char svg[1100];
     fig_path(c, ".svg", svg, sizeof svg);
     hs_plot_opts po = {.width = 1200, .height = 500, .cols = 2, .svg_path = svg};
