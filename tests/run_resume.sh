@@ -121,5 +121,11 @@ out=$("$exe" run --resume rr_bad 2>&1)
 out=$("$exe" run --resume rr_full_rigid --set hook.model=kirchhoff 2>&1)
 [ $? = 2 ] && echo "$out" | grep -q "only time.duration" && ok "--resume --set of a physics key: exit 2 ($out)" ||
     bad "--resume --set hook.model: $out"
+# a run saved before time.geometry existed (no such line in its scene) goes on implicit
+"$exe" run --set mesh.nodes=200 --set time.duration=0.02 --out rr_old > /dev/null 2>&1
+sed -i '/^geometry/d' rr_old/scene.ini
+"$exe" run --resume rr_old --set time.duration=0.04 > /dev/null 2>&1 && grep -q "^geometry = implicit" rr_old/scene.ini &&
+    ok "--resume of a run without time.geometry: continued implicit, and its scene says so" ||
+    bad "--resume of a run without time.geometry: $(grep geometry rr_old/scene.ini)"
 echo "$pass passed, $fail failed"
 [ $fail = 0 ]
