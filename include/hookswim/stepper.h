@@ -96,8 +96,9 @@ typedef enum hs_scheme { HS_SCHEME_BDF2 = 0, HS_SCHEME_EULER, HS_SCHEME_BACKWARD
  * agree to 1.5e-4 in h and 2.8e-4 in psi over 3 tau, 14-60 times below the step's own
  * error, at half the cost (two placings: a drift of 3e-3 in h by t = 3).
  * HS_GEOMETRY_PREDICTED: the first placing only, one factorisation per step: the geometry
- * is explicit; second order, but 3-10 times the error of the others (the slow bend's
- * damping is off by 10 % at dt = 0.01), for quick looks.
+ * is explicit; second order, but it departs from the implicit answer by 3-10 times the
+ * step's own error (the slow bend's damping is off by about 10 % at dt = 0.01), for quick
+ * looks.
  * HS_GEOMETRY_IMPLICIT: every evaluation places the flagellum at its own hook state (the
  * full 3N + 12 system each time, solved by refinement with one step's factors): the
  * fully implicit scheme, which runs made before this choice existed used. */
