@@ -243,6 +243,14 @@ static void rigid_pose(const hs_dynamics *d, const hs_hook_state *h, hs_hook_pos
         for (int k = 0; k <= d->rod.steps; k++) hs_v3_set(xs + 3 * k, L * k / d->rod.steps, 0, 0);
 }
 
+/* The hook's base frame at motor phase phi (rows d1^B, d2^B, d3^B; dynamics.h). */
+static void base_frame(double phi, double dB[9])
+{
+    double c = cos(phi), s = sin(phi);
+    const double f[9] = {0, c, s, 0, -s, c, 1, 0, 0};
+    memcpy(dB, f, sizeof f);
+}
+
 hs_status hs_dynamics_pose(const hs_dynamics *d, const hs_hook_state *h, hs_hook_pose *p,
                            double *xs, hs_error *err)
 {
@@ -250,8 +258,8 @@ hs_status hs_dynamics_pose(const hs_dynamics *d, const hs_hook_state *h, hs_hook
         rigid_pose(d, h, p, xs);
         return HS_OK;
     }
-    double c = cos(h->phi), s = sin(h->phi);
-    const double dB[9] = {0, c, s, 0, -s, c, 1, 0, 0};
+    double dB[9];
+    base_frame(h->phi, dB);
     memcpy(p->dB, dB, sizeof dB);
     double n[3], m[3];
     hook_vectors(h, dB, n, m);
@@ -659,9 +667,8 @@ static hs_status held_rates(hs_dynamics *d, const hs_hook_state *h, hs_rates *r,
         return hs_error_set(err, HS_EINPUT, "dynamics: rates asked at phi = %.17g, the geometry is held at %.17g",
                             h->phi, d->phih);
     double t0 = now();
-    double c = cos(h->phi), s = sin(h->phi);
-    const double dB[9] = {0, c, s, 0, -s, c, 1, 0, 0};
-    double nv[3], mv[3], J[36], dX[5][3], dT[5][3];
+    double dB[9], nv[3], mv[3], J[36], dX[5][3], dT[5][3];
+    base_frame(h->phi, dB);
     hook_vectors(h, dB, nv, mv);
     hs_status st = hs_rod_linearize(&d->rod, dB, nv, mv, HS_ROD_H_REL, J, err);
     if (st) return st;

@@ -47,14 +47,13 @@ static hs_status still(const hs_scene *sc, const hs_movie_sample *samples, long 
     return st;
 }
 
-/* The states of point i of study s (its trajectory.csv). */
-static hs_status point_samples(const hs_study *s, int i, hs_movie_sample **out, long *n, hs_error *err)
+/* The states of point i of study s (its trajectory.csv; the point must be done). */
+static hs_status point_samples(const fig_ctx *c, const hs_study *s, int i, hs_movie_sample **out, long *n,
+                               hs_error *err)
 {
-    char dir[1100], path[1200];
-    hs_study_point_dir(s, i, dir, sizeof dir);
-    snprintf(path, sizeof path, "%s/trajectory.csv", dir);
     hs_csv t;
-    hs_status st = hs_csv_read(path, hs_movie_columns, HS_MOVIE_COLUMNS, HS_CSV_FINITE | HS_CSV_INCREASING, &t, err);
+    hs_status st = fig_point_trajectory(c, s, i, hs_movie_columns, HS_MOVIE_COLUMNS, HS_CSV_FINITE | HS_CSV_INCREASING,
+                                        &t, err);
     if (st) return st;
     *out = malloc(sizeof **out * (size_t)t.rows);
     if (!*out) {
@@ -191,7 +190,7 @@ hs_status hs_fig4(fig_ctx *c, hs_error *err)
         hs_movie_sample *smp = NULL;
         long n = 0;
         hs_scene sc;
-        if ((st = fig_point_done(c, &s, points[k], err)) || (st = point_samples(&s, points[k], &smp, &n, err))) break;
+        if ((st = point_samples(c, &s, points[k], &smp, &n, err))) break;
         t_end[k] = smp[n - 1].t;
         st = hs_study_point_scene(&s, points[k], &sc, err);
         for (int j = 0; j < 2 && !st; j++) {
@@ -232,7 +231,7 @@ hs_status hs_fig10(fig_ctx *c, hs_error *err)
         hs_movie_sample *smp = NULL;
         long n = 0;
         hs_scene sc;
-        if ((st = fig_point_done(c, &s, points[k], err)) || (st = point_samples(&s, points[k], &smp, &n, err))) break;
+        if ((st = point_samples(c, &s, points[k], &smp, &n, err))) break;
         st = hs_study_point_scene(&s, points[k], &sc, err);
         char suffix[32];
         snprintf(suffix, sizeof suffix, "_panel%d.png", k);

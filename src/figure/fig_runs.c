@@ -47,21 +47,17 @@ hs_status fig_write_point_scene(const fig_ctx *c, const hs_study *s, int i, cons
     return st ? st : fig_write_scene(c, suffix, &sc, comment, err);
 }
 
-hs_status fig_point_done(const fig_ctx *c, const hs_study *s, int i, hs_error *err)
+hs_status fig_point_trajectory(const fig_ctx *c, const hs_study *s, int i, const char *const *names, int n,
+                               int flags, hs_csv *t, hs_error *err)
 {
     hs_point_status ps = hs_study_point_status(s, i);
-    if (ps.state == HS_POINT_DONE) return HS_OK;
-    return hs_error_set(err, HS_EINPUT, "figure %s: point %d (%s = %g) is %s, not done: this figure needs all of "
-                        "its points", c->name, i, s->key, s->values[i], hs_point_state_name(ps.state));
-}
-
-/* Columns of point i's trajectory. */
-static hs_status point_columns(const hs_study *s, int i, const char *const *names, int n, hs_csv *t, hs_error *err)
-{
+    if (ps.state != HS_POINT_DONE)
+        return hs_error_set(err, HS_EINPUT, "figure %s: point %d (%s = %g) is %s, not done: this figure needs all "
+                            "of its points", c->name, i, s->key, s->values[i], hs_point_state_name(ps.state));
     char dir[1100], path[1200];
     hs_study_point_dir(s, i, dir, sizeof dir);
     snprintf(path, sizeof path, "%s/trajectory.csv", dir);
-    return hs_csv_read(path, names, n, 0, t, err);
+    return hs_csv_read(path, names, n, flags, t, err);
 }
 
 /* Column k of t as a fresh array. */
@@ -111,7 +107,7 @@ hs_status hs_fig3(fig_ctx *c, hs_error *err)
     double *t[3] = {0}, *psi[3] = {0}, ref[3][2], lo[3], hi[3];
     const char *names[2] = {"t", "psi"};
     for (int i = 0; i < 3 && !st; i++) {
-        if ((st = fig_point_done(c, &s, i, err)) || (st = point_columns(&s, i, names, 2, &tr[i], err))) break;
+        if ((st = fig_point_trajectory(c, &s, i, names, 2, 0, &tr[i], err))) break;
         t[i] = column(&tr[i], 0);
         psi[i] = column(&tr[i], 1);
         if (!t[i] || !psi[i]) st = hs_error_set(err, HS_ENOMEM, "fig3: out of memory");
@@ -179,7 +175,7 @@ hs_status hs_fig7(fig_ctx *c, hs_error *err)
     if (st) return st;
     hs_csv tr = {0};
     const char *names[3] = {"t", "h", "psi"};
-    if ((st = fig_point_done(c, &s, 0, err)) || (st = point_columns(&s, 0, names, 3, &tr, err))) return st;
+    if ((st = fig_point_trajectory(c, &s, 0, names, 3, 0, &tr, err))) return st;
     double *t = column(&tr, 0), *h = column(&tr, 1), *psi = column(&tr, 2);
     hs_point_status ps = hs_study_point_status(&s, 0);
     if (!t || !h || !psi) st = hs_error_set(err, HS_ENOMEM, "fig7: out of memory");

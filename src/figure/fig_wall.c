@@ -33,15 +33,12 @@ const double fig8_k_full[10] = {0.6, 0.65, 0.7, 0.8, 0.9, 1, 1.25, 1.5, 1.75, 2}
 /* Over the last tau-bar of point i's run (one that ended without an orbit): the range of
  * h and psi and the least gap before the last 0.05 tau-bar (the contact itself; over the
  * whole run if it is shorter). */
-static hs_status last_tau(const hs_study *s, int i, double *hmin, double *hmax, double *pmin, double *pmax,
-                          double *gmin, hs_error *err)
+static hs_status last_tau(const fig_ctx *c, const hs_study *s, int i, double *hmin, double *hmax, double *pmin,
+                          double *pmax, double *gmin, hs_error *err)
 {
     static const char *const names[4] = {"t", "h", "psi", "gap"};
-    char dir[1100], path[1200];
-    hs_study_point_dir(s, i, dir, sizeof dir);
-    snprintf(path, sizeof path, "%s/trajectory.csv", dir);
     hs_csv t;
-    hs_status st = hs_csv_read(path, names, 4, 0, &t, err);
+    hs_status st = fig_point_trajectory(c, s, i, names, 4, 0, &t, err);
     if (st) return st;
     *hmin = *pmin = *gmin = INFINITY;
     *hmax = *pmax = -INFINITY;
@@ -112,7 +109,7 @@ static hs_status near_wall(fig_ctx *c, char shape, const double *ks, int nk, dou
         }
         lpmin[i] = lpmax[i] = lhmin[i] = lhmax[i] = lgmin[i] = NAN;
         if (ps.state == HS_POINT_DONE && strcmp(oc, "accumulating")) {
-            if ((st = last_tau(&s, i, &lhmin[i], &lhmax[i], &lpmin[i], &lpmax[i], &lgmin[i], err))) break;
+            if ((st = last_tau(c, &s, i, &lhmin[i], &lhmax[i], &lpmin[i], &lpmax[i], &lgmin[i], err))) break;
             ps.h_min = ps.h_max = ps.psi_min = ps.psi_max = ps.gap_min = NAN; /* no orbit */
         }
         pmin[i] = ps.psi_min, pmax[i] = ps.psi_max, hmin[i] = ps.h_min, hmax[i] = ps.h_max, gmin[i] = ps.gap_min;

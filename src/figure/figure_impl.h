@@ -43,9 +43,11 @@ double fig_psi_at(const fig_psi_curve *c, double k);
 /* Writes OUT/STEM.study/study.ini (OUT/STEM.quick.study with quick; the points already
  * done there are kept) and runs the study through the caller's run_study. */
 hs_status fig_run_study(fig_ctx *c, const char *stem, const char *ini_text, struct hs_study *s, hs_error *err);
-/* HS_EINPUT naming point i unless it is done (figures that need every point's
- * trajectory, when drawn --partial). */
-hs_status fig_point_done(const fig_ctx *c, const struct hs_study *s, int i, hs_error *err);
+/* Reads the columns names of point i's trajectory.csv (csv.h's flags); HS_EINPUT naming
+ * the point unless it is done (a figure drawn --partial). */
+struct hs_csv;
+hs_status fig_point_trajectory(const fig_ctx *c, const struct hs_study *s, int i, const char *const *names, int n,
+                               int flags, struct hs_csv *t, hs_error *err);
 
 /* OUT/NAME<suffix> := the resolved scene of point i of study s, after a comment line. */
 hs_status fig_write_point_scene(const fig_ctx *c, const struct hs_study *s, int i, const char *suffix,
