@@ -2,7 +2,8 @@
 # Studies: a study of 4 points run straight through (--jobs 1); the same study stopped by
 # SIGTERM part-way (--jobs 2: exit 143, points partial) and started again finishes with
 # trajectories byte for byte those of the straight run; with 2 MPI ranks (when mpirun is
-# installed) the same again; --slurm writes a job array; a bad study.ini exits 2.
+# installed) the same again; --slurm writes a job array; --point K,K runs those points
+# alone; a bad study.ini or --point exits 2.
 # Usage: study_e2e.sh HOOKSWIM
 set -u
 exe=$1
@@ -67,6 +68,15 @@ fi
 "$exe" study "$dir/ref" --slurm > /dev/null 2>&1 && grep -q -- "--array=0-3" "$dir/ref/study.slurm" &&
   grep -q -- "--point" "$dir/ref/study.slurm" && ok "--slurm: a job array of 4 tasks" || bad "--slurm: $(cat "$dir/ref/study.slurm" 2>&1)"
 "$exe" study "$dir/ref" --point 2 > /dev/null 2>&1 && ok "--point 2 of a finished study: nothing to do, exit 0" || bad "--point 2 failed"
+make_study "$dir/some"
+"$exe" study "$dir/some" --point 3,1 --jobs 2 > "$dir/some.out" 2>&1; rc=$?
+[ $rc -eq 0 ] && [ "$(grep -c ',done,' "$dir/some/index.csv")" -eq 2 ] && grep -q '^1,.*,done,' "$dir/some/index.csv" &&
+  grep -q '^3,.*,done,' "$dir/some/index.csv" && cmp -s "$dir/ref/points/003/trajectory.csv" "$dir/some/points/003/trajectory.csv" &&
+  ok "--point 3,1: those two done (= the straight run's), 0 and 2 not run" || bad "--point 3,1: exit $rc: $(cat "$dir/some/index.csv")"
+for v in 1,x 7 ""; do
+  out=$("$exe" study "$dir/some" --point "$v" 2>&1); rc=$?
+  [ $rc -eq 2 ] && echo "$out" | grep -q -- "--point" && ok "--point '$v': exit 2: $out" || bad "--point '$v': exit $rc: $out"
+done
 
 mkdir -p "$dir/bad"
 printf '[study]\nvary = hook.stiffness\nvalues = 1, x\n' > "$dir/bad/study.ini"

@@ -19,9 +19,9 @@ typedef struct hs_figure_opts {
     void (*progress)(void *user, const char *figure, const char *what, double fraction);
     void *user;
     /* runs the study in dir (study.h) to its end, resuming what an earlier call left:
-     * figures made of runs need it (the command line's `hookswim study`); returns 0 when
-     * every point is done */
-    int (*run_study)(void *user, const char *dir);
+     * the n_points points[] of it, or all when n_points is 0.  Figures made of runs need it
+     * (the command line's `hookswim study`); returns 0 when those points are done */
+    int (*run_study)(void *user, const char *dir, const int *points, int n_points);
     /* draw from the points a figure's studies have finished and run none (a look at a
      * study still running elsewhere); the figure's study must exist; figures drawn from
      * every point's trajectory (fig3, fig7, fig10) then fail on a point not yet done */

@@ -67,9 +67,9 @@ int hs_cmd_run(int argc, char **argv);
 int hs_cmd_study(int argc, char **argv);
 
 /* Runs the study in dir (cmd_study.c): jobs at a time (jobs_given: as asked, else one per
- * MPI rank under mpirun), the progress line when show, only point `only` (>= 0), or
- * writes the Slurm script (slurm).  Returns the exit status. */
-int hs_cli_study_run(const char *dir, int jobs, int jobs_given, int show, int only, int slurm);
+ * MPI rank under mpirun), the progress line when show, only the n_only points only[] (all
+ * when n_only is 0), or writes the Slurm script (slurm).  Returns the exit status. */
+int hs_cli_study_run(const char *dir, int jobs, int jobs_given, int show, const int *only, int n_only, int slurm);
 int hs_cmd_plot(int argc, char **argv);
 int hs_cmd_figure(int argc, char **argv);
 #ifdef HS_HAVE_RENDER

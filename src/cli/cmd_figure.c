@@ -8,11 +8,11 @@
 #include <string.h>
 #include <unistd.h>
 
-static int run_study(void *user, const char *dir)
+static int run_study(void *user, const char *dir, const int *points, int n_points)
 {
     int show = *(const int *)user;
     if (show) fprintf(stderr, "\n");
-    return hs_cli_study_run(dir, 0, 0, show, -1, 0);
+    return hs_cli_study_run(dir, 0, 0, show, points, n_points, 0);
 }
 
 static void on_progress(void *user, const char *figure, const char *what, double fraction)

@@ -130,7 +130,7 @@ static int write_slurm(const hs_study *s, const char *exe)
     return 0;
 }
 
-int hs_cli_study_run(const char *dir, int jobs, int jobs_given, int show, int only, int slurm)
+int hs_cli_study_run(const char *dir, int jobs, int jobs_given, int show, const int *only, int n_only, int slurm)
 {
     hs_study s;
     hs_error err = {0};
@@ -138,9 +138,14 @@ int hs_cli_study_run(const char *dir, int jobs, int jobs_given, int show, int on
         fprintf(stderr, "hookswim: %s\n", err.msg);
         return HS_EXIT_INPUT;
     }
-    if (only >= s.n) {
-        fprintf(stderr, "hookswim: study --point %d: the study has points 0 to %d\n", only, s.n - 1);
-        return HS_EXIT_INPUT;
+    unsigned char wanted[HS_STUDY_MAX_POINTS]; /* the points asked for (all without --point) */
+    memset(wanted, !n_only, sizeof wanted);
+    for (int k = 0; k < n_only; k++) {
+        if (only[k] < 0 || only[k] >= s.n) {
+            fprintf(stderr, "hookswim: study --point %d: the study has points 0 to %d\n", only[k], s.n - 1);
+            return HS_EXIT_INPUT;
+        }
+        wanted[only[k]] = 1;
     }
     char exe[1024];
     ssize_t l = readlink("/proc/self/exe", exe, sizeof exe - 1);
@@ -155,7 +160,7 @@ int hs_cli_study_run(const char *dir, int jobs, int jobs_given, int show, int on
     int rank = 0, size = 1;
 #ifdef HS_HAVE_MPI
     /* only under a launcher: a plain run stays a plain process */
-    int mpi = only < 0 && (getenv("OMPI_COMM_WORLD_SIZE") || getenv("PMI_SIZE") || getenv("PMIX_RANK"));
+    int mpi = !n_only && (getenv("OMPI_COMM_WORLD_SIZE") || getenv("PMI_SIZE") || getenv("PMIX_RANK"));
     if (mpi) {
         MPI_Init(NULL, NULL);
         MPI_Comm_rank(MPI_COMM_WORLD, &rank);
@@ -176,7 +181,7 @@ int hs_cli_study_run(const char *dir, int jobs, int jobs_given, int show, int on
         hs_point_status ps = hs_study_point_status(&s, i);
         if (ps.state == HS_POINT_DONE) done++;
         else if (ps.state == HS_POINT_FAILED) failed++;
-        else if ((only < 0 || i == only) && i % size == rank) todo[n_todo++] = i;
+        else if (wanted[i] && i % size == rank) todo[n_todo++] = i;
     }
     child kids[256];
     int running = 0, next = 0, rc = 0, finished_here = 0, forwarded = 0;
@@ -259,21 +264,39 @@ int hs_cli_study_run(const char *dir, int jobs, int jobs_given, int show, int on
     return rc;
 }
 
+/* "K" or "K,K,...": point numbers into p (at most HS_STUDY_MAX_POINTS); their count, or -1 */
+static int parse_points(const char *v, int *p)
+{
+    int n = 0;
+    for (const char *c = v;; c++) {
+        char *end;
+        long k = strtol(c, &end, 10);
+        if (end == c || k < 0 || k >= HS_STUDY_MAX_POINTS || n == HS_STUDY_MAX_POINTS || (*end && *end != ','))
+            return -1;
+        p[n++] = (int)k;
+        if (!*end) return n;
+        c = end;
+    }
+}
+
 int hs_cmd_study(int argc, char **argv)
 {
     const char *dir = NULL;
-    int jobs = (int)sysconf(_SC_NPROCESSORS_ONLN), show = isatty(2), slurm = 0, only = -1, jobs_given = 0;
+    int jobs = (int)sysconf(_SC_NPROCESSORS_ONLN), show = isatty(2), slurm = 0, jobs_given = 0;
+    int only[HS_STUDY_MAX_POINTS], n_only = 0;
     for (int i = 2; i < argc; i++) {
         const char *a = argv[i];
-        if (!strcmp(a, "--jobs") || !strcmp(a, "--point")) {
+        if (!strcmp(a, "--jobs")) {
             char *end;
             long v = i + 1 < argc ? strtol(argv[i + 1], &end, 10) : -1;
-            if (i + 1 >= argc || *end || v < (a[2] == 'j' ? 1 : 0) || v > 4096)
-                return hs_cli_bad(a[2] == 'j' ? "study --jobs: expected a whole number >= 1, got"
-                                              : "study --point: expected a point number, got",
+            if (i + 1 >= argc || *end || v < 1 || v > 4096)
+                return hs_cli_bad("study --jobs: expected a whole number >= 1, got", i + 1 < argc ? argv[i + 1] : "nothing");
+            jobs = (int)v, jobs_given = 1;
+            i++;
+        } else if (!strcmp(a, "--point")) {
+            if (i + 1 >= argc || (n_only = parse_points(argv[i + 1], only)) < 0)
+                return hs_cli_bad("study --point: expected a point number or a comma-separated list of them, got",
                                   i + 1 < argc ? argv[i + 1] : "nothing");
-            if (a[2] == 'j') jobs = (int)v, jobs_given = 1;
-            else only = (int)v;
             i++;
         } else if (!strcmp(a, "--progress")) {
             show = 1;
@@ -287,6 +310,6 @@ int hs_cmd_study(int argc, char **argv)
             return hs_cli_bad("study takes one directory; extra argument", a);
         }
     }
-    if (!dir) return hs_cli_bad("usage: hookswim study DIR [--jobs N] [--point K] [--progress] [--slurm]", NULL);
-    return hs_cli_study_run(dir, jobs, jobs_given, show, only, slurm);
+    if (!dir) return hs_cli_bad("usage: hookswim study DIR [--jobs N] [--point K[,K...]] [--progress] [--slurm]", NULL);
+    return hs_cli_study_run(dir, jobs, jobs_given, show, only, n_only, slurm);
 }

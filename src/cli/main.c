@@ -48,7 +48,7 @@ static const char usage[] =
     "        numbers drawn (.csv), the scenes (NAME_*.ini), a line against the paper\n"
     "        (.txt); --quick: coarse and fast (DIR defaults to figures); --partial:\n"
     "        from the points its study has finished, running none (fig8, fig9)\n"
-    "  study DIR [--jobs N] [--progress] [--point K] [--slurm]\n"
+    "  study DIR [--jobs N] [--progress] [--point K[,K...]] [--slurm]\n"
     "        runs the points of DIR/study.ini (one key varied), N at a time (default:\n"
     "        all cores), skipping finished points and resuming stopped ones;\n"
     "        mpirun -np N hookswim study DIR shares them among MPI ranks; --slurm\n"

@@ -181,7 +181,7 @@ hs_status hs_fig4(fig_ctx *c, hs_error *err)
     char ini[1024];
     fig3_study_ini(c->o->quick, ini, sizeof ini);
     hs_study s;
-    hs_status st = fig_run_study(c, "fig3", ini, &s, err);
+    hs_status st = fig_run_study(c, "fig3", ini, NULL, 0, &s, err);
     if (st) return st;
     const int points[2] = {2, 0}; /* k^H = 1, 0.5 */
     char pngs[4][1200];
@@ -222,10 +222,11 @@ hs_status hs_fig10(fig_ctx *c, hs_error *err)
     int quick = c->o->quick;
     char ini[2048];
     fig_wall_study_ini("fig8", quick, 'A', quick ? fig8_k_quick : fig8_k_full, quick ? 1 : 10, ini, sizeof ini);
-    hs_study s;
-    hs_status st = fig_run_study(c, "fig8", ini, &s, err);
-    if (st) return st;
+    /* the two points drawn, run by themselves if fig8's sweep has not been */
     int points[2] = {quick ? 0 : 2, quick ? 0 : 9}, n_panels = quick ? 1 : 2;
+    hs_study s;
+    hs_status st = fig_run_study(c, "fig8", ini, points, n_panels, &s, err);
+    if (st) return st;
     char pngs[2][1200], line[512] = "";
     for (int k = 0; k < n_panels && !st; k++) {
         hs_movie_sample *smp = NULL;

@@ -15,7 +15,8 @@
 #include <string.h>
 #include <sys/stat.h>
 
-hs_status fig_run_study(fig_ctx *c, const char *stem, const char *ini_text, hs_study *s, hs_error *err)
+hs_status fig_run_study(fig_ctx *c, const char *stem, const char *ini_text, const int *points, int n_points, hs_study *s,
+                        hs_error *err)
 {
     char dir[1100], path[1200];
     snprintf(dir, sizeof dir, "%s/%s%s", c->o->out_dir, stem, c->o->quick ? ".quick.study" : ".study");
@@ -32,8 +33,8 @@ hs_status fig_run_study(fig_ctx *c, const char *stem, const char *ini_text, hs_s
     if (!st) st = hs_study_load(dir, s, err);
     if (st) return st;
     if (!c->o->run_study) return hs_error_set(err, HS_EINPUT, "figure %s: needs a way to run studies", c->name);
-    fig_progress(c, 0.05, "running the study %s (%d points)", dir, s->n);
-    if (c->o->run_study(c->o->user, dir))
+    fig_progress(c, 0.05, "running the study %s (%d of its points)", dir, n_points ? n_points : s->n);
+    if (c->o->run_study(c->o->user, dir, points, n_points))
         return hs_error_set(err, HS_EFAIL, "figure %s: the study %s did not finish (see its index.csv and logs)", c->name,
                             dir);
     return HS_OK;
@@ -94,7 +95,7 @@ hs_status hs_fig3(fig_ctx *c, hs_error *err)
     char ini[1024];
     fig3_study_ini(quick, ini, sizeof ini);
     hs_study s;
-    hs_status st = fig_run_study(c, "fig3", ini, &s, err);
+    hs_status st = fig_run_study(c, "fig3", ini, NULL, 0, &s, err);
     if (st) return st;
     /* the steady angles (dashed lines): k^H = 1, 0.9, ..., 0.5 continued */
     fig_progress(c, 0.8, "steady states for the dashed lines");
@@ -171,7 +172,7 @@ hs_status hs_fig7(fig_ctx *c, hs_error *err)
     const double k1[1] = {1};
     fig_wall_study_ini("fig7", quick, 'A', k1, 1, ini, sizeof ini); /* as fig8's points */
     hs_study s;
-    hs_status st = fig_run_study(c, "fig7", ini, &s, err);
+    hs_status st = fig_run_study(c, "fig7", ini, NULL, 0, &s, err);
     if (st) return st;
     hs_csv tr = {0};
     const char *names[3] = {"t", "h", "psi"};

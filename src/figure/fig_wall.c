@@ -64,7 +64,7 @@ static hs_status near_wall(fig_ctx *c, char shape, const double *ks, int nk, dou
     char ini[2048];
     fig_wall_study_ini(c->name, quick, shape, ks, nk, ini, sizeof ini);
     hs_study s;
-    hs_status st = fig_run_study(c, c->name, ini, &s, err);
+    hs_status st = fig_run_study(c, c->name, ini, NULL, 0, &s, err);
     if (st) return st;
 
     /* the free swimmer's psi* along k^H (the thick curve) */

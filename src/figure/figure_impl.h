@@ -41,8 +41,10 @@ int fig_psi_keep(const struct hs_sweep_point *p, void *user);
 double fig_psi_at(const fig_psi_curve *c, double k);
 
 /* Writes OUT/STEM.study/study.ini (OUT/STEM.quick.study with quick; the points already
- * done there are kept) and runs the study through the caller's run_study. */
-hs_status fig_run_study(fig_ctx *c, const char *stem, const char *ini_text, struct hs_study *s, hs_error *err);
+ * done there are kept) and runs the study through the caller's run_study: the n_points
+ * points[] of it the figure draws, or all when n_points is 0. */
+hs_status fig_run_study(fig_ctx *c, const char *stem, const char *ini_text, const int *points, int n_points,
+                        struct hs_study *s, hs_error *err);
 /* Reads the columns names of point i's trajectory.csv (csv.h's flags); HS_EINPUT naming
  * the point unless it is done (a figure drawn --partial). */
 struct hs_csv;
