@@ -4,7 +4,8 @@
 # uninterrupted run's trajectory byte for byte; after kill -9 the files still parse, at
 # most one checkpoint interval is lost and the resumed run is again identical; a run
 # pointed at the wall ends collided, one pointed away ends escaped; bad --resume input
-# exits 2.  Both hook models.  Usage: run_resume.sh HOOKSWIM
+# exits 2; a continuation may change time.geometry, and its scene says so.  Both hook
+# models.  Usage: run_resume.sh HOOKSWIM
 set -u
 exe=$1
 export OPENBLAS_NUM_THREADS=1
@@ -22,10 +23,20 @@ n=len(L[0].split(','))
 assert all(len(r.split(','))==n for r in L[1:-1])
 print(len(L)-2)" "$1" 2>/dev/null
 }
+rows() { [ -f "$1" ] && echo $(($(wc -l < "$1") - 1)) || echo 0; }
+wait_rows() { # pid, file, rows: until the running pid has written that many rows (at most 5 min)
+    for _ in $(seq 1 1500); do
+        kill -0 "$1" 2>/dev/null || return
+        [ "$(rows "$2")" -ge "$3" ] && return
+        sleep 0.2
+    done
+}
 wall=(--set wall.enabled=1 --set mesh.nodes=300 --set initial.height=1.6 --set initial.angle=5)
 
 for model in rigid kirchhoff; do
-    if [ $model = rigid ]; then dur=1.2; kill_after=3; else dur=0.6; kill_after=6; fi
+    # stopped after about a fifth of the run: by rows written, not by seconds (a loaded
+    # machine may take its time to start)
+    if [ $model = rigid ]; then dur=1.2; kill_rows=25; else dur=0.6; kill_rows=12; fi
     base=(--set hook.model=$model --set time.duration=$dur "${wall[@]}")
     [ $model = kirchhoff ] && base+=(--set initial.hook=steady)
     rm -rf rr_full_$model rr_term_$model rr_kill_$model
@@ -36,7 +47,7 @@ for model in rigid kirchhoff; do
     # SIGTERM part-way
     "$exe" run "${base[@]}" --out rr_term_$model 2>/dev/null &
     pid=$!
-    sleep $kill_after
+    wait_rows $pid rr_term_$model/trajectory.csv $kill_rows
     kill -TERM $pid
     wait $pid
     rc=$?
@@ -69,7 +80,8 @@ for model in rigid kirchhoff; do
     # kill -9 with a checkpoint every second
     "$exe" run "${base[@]}" --set run.checkpoint_every=1 --out rr_kill_$model 2>/dev/null &
     pid=$!
-    sleep $kill_after
+    for _ in $(seq 1 1500); do [ -f rr_kill_$model/checkpoint ] || ! kill -0 $pid 2>/dev/null && break; sleep 0.2; done
+    wait_rows $pid rr_kill_$model/trajectory.csv $(($(rows rr_kill_$model/trajectory.csv) + 3))
     kill -KILL $pid
     wait $pid 2>/dev/null
     n=$(rows_ok rr_kill_$model/trajectory.csv)
@@ -127,5 +139,25 @@ sed -i '/^geometry/d' rr_old/scene.ini
 "$exe" run --resume rr_old --set time.duration=0.04 > /dev/null 2>&1 && grep -q "^geometry = implicit" rr_old/scene.ini &&
     ok "--resume of a run without time.geometry: continued implicit, and its scene says so" ||
     bad "--resume of a run without time.geometry: $(grep geometry rr_old/scene.ini)"
+# a continuation may change the scheme that holds the geometry (not the model): it says so
+# in its scene, later continuations keep the note, and it stays on the straight run's course
+g=(--set mesh.nodes=200 --set initial.hook=steady --set time.geometry=implicit)
+"$exe" run "${g[@]}" --set time.duration=0.04 --out rr_gfull > /dev/null 2>&1
+"$exe" run "${g[@]}" --set time.duration=0.02 --out rr_g > /dev/null 2>&1
+"$exe" run --resume rr_g --set time.duration=0.04 --set time.geometry=corrected > /dev/null 2>&1; rc=$?
+"$exe" run --resume rr_g --set time.duration=0.05 > /dev/null 2>&1
+dev=$(python3 -c "
+import csv,sys
+a=list(csv.reader(open('rr_gfull/trajectory.csv')))[1:]; b=list(csv.reader(open('rr_g/trajectory.csv')))[1:6]
+print(max(abs(float(x)-float(y)) for p,q in zip(a,b) for x,y in zip(p[1:11],q[1:11])) if len(a)==len(b)==5 else 'rows')" 2>&1)
+[ $rc = 0 ] && grep -q "^geometry = corrected" rr_g/scene.ini &&
+    grep -q "^; resumed at t = 0.02 with time.geometry = corrected (it was implicit before)" rr_g/scene.ini &&
+    python3 -c "import sys; sys.exit(not float(sys.argv[1]) < 1e-4)" "$dev" 2>/dev/null &&
+    ok "--resume --set time.geometry=corrected: noted in the scene (kept by the next --resume); pose and psi within $dev of the implicit run" ||
+    bad "--resume with another geometry: exit $rc, deviation $dev, $(grep -E '^geometry|^; resumed' rr_g/scene.ini)"
+cp rr_g/scene.ini rr_g/scene.before
+out=$("$exe" run --resume rr_g --set time.geometry=bogus 2>&1)
+[ $? = 2 ] && echo "$out" | grep -q "time.geometry" && cmp -s rr_g/scene.ini rr_g/scene.before &&
+    ok "--resume --set time.geometry=bogus: exit 2, the scene untouched ($out)" || bad "--resume geometry=bogus: $out"
 echo "$pass passed, $fail failed"
 [ $fail = 0 ]

@@ -291,24 +291,48 @@ static void add_outcome(cJSON *root, const run_log *log)
 
 /* 1 when the scene file at path has a line setting KEY (any section), 0 when not or
  * unreadable (the load then reports it). */
-static int scene_sets_key(const char *path, const char *key)
+/* a continuation that changed the scheme says so in DIR/scene.ini, after the scene */
+#define RESUMED_MARK "; resumed at t = "
+
+/* The value of the first `key = value` line of the scene file at path into val (n bytes);
+ * 1 when there is one. */
+static int scene_key_value(const char *path, const char *key, char *val, size_t n)
 {
     FILE *f = fopen(path, "r");
     if (!f) return 0;
     char line[1024];
     int found = 0;
-    const size_t n = strlen(key);
+    const size_t k = strlen(key);
     while (!found && fgets(line, sizeof line, f)) {
         const char *c = line;
         while (*c == ' ' || *c == '\t') c++;
-        if (!strncmp(c, key, n)) {
-            c += n;
+        if (!strncmp(c, key, k)) {
+            c += k;
             while (*c == ' ' || *c == '\t') c++;
-            found = *c == '=';
+            if ((found = *c == '=')) {
+                c++;
+                while (*c == ' ' || *c == '\t') c++;
+                snprintf(val, n, "%.*s", (int)strcspn(c, " \t\r\n;"), c);
+            }
         }
     }
     fclose(f);
     return found;
+}
+
+/* The "; resumed at" lines of the scene file at path (what earlier continuations changed),
+ * as one string to append to the scene rewritten; "" when none. */
+static char *resume_history(const char *path)
+{
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *out = open_memstream(&buf, &len), *f = fopen(path, "r");
+    char line[1024];
+    while (out && f && fgets(line, sizeof line, f))
+        if (!strncmp(line, RESUMED_MARK, strlen(RESUMED_MARK))) fputs(line, out);
+    if (f) fclose(f);
+    if (out) fclose(out);
+    return buf;
 }
 
 int hs_cmd_run(int argc, char **argv)
@@ -317,27 +341,33 @@ int hs_cmd_run(int argc, char **argv)
     hs_scene sc;
     int rc = hs_cli_parse(argc, argv, HS_OPT_OUT | HS_OPT_PROGRESS | HS_OPT_RESUME, &a);
     if (rc) return rc;
-    char scene_path[4096], ckpt_path[4096];
+    char scene_path[4096], ckpt_path[4096], old_geometry[32] = "implicit", *history = NULL;
+    const char *new_geometry = NULL;
     if (a.resume) {
         if (a.scene) return hs_cli_bad("run --resume DIR continues DIR/scene.ini; no scene file is taken, got", a.scene);
         if (a.out) return hs_cli_bad("run --resume DIR writes into DIR; --out is not taken", NULL);
-        /* a continuation changes only how long it runs, how often it saves and how it would
-         * be drawn; anything else would make it another run (the detector's options come
-         * from the checkpoint) */
-        for (int k = 0; k < a.n_sets; k++)
-            if (strncmp(a.sets[k], "time.duration=", 14) && strncmp(a.sets[k], "run.checkpoint_every=", 21) &&
-                strncmp(a.sets[k], "render.", 7))
-                return hs_cli_bad("run --resume: only time.duration, run.checkpoint_every and render.* may "
-                                  "change; not", a.sets[k]);
+        /* a continuation changes only how long it runs, how often it saves, how it would
+         * be drawn, and how the step holds the geometry (a scheme, not the model: the
+         * schemes agree to about 1e-4, README); anything else would make it another run
+         * (the detector's options come from the checkpoint) */
+        for (int k = 0; k < a.n_sets; k++) {
+            if (!strncmp(a.sets[k], "time.geometry=", 14)) new_geometry = a.sets[k] + 14;
+            else if (strncmp(a.sets[k], "time.duration=", 14) && strncmp(a.sets[k], "run.checkpoint_every=", 21) &&
+                     strncmp(a.sets[k], "render.", 7))
+                return hs_cli_bad("run --resume: only time.duration, run.checkpoint_every, time.geometry and "
+                                  "render.* may change; not", a.sets[k]);
+        }
         snprintf(scene_path, sizeof scene_path, "%s/scene.ini", a.resume);
         snprintf(ckpt_path, sizeof ckpt_path, "%s/checkpoint", a.resume);
         a.scene = scene_path;
         a.out = a.resume;
         /* a run saved before time.geometry existed was fully implicit: it goes on so */
-        if (!scene_sets_key(scene_path, "geometry")) {
+        if (!scene_key_value(scene_path, "geometry", old_geometry, sizeof old_geometry) && !new_geometry) {
             if (a.n_sets == HS_MAX_SETS) return hs_cli_bad("run --resume: too many --set options", NULL);
             a.sets[a.n_sets++] = "time.geometry=implicit";
         }
+        if (new_geometry && !strcmp(new_geometry, old_geometry)) new_geometry = NULL; /* no change */
+        if (!(history = resume_history(scene_path))) return hs_cli_bad("run --resume: out of memory", NULL);
     }
     if ((rc = hs_cli_load(&a, &sc))) return rc;
 #ifndef HS_HAVE_RENDER
@@ -405,6 +435,16 @@ int hs_cmd_run(int argc, char **argv)
     }
 #endif
     char *text = hs_cli_scene_text(&sc);
+    if (text && history) { /* the scene, then what the continuations changed */
+        char line[256] = "";
+        if (new_geometry)
+            snprintf(line, sizeof line, RESUMED_MARK "%.17g with time.geometry = %s (it was %s before)\n", ck.state.t,
+                     new_geometry, old_geometry);
+        char *all = malloc(strlen(text) + strlen(history) + strlen(line) + 1);
+        if (all) sprintf(all, "%s%s%s", text, history, line);
+        free(text);
+        text = all;
+    }
     if (!text || hs_cli_write_file(dir, "scene.ini", text)) {
         free(text);
         fprintf(stderr, "hookswim: cannot write %s/scene.ini\n", dir);
@@ -621,6 +661,7 @@ int hs_cmd_run(int argc, char **argv)
     if (rc == 0 && stop_requested) rc = 128 + stop_requested; /* 130 after SIGINT, 143 after SIGTERM */
 end:
     if (csv) fclose(csv);
+    free(history);
     hs_checkpoint_clear(&ck);
 #ifdef HS_HAVE_RENDER
     hs_movie_close(movie, 0, NULL); /* only on the early failures: NULL after a run */
