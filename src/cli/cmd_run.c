@@ -438,7 +438,7 @@ int hs_cmd_run(int argc, char **argv)
     if (text && history) { /* the scene, then what the continuations changed */
         char line[256] = "";
         if (new_geometry)
-            snprintf(line, sizeof line, RESUMED_MARK "%.17g with time.geometry = %s (it was %s before)\n", ck.state.t,
+            snprintf(line, sizeof line, RESUMED_MARK "%.10g with time.geometry = %s (it was %s before)\n", ck.state.t,
                      new_geometry, old_geometry);
         char *all = malloc(strlen(text) + strlen(history) + strlen(line) + 1);
         if (all) sprintf(all, "%s%s%s", text, history, line);
