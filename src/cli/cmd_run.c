@@ -289,13 +289,11 @@ static void add_outcome(cJSON *root, const run_log *log)
 }
 
 
-/* 1 when the scene file at path has a line setting KEY (any section), 0 when not or
- * unreadable (the load then reports it). */
 /* a continuation that changed the scheme says so in DIR/scene.ini, after the scene */
 #define RESUMED_MARK "; resumed at t = "
 
-/* The value of the first `key = value` line of the scene file at path into val (n bytes);
- * 1 when there is one. */
+/* The value of the first line setting key (any section) of the scene file at path into val
+ * (n bytes): 1 when there is one, 0 when not or unreadable (the load then reports it). */
 static int scene_key_value(const char *path, const char *key, char *val, size_t n)
 {
     FILE *f = fopen(path, "r");
