@@ -1,7 +1,8 @@
 #!/bin/bash
 # The figures in --quick form: each writes a PNG of the expected size, its SVG, the CSV of
 # the numbers drawn and the resolved scenes; a scene reproduces its CSV row; a bad name
-# or output directory exits 2; --partial redraws a study without running it.  Usage:
+# or output directory exits 2; --partial redraws a study without running it; a damaged
+# cache of the free-space psi* curve is recomputed.  Usage:
 # figure_quick.sh HOOKSWIM
 set -u
 exe=$1
@@ -15,7 +16,7 @@ png_size() { python3 -c "import struct,sys;d=open(sys.argv[1],'rb').read(24);ass
 
 # name:PNG size:resolved scenes:least CSV rows (the pictures' CSVs are small)
 for spec in fig1:800x500:1:1 fig2:1600x500:2:2 fig3:1500x480:3:3 fig4:1600x1000:2:0 fig5:1500x520:2:3 \
-            fig6:1000x700:1:3 fig7:1200x480:1:3 fig8:1200x500:1:1 fig9:1200x500:1:1 fig10:800x500:0:0; do
+            fig6:1000x700:1:3 fig7:1200x480:1:3 fig8:1200x500:1:1 fig9:1200x500:1:1 fig10:800x500:1:5; do
   IFS=: read -r name size nscenes minrows <<< "$spec"
   if ! out=$("$exe" figure "$name" --quick --out "$dir" 2>&1); then bad "$name --quick: $out"; continue; fi
   echo "$out"
@@ -42,6 +43,11 @@ python3 -c "import sys;a,b=float(sys.argv[1]),float(sys.argv[2]);sys.exit(abs(a-
 cp "$dir/fig8.csv" "$dir/fig8.before.csv"
 "$exe" figure fig8 --quick --partial --out "$dir" > /dev/null 2>&1 && cmp -s "$dir/fig8.csv" "$dir/fig8.before.csv" \
   && ok "fig8 --partial redraws the finished study: the same CSV" || bad "fig8 --partial: CSV changed or failed"
+# the free-space psi* curve is kept in fig8_free.csv and reused; a damaged one is swept again
+head -c 40 "$dir/fig8_free.csv" > "$dir/fig8_free.broken" && cp "$dir/fig8_free.broken" "$dir/fig8_free.csv"
+"$exe" figure fig8 --quick --partial --out "$dir" > /dev/null 2>&1 && cmp -s "$dir/fig8.csv" "$dir/fig8.before.csv" &&
+  [ "$(wc -l < "$dir/fig8_free.csv")" -ge 3 ] && ok "a damaged fig8_free.csv is swept again: the same CSV" ||
+  bad "fig8 with a damaged fig8_free.csv: $(head -3 "$dir/fig8_free.csv")"
 mkdir "$dir/empty"
 msg=$("$exe" figure fig9 --quick --partial --out "$dir/empty" 2>&1); rc=$?
 [ $rc -eq 2 ] && grep -q "no study to draw from" <<< "$msg" && [ ! -e "$dir/empty/fig9.quick.study" ] \

@@ -22,7 +22,7 @@ typedef enum hs_plot_style {
 typedef struct hs_plot_series {
     const double *x, *y;
     int n;
-    const char *label;   /* legend entry; NULL or "": none */
+    const char *label;   /* legend entry; NULL or "": none (nor when no point is finite) */
     hs_plot_style style;
     int colour;          /* palette index 0..7 (blue, vermillion, green, orange, purple, sky,
                           * black, yellow); -1: the series' place in the panel */

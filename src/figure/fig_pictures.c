@@ -227,12 +227,19 @@ hs_status hs_fig10(fig_ctx *c, hs_error *err)
     hs_study s;
     hs_status st = fig_run_study(c, "fig8", ini, points, n_panels, &s, err);
     if (st) return st;
-    char pngs[2][1200], line[512] = "";
+    char pngs[2][1200], line[512] = "", *csv = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&csv, &len); /* the paths drawn */
+    if (!f) return hs_error_set(err, HS_ENOMEM, "fig10: out of memory");
+    fprintf(f, "panel,k_H,t,x,y,z\n");
     for (int k = 0; k < n_panels && !st; k++) {
         hs_movie_sample *smp = NULL;
         long n = 0;
         hs_scene sc;
         if ((st = point_samples(c, &s, points[k], &smp, &n, err))) break;
+        for (long i = 0; i < n; i++)
+            fprintf(f, "%d,%g,%.10g,%.10g,%.10g,%.10g\n", k, s.values[points[k]], smp[i].t, smp[i].x[0], smp[i].x[1],
+                    smp[i].x[2]);
         st = hs_study_point_scene(&s, points[k], &sc, err);
         char suffix[32];
         snprintf(suffix, sizeof suffix, "_panel%d.png", k);
@@ -244,13 +251,19 @@ hs_status hs_fig10(fig_ctx *c, hs_error *err)
             hs_camera view = orbit_view(smp, n, 0.6 * fmax(2 * a, sc.swimmer.hook_length + sc.swimmer.flag_length));
             st = still(&sc, smp, n, t, pngs[k], HS_CAMERA_FIXED, &view, 0, fmax(t / 40, 0.01), err);
         }
+        if (!st) {
+            snprintf(suffix, sizeof suffix, "_kH%g.ini", s.values[points[k]]);
+            st = fig_write_scene(c, suffix, &sc, "fig10: a point of fig8's study", err);
+        }
         hs_point_status ps = hs_study_point_status(&s, points[k]);
         snprintf(line + strlen(line), sizeof line - strlen(line), "%sk^H = %g: %s at t = %.3g, orbit radius %.3g",
                  k ? "; " : "", s.values[points[k]], ps.outcome[0] ? ps.outcome : "no verdict", t, ps.orbit_radius);
         free(smp);
     }
+    fclose(f);
     if (!st) st = compose(c, pngs, n_panels, n_panels, err);
-    if (!st) st = fig_write_text(c, ".csv", "see fig8.csv and the points' trajectory.csv in fig8.study\n", err);
+    if (!st) st = fig_write_text(c, ".csv", csv, err);
+    free(csv);
     if (!st)
         snprintf(c->r->summary, sizeof c->r->summary, "%s (paper: both accumulate, the k^H = 2 orbit much smaller)", line);
     return st;

@@ -56,6 +56,52 @@ static hs_status last_tau(const fig_ctx *c, const hs_study *s, int i, double *hm
     return HS_OK;
 }
 
+/* The free swimmer's steady psi* of shape `shape` along k^H from 1 down to kmin and up to
+ * kmax by step, at that many mesh nodes: read from OUT/NAME_free.csv when an earlier drawing
+ * left it for the same sweep (its first line says which), else swept and saved there. */
+static hs_status free_curve(fig_ctx *c, char shape, int nodes, double step, double kmin, double kmax,
+                            fig_psi_curve *fp, hs_error *err)
+{
+    char sig[256], path[1200], line[256];
+    snprintf(sig, sizeof sig, "# free-space psi*: shape %c, %d nodes, k^H from 1 to %.9g and %.9g by %.9g\n", shape,
+             nodes, kmin, kmax, step);
+    fig_path(c, "_free.csv", path, sizeof path);
+    FILE *f = fopen(path, "r");
+    if (f) {
+        int ok = fgets(line, sizeof line, f) && !strcmp(line, sig) && fgets(line, sizeof line, f) &&
+                 !strcmp(line, "k_H,psi_star\n");
+        fp->n = 0;
+        while (ok && fp->n < 64 && fgets(line, sizeof line, f)) {
+            double k, psi;
+            ok = sscanf(line, "%lf,%lf", &k, &psi) == 2 && isfinite(psi) && (fp->n == 0 || k > fp->k[fp->n - 1]);
+            if (ok) fp->k[fp->n] = k, fp->psi[fp->n++] = psi;
+        }
+        fclose(f);
+        if (ok && fp->n > 0) return HS_OK;
+        *fp = (fig_psi_curve){0}; /* another sweep's, or damaged: sweep again */
+    }
+    fig_progress(c, 0.85, "free-space steady states");
+    char shape_set[32], mesh[32];
+    snprintf(shape_set, sizeof shape_set, "swimmer.shape=%c", shape);
+    snprintf(mesh, sizeof mesh, "mesh.nodes=%d", nodes);
+    const char *sets[2] = {shape_set, mesh};
+    hs_sweep_spec down = {.sets = sets, .n_sets = 2, .key = "hook.stiffness", .start = 1, .stop = fmin(1, kmin), .step = -step};
+    hs_sweep_spec up = {.sets = sets, .n_sets = 2, .key = "hook.stiffness", .start = 1 + step, .stop = kmax, .step = step};
+    hs_status st = hs_sweep_steady(&down, fig_psi_keep, fp, err);
+    if (!st && kmax >= 1 + step) st = hs_sweep_steady(&up, fig_psi_keep, fp, err);
+    char *text = NULL;
+    size_t len = 0;
+    FILE *m = st ? NULL : open_memstream(&text, &len);
+    if (st || !m) return st ? st : hs_error_set(err, HS_ENOMEM, "%s: out of memory", c->name);
+    fputs(sig, m);
+    fputs("k_H,psi_star\n", m);
+    for (int i = 0; i < fp->n; i++) fprintf(m, "%.9g,%.17g\n", fp->k[i], fp->psi[i]);
+    fclose(m);
+    st = fig_write_text(c, "_free.csv", text, err);
+    free(text);
+    return st;
+}
+
 /* The near-wall study of shape `shape` at the stiffnesses ks, and its figure. */
 static hs_status near_wall(fig_ctx *c, char shape, const double *ks, int nk, double h_paper, const char *paper,
                            hs_error *err)
@@ -68,19 +114,10 @@ static hs_status near_wall(fig_ctx *c, char shape, const double *ks, int nk, dou
     if (st) return st;
 
     /* the free swimmer's psi* along k^H (the thick curve) */
-    fig_progress(c, 0.85, "free-space steady states");
     fig_psi_curve fp = {0};
-    char shape_set[32], mesh[32];
-    snprintf(shape_set, sizeof shape_set, "swimmer.shape=%c", shape);
-    snprintf(mesh, sizeof mesh, "mesh.nodes=%d", quick ? 200 : 550);
-    const char *sets[2] = {shape_set, mesh};
     double kmin = ks[0], kmax = ks[0];
     for (int i = 1; i < nk; i++) kmin = fmin(kmin, ks[i]), kmax = fmax(kmax, ks[i]);
-    double step = quick ? 0.5 : 0.05;
-    hs_sweep_spec down = {.sets = sets, .n_sets = 2, .key = "hook.stiffness", .start = 1, .stop = fmin(1, kmin), .step = -step};
-    hs_sweep_spec up = {.sets = sets, .n_sets = 2, .key = "hook.stiffness", .start = 1 + step, .stop = kmax, .step = step};
-    if ((st = hs_sweep_steady(&down, fig_psi_keep, &fp, err))) return st;
-    if (kmax >= 1 + step && (st = hs_sweep_steady(&up, fig_psi_keep, &fp, err))) return st;
+    if ((st = free_curve(c, shape, quick ? 200 : 550, quick ? 0.5 : 0.05, kmin, kmax, &fp, err))) return st;
 
     /* accumulating points: the statistics of their orbit; the others (collided, escaped,
      * undecided): over their last tau-bar, drawn apart (the paper draws only orbits) */

@@ -106,6 +106,14 @@ static void points(const hs_plot_series *s, double text_scale)
     plschr(0, text_scale);
 }
 
+/* whether the series has a point to draw (a series of NaNs gets no legend entry) */
+static int any_finite(const hs_plot_series *s)
+{
+    for (int i = 0; i < s->n; i++)
+        if (isfinite(s->x[i]) && isfinite(s->y[i])) return 1;
+    return 0;
+}
+
 static void panel(const hs_plot_panel *p, double text_scale)
 {
     double x0, x1, y0, y1;
@@ -153,7 +161,7 @@ static void panel(const hs_plot_panel *p, double text_scale)
         if (s->style != HS_PLOT_POINTS) line_runs(s);
         pllsty(1);
         if (s->style != HS_PLOT_LINE) points(s, text_scale);
-        if (s->label && *s->label && nl < 64) {
+        if (s->label && *s->label && nl < 64 && any_finite(s)) {
             opt[nl] = (s->style != HS_PLOT_POINTS ? PL_LEGEND_LINE : 0) | (s->style != HS_PLOT_LINE ? PL_LEGEND_SYMBOL : 0);
             tcol[nl] = COL_FG, lcol[nl] = c, scol[nl] = c;
             lsty[nl] = s->dashed ? 2 : 1;
