@@ -188,9 +188,11 @@ static hs_status near_wall(fig_ctx *c, char shape, const double *ks, int nk, dou
                             {k, lhmin, n, "h min, last τ̄", HS_PLOT_POINTS, 5, 0},
                             {k, lhmax, n, "h max, last τ̄", HS_PLOT_POINTS, 3, 0},
                             {k, lgmin, n, "least gap, last τ̄", HS_PLOT_POINTS, 4, 0}};
-    /* both panels over the whole sweep, whatever has been computed (--partial), and tall
-     * enough that the legend sits above the data */
-    double x0 = kmin < kmax ? kmin : NAN, x1 = kmin < kmax ? kmax : NAN, ya = 0, yb = h_paper;
+    /* both panels over the whole sweep and a little beyond (the end points whole),
+     * whatever has been computed (--partial), and tall enough that the legend sits above
+     * the data */
+    double pad = 0.03 * (kmax - kmin);
+    double x0 = kmin < kmax ? kmin - pad : NAN, x1 = kmin < kmax ? kmax + pad : NAN, ya = 0, yb = h_paper;
     for (int j = 0; j < fp.n; j++) ya = fmax(ya, fp.psi[j]);
     for (int j = 0; j < n; j++) {
         const double va[4] = {pmin[j], pmax[j], lpmin[j], lpmax[j]}, vb[4] = {hmin[j], hmax[j], lhmin[j], lhmax[j]};
