@@ -59,6 +59,27 @@ for model in rigid kirchhoff; do
     else
         bad "$model: SIGTERM: exit $rc, status '$st', rows '$n'"
     fi
+    if [ $model = kirchhoff ]; then
+        # a checkpoint written before the stepper kept its history for the cubic
+        # extrapolation (no mem_n_hist, mem_zprev2, mem_zprev3) resumes with none: the
+        # next three placings start from the linear one, and the run stays on the straight
+        # run's course to about the Newton tolerance (1e-5 of the hook's scale)
+        rm -rf rr_oldck && cp -r rr_term_$model rr_oldck
+        nh=$(grep -c "^mem_n_hist 3$" rr_oldck/checkpoint)
+        sed -i '/^mem_n_hist\|^mem_zprev2\|^mem_zprev3/d' rr_oldck/checkpoint
+        "$exe" run --resume rr_oldck 2>/dev/null; rc=$?
+        dev=$(python3 -c "
+import csv,sys
+a=list(csv.reader(open(sys.argv[1]))); b=list(csv.reader(open(sys.argv[2])))
+assert len(a)==len(b) and a[0]==b[0]
+print('%.1e' % max(abs(float(x)-float(y)) for i,(x,y) in enumerate(zip(a[-1],b[-1])) if a[0][i] in ('x','y','z','eB_x','eB_y','eB_z','psi','h')))" \
+            rr_full_$model/trajectory.csv rr_oldck/trajectory.csv 2>/dev/null)
+        if [ $rc = 0 ] && [ "$nh" = 1 ] && [ -n "$dev" ] && python3 -c "import sys; sys.exit(not float(sys.argv[1]) < 1e-4)" "$dev"; then
+            ok "$model: a checkpoint without the extrapolation's history resumes, within $dev of the straight run at its end"
+        else
+            bad "$model: resume of a checkpoint without the history: exit $rc, history in the original '$nh', deviation '$dev'"
+        fi
+    fi
     "$exe" run --resume rr_term_$model 2>/dev/null
     if cmp -s rr_full_$model/trajectory.csv rr_term_$model/trajectory.csv; then
         ok "$model: resumed after SIGTERM = uninterrupted, byte for byte ($(rows_ok rr_term_$model/trajectory.csv) rows)"

@@ -4,6 +4,7 @@
  * swimmer is (which checks the lab-to-body turn of the image part); the gap is the
  * spheroid's exact lowest point when the flagellum is higher. */
 #include "hookswim/dynamics.h"
+#include "hookswim/steady.h"
 #include "hookswim/stepper.h"
 #include "hookswim/vec3.h"
 #include "test_util.h"
@@ -268,6 +269,46 @@ int main(void)
     hs_test(order > 1.8, "near the wall the stepper is second order: errors %.2e, %.2e, %.2e, observed order %.2f",
             errs[0], errs[1], errs[2], order);
 
+    /* 6. the elastic hook above the wall, corrected geometry (the default), from its free
+     * steady hook at h = 1.2: once four states lie one step apart the first placing is
+     * the cubic extrapolation, close enough that a second placing settles the step (with
+     * the linear one it took three) */
+    hs_swimmer_params pk = p;
+    pk.hook_model = HS_HOOK_KIRCHHOFF;
+    hs_swimmer *sk = NULL;
+    hs_dynamics *kf = NULL, *kw = NULL;
+    hs_steady ss;
+    hs_steady_opts sso = hs_steady_opts_default();
+    const hs_hook_state guess = hs_steady_default_guess();
+    if (hs_swimmer_create(&pk, &sk, &err) || hs_dynamics_create(sk, &o, &kf, &err) ||
+        hs_dynamics_create(sk, &ow, &kw, &err) || hs_steady_solve(kf, &guess, &sso, &ss, &err)) {
+        printf("error: %s\n", err.msg);
+        return 1;
+    }
+    {
+        double Q0[9];
+        const double x0[3] = {0, 0, 1.2};
+        orientation(0, 0, Q0);
+        hs_state st;
+        hs_stepper_opts so = hs_stepper_opts_default();
+        so.dt = 0.005;
+        so.duration = 0.05;
+        long r0, r1, f0, f1;
+        hs_status ks = hs_state_init(kw, x0, Q0, &ss.h, &st, &err);
+        if (!ks) ks = hs_run(kw, &st, &so, NULL, NULL, &err);
+        f0 = hs_dynamics_solver_counts(kw, &r0);
+        int steps0 = st.step;
+        so.duration = 0.15;
+        if (!ks) ks = hs_run(kw, &st, &so, NULL, NULL, &err);
+        f1 = hs_dynamics_solver_counts(kw, &r1);
+        double per = (double)(f1 - f0) / (st.step - steps0);
+        hs_test(!ks && per <= 2.3,
+                "elastic hook above the wall: %.2f placings per step over steps %d-%d (3 before the cubic "
+                "extrapolation) (%s)", per, steps0, st.step, ks ? err.msg : "ok");
+    }
+    hs_dynamics_free(kf);
+    hs_dynamics_free(kw);
+    hs_swimmer_free(sk);
     hs_dynamics_free(free_d);
     hs_dynamics_free(wall_d);
     hs_swimmer_free(s);

@@ -41,6 +41,9 @@ typedef struct hs_stepper_memory {
     int have_prev;      /* zprev, dtprev hold the step before (BDF2, extrapolation) */
     double zprev[5];
     double dtprev;
+    int n_hist;         /* how many of zprev, zprev2, zprev3 lie dtprev apart (0-3): the
+                         * cubic extrapolation that places the flagellum first */
+    double zprev2[5], zprev3[5]; /* the hook state two and three steps back */
     double h;           /* the step size to try next (0: the options' dt) */
     int have_vprev;     /* u_prev, W_prev hold the velocities one step back */
     double u_prev[3];   /* lab-frame velocity of x^B one step back */
@@ -87,11 +90,15 @@ typedef enum hs_scheme { HS_SCHEME_BDF2 = 0, HS_SCHEME_EULER, HS_SCHEME_BACKWARD
  * single-layer matrix); for a bend of the hook the geometry's share is large (about 40 %,
  * test_held_geometry).
  * HS_GEOMETRY_CORRECTED (default): the flagellum is placed at the predicted hook state
- * (the extrapolation that starts Newton) and the geometry held there
- * (hs_dynamics_hold_geometry) while Newton solves the rod implicitly, a 12 x 12 system per
- * evaluation; then placed again at Newton's answer and Newton run again, until the next
- * placing would move the answer by less than the Newton tolerance (the placings contract
- * by about 10 each at dt = 0.005; at most 4, typically 3 near a wall).  That converges to
+ * (the extrapolation that starts Newton: cubic in the last four states when they lie one
+ * step apart, linear otherwise) and the geometry held there (hs_dynamics_hold_geometry)
+ * while Newton solves the rod implicitly, a 12 x 12 system per evaluation; then placed
+ * again at Newton's answer and Newton run again, until the next placing would move the
+ * answer by less than the Newton tolerance (the placings contract by about 10 each at
+ * dt = 0.005; at most 4, typically 2 near a wall: the cubic extrapolation lands within
+ * 1.5e-4 of the answer where the linear one was 2.4e-3 off, and needed 3).  The wall's
+ * image part is placed at the linear extrapolation whatever the placings do: it is part
+ * of the scheme, and the placings only solve it.  That converges to
  * the implicit scheme's answer: above the wall (k^H = 1, 548 nodes, dt = 0.005) the two
  * agree to 1.5e-4 in h and 2.8e-4 in psi over 3 tau, 14-60 times below the step's own
  * error, at half the cost (two placings: a drift of 3e-3 in h by t = 3).

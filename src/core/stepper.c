@@ -149,9 +149,14 @@ static hs_status run_steps(hs_dynamics *d, hs_state *s, const hs_stepper_opts *o
          * held at its explicit prediction during the iteration: the rates depend on it
          * only through the discretised body's small departure from axial symmetry (and,
          * near a wall, through the flagellum's phase, set with the pose below). */
-        memcpy(z, z0, sizeof z);
+        double zl[5]; /* the linear extrapolation: where the wall's image part is placed */
+        memcpy(zl, z0, sizeof zl);
         if (M->have_prev) /* on the slow manifold the hook state is smooth: extrapolate */
-            for (int k = 0; k < 5; k++) z[k] = z0[k] + (z0[k] - M->zprev[k]) * dt / M->dtprev;
+            for (int k = 0; k < 5; k++) zl[k] = z0[k] + (z0[k] - M->zprev[k]) * dt / M->dtprev;
+        memcpy(z, zl, sizeof z);
+        if (M->have_prev && M->n_hist == 3 && fabs(M->dtprev - dt) <= 1e-12 * dt)
+            for (int k = 0; k < 5; k++) /* four states one step apart: cubic */
+                z[k] = 4 * z0[k] - 6 * M->zprev[k] + 4 * M->zprev2[k] - M->zprev3[k];
         const double phi = s->h.phi + dt * s->r.omega_M;
         const int mode = o->scheme == HS_SCHEME_EULER      ? STEP_PAPER
                          : o->scheme == HS_SCHEME_BACKWARD ? STEP_EULER
@@ -160,7 +165,7 @@ static hs_status run_steps(hs_dynamics *d, hs_state *s, const hs_stepper_opts *o
         if (hs_dynamics_wall(d)) { /* the image part at the predicted end of the step */
             double xp[3], Qp[9];
             predict_pose(s, dt, xp, Qp);
-            const hs_hook_state hp = {{z[0], z[1], z[2]}, {z[3], z[4], -tau}, phi};
+            const hs_hook_state hp = {{zl[0], zl[1], zl[2]}, {zl[3], zl[4], -tau}, phi};
             hs_status st = hs_dynamics_set_wall_pose(d, xp, Qp, &hp, err);
             if (st == HS_EWALL && dt > 1e-3 * o->dt) { /* predicted through the wall: a shorter step */
                 M->have_prev = 0;
@@ -266,12 +271,14 @@ static hs_status run_steps(hs_dynamics *d, hs_state *s, const hs_stepper_opts *o
             if (held) {
                 /* off: how far from the answer the geometry was placed (at a steady state the
                  * prediction is the answer: one placing); the placings contract (by about 10 per
-                 * placing at dt = 0.005), so from the third on the next answer would move by about
-                 * off^2 / off_before: stop when that, or off itself, is below the tolerance */
+                 * placing at dt = 0.005), by off / off_before as measured from the second placing
+                 * on (it moved the geometry by off_before), so the next answer would move by
+                 * about off^2 / off_before: stop when that, or off itself, is below the
+                 * tolerance */
                 hs_dynamics_scales(d, z, sc);
                 double off = 0;
                 for (int k = 0; k < 5; k++) off = fmax(off, fabs(z[k] - zg[k]) / sc[k]);
-                if (off < o->tol || (pass > 1 && off * off < o->tol * off_before)) break;
+                if (off < o->tol || (pass > 0 && off * off < o->tol * off_before)) break;
                 off_before = off;
             }
         }
@@ -302,6 +309,12 @@ static hs_status run_steps(hs_dynamics *d, hs_state *s, const hs_stepper_opts *o
         hs_m3_apply(u1, Qn, r.U);
         for (int a = 0; a < 3; a++) s->x[a] += 0.5 * dt * (u0[a] + u1[a]);
         memcpy(s->Q, Qn, sizeof Qn);
+        if (M->have_prev && fabs(M->dtprev - dt) <= 1e-12 * dt) { /* one more state dt apart */
+            memcpy(M->zprev3, M->zprev2, sizeof M->zprev3);
+            memcpy(M->zprev2, M->zprev, sizeof M->zprev2);
+            M->n_hist = M->n_hist < 3 ? M->n_hist + 1 : 3;
+        } else
+            M->n_hist = 1;
         memcpy(M->zprev, z0, sizeof M->zprev);
         M->dtprev = dt;
         M->have_prev = 1;

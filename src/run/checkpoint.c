@@ -13,16 +13,22 @@
 #define MAGIC "hookswim-checkpoint"
 #define VERSION 1
 
-/* The records of hs_state: name, offset, count, and whether the values are ints. */
+/* The records of hs_state: name, offset, count, whether the values are ints, and whether
+ * a checkpoint may lack it (a record added later; then it reads as zero). */
 typedef struct field {
     const char *name;
     size_t off;
     int n;
     int is_int;
+    int optional;
 } field;
 
-#define D(name, member, n) {name, offsetof(hs_state, member), n, 0}
-#define I(name, member) {name, offsetof(hs_state, member), 1, 1}
+#define D(name, member, n) {name, offsetof(hs_state, member), n, 0, 0}
+#define I(name, member) {name, offsetof(hs_state, member), 1, 1, 0}
+/* the stepper's history for its cubic extrapolation: checkpoints written before it
+ * existed resume with none (linear extrapolation for the next three steps) */
+#define D_OPT(name, member, n) {name, offsetof(hs_state, member), n, 0, 1}
+#define I_OPT(name, member) {name, offsetof(hs_state, member), 1, 1, 1}
 static const field fields[] = {
     D("t", t, 1), D("x", x, 3), D("Q", Q, 9),
     D("hook_n", h.n, 3), D("hook_m", h.m, 3), D("hook_phi", h.phi, 1),
@@ -37,9 +43,12 @@ static const field fields[] = {
     D("mem_zprev", mem.zprev, 5), D("mem_dtprev", mem.dtprev, 1), D("mem_h", mem.h, 1),
     I("mem_have_vprev", mem.have_vprev), D("mem_u_prev", mem.u_prev, 3),
     D("mem_W_prev", mem.W_prev, 3), D("mem_dt_vprev", mem.dt_vprev, 1),
+    I_OPT("mem_n_hist", mem.n_hist), D_OPT("mem_zprev2", mem.zprev2, 5), D_OPT("mem_zprev3", mem.zprev3, 5),
 };
 #undef D
 #undef I
+#undef D_OPT
+#undef I_OPT
 #define N_FIELDS ((int)(sizeof fields / sizeof fields[0]))
 
 static void put(FILE *f, const char *name, const double *v, int n)
@@ -125,6 +134,7 @@ static const char *implausible(const hs_state *s)
     const hs_stepper_memory *M = &s->mem;
     if ((unsigned)M->have_jacobian > 1 || (unsigned)M->have_prev > 1 || (unsigned)M->have_vprev > 1)
         return "mem_have_* (not 0 or 1)";
+    if ((unsigned)M->n_hist > 3) return "mem_n_hist (not 0 to 3)";
     if ((M->have_prev && !(M->dtprev > 0)) || (M->have_vprev && !(M->dt_vprev > 0)) || M->h < 0)
         return "mem_dtprev, mem_dt_vprev or mem_h (not positive)";
     if (s->step < 0 || s->t < 0) return "step or t (negative)";
@@ -247,7 +257,7 @@ hs_status hs_checkpoint_read(const char *path, hs_checkpoint *c, hs_error *err)
         goto end;
     }
     for (int i = 0; i < N_FIELDS; i++)
-        if (!seen[i]) {
+        if (!seen[i] && !fields[i].optional) {
             st = hs_error_set(err, HS_EINPUT, "%s: record '%s' missing", path, fields[i].name);
             goto end;
         }

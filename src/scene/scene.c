@@ -87,8 +87,8 @@ static const key keys[] = {
     {"time.geometry", K_ENUM, offsetof(hs_scene, time.geometry), 0, 0, 0, "corrected|predicted|implicit", "-",
      "where a step of the elastic hook places the flagellum (the rates depend on it): corrected "
      "(at the extrapolated hook state while Newton solves the rod, then again at Newton's answer "
-     "until that settles, typically 3 placings a step: the implicit answer to Newton's tolerance "
-     "at about half the cost), predicted (the first placing only: faster, several times the "
+     "until that settles, typically 2 placings a step: the implicit answer to Newton's tolerance "
+     "at about a third of the cost), predicted (the first placing only: faster, several times the "
      "time-stepping error) or implicit (at every Newton iterate: the full system each time; runs "
      "made before this key existed used it, and --resume keeps it for them)"},
     {"initial.hook", K_ENUM, offsetof(hs_scene, initial.hook), 0, 0, 0, "straight|steady|given", "-",
