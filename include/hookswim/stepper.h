@@ -100,8 +100,9 @@ typedef enum hs_scheme { HS_SCHEME_BDF2 = 0, HS_SCHEME_EULER, HS_SCHEME_BACKWARD
  * image part is placed at the linear extrapolation whatever the placings do: it is part
  * of the scheme, and the placings only solve it.  That converges to
  * the implicit scheme's answer: above the wall (k^H = 1, 548 nodes, dt = 0.005) the two
- * agree to 1.5e-4 in h and 2.8e-4 in psi over 3 tau, 14-60 times below the step's own
- * error, at half the cost (two placings: a drift of 3e-3 in h by t = 3).
+ * agree to 1.7e-4 in h and 6.7e-4 in psi over 3 tau (1.5e-4 and 2.8e-4 with the linear
+ * first placing), 12-30 times below the step's own error, at 0.4 of the cost (two
+ * placings of the linear extrapolation, fixed: a drift of 3e-3 in h by t = 3).
  * HS_GEOMETRY_PREDICTED: the first placing only, one factorisation per step: the geometry
  * is explicit; second order, but it departs from the implicit answer by 3-10 times the
  * step's own error (the slow bend's damping is off by about 10 % at dt = 0.01), for quick
