@@ -143,6 +143,8 @@ static hs_status run_steps(hs_dynamics *d, hs_state *s, const hs_stepper_opts *o
         else if (o->duration - s->t - dt < 0.01 * dt)
             dt = o->duration - s->t; /* no sliver at the end */
         const double z0[5] = {s->h.n[0], s->h.n[1], s->h.n[2], s->h.m[0], s->h.m[1]};
+        /* the step before was this long: BDF2 applies, and the history goes on */
+        const int same_dt = M->have_prev && fabs(M->dtprev - dt) <= 1e-12 * dt;
         double f0[5], z[5], f[5], G[5], sc[5];
         rates5(&s->r, f0);
         /* Newton from z0 (an explicit predictor is unstable for the stiff hook).  phi is
@@ -154,13 +156,13 @@ static hs_status run_steps(hs_dynamics *d, hs_state *s, const hs_stepper_opts *o
         if (M->have_prev) /* on the slow manifold the hook state is smooth: extrapolate */
             for (int k = 0; k < 5; k++) zl[k] = z0[k] + (z0[k] - M->zprev[k]) * dt / M->dtprev;
         memcpy(z, zl, sizeof z);
-        if (M->have_prev && M->n_hist == 3 && fabs(M->dtprev - dt) <= 1e-12 * dt)
+        if (same_dt && M->n_hist == 3)
             for (int k = 0; k < 5; k++) /* four states one step apart: cubic */
                 z[k] = 4 * z0[k] - 6 * M->zprev[k] + 4 * M->zprev2[k] - M->zprev3[k];
         const double phi = s->h.phi + dt * s->r.omega_M;
         const int mode = o->scheme == HS_SCHEME_EULER      ? STEP_PAPER
                          : o->scheme == HS_SCHEME_BACKWARD ? STEP_EULER
-                         : (M->have_prev && fabs(M->dtprev - dt) <= 1e-12 * dt) ? STEP_BDF2 : STEP_EULER;
+                         : same_dt ? STEP_BDF2 : STEP_EULER;
         hs_dynamics_renew_solver(d); /* each step factorises once, whatever came before */
         if (hs_dynamics_wall(d)) { /* the image part at the predicted end of the step */
             double xp[3], Qp[9];
@@ -309,7 +311,7 @@ static hs_status run_steps(hs_dynamics *d, hs_state *s, const hs_stepper_opts *o
         hs_m3_apply(u1, Qn, r.U);
         for (int a = 0; a < 3; a++) s->x[a] += 0.5 * dt * (u0[a] + u1[a]);
         memcpy(s->Q, Qn, sizeof Qn);
-        if (M->have_prev && fabs(M->dtprev - dt) <= 1e-12 * dt) { /* one more state dt apart */
+        if (same_dt) { /* one more state dt apart */
             memcpy(M->zprev3, M->zprev2, sizeof M->zprev3);
             memcpy(M->zprev2, M->zprev, sizeof M->zprev2);
             M->n_hist = M->n_hist < 3 ? M->n_hist + 1 : 3;
