@@ -30,8 +30,8 @@ typedef struct hs_plot_series {
 } hs_plot_series;
 
 /* A reference value from the paper: a thin dashed grey line y = value (or x = value when
- * vertical), its label at the line's right (top) end; a vertical line near the right
- * edge has it on its left. */
+ * vertical), its label at the line's right (top) end; a vertical line's at its foot, on
+ * its right, or near the right edge upwards on its left (so that it names its own line). */
 typedef struct hs_plot_ref {
     double value;
     int vertical;

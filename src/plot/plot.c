@@ -143,11 +143,10 @@ static void panel(const hs_plot_panel *p, double text_scale)
         plstyl(0, NULL, NULL);
         if (r->label && *r->label) {
             plschr(0, 0.75 * text_scale);
-            if (r->vertical) { /* right of the line, or left of it near the right edge */
-                int left = r->value > x0 + 0.85 * (x1 - x0);
-                plptex(r->value + (left ? -0.01 : 0.01) * (x1 - x0), y0 + 0.04 * (y1 - y0), 1, 0, left ? 1.0 : 0.0,
-                       r->label);
-            }
+            if (r->vertical && r->value > x0 + 0.85 * (x1 - x0)) /* near the right edge: upwards, on its left */
+                plptex(r->value - 0.012 * (x1 - x0), y0 + 0.03 * (y1 - y0), 0, 1, 0.0, r->label);
+            else if (r->vertical) /* right of the line */
+                plptex(r->value + 0.01 * (x1 - x0), y0 + 0.04 * (y1 - y0), 1, 0, 0.0, r->label);
             else plptex(x1 - 0.01 * (x1 - x0), r->value + 0.02 * (y1 - y0), 1, 0, 1.0, r->label);
             plschr(0, text_scale);
         }
