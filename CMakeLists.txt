@@ -23,6 +23,10 @@ if(HS_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# Fuzzing (tests/fuzz/README.md): with clang, libFuzzer binaries fuzz_<target> and ctest
+# tests that run them briefly; the corpus replays (fuzz_replay_<target>) are always built.
+option(HS_FUZZ "Build the libFuzzer targets in tests/fuzz (clang; Debian: libclang-rt-14-dev)" OFF)
+
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
 pkg_check_modules(OPENBLAS REQUIRED IMPORTED_TARGET openblas)

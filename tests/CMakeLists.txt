@@ -83,3 +83,6 @@ set_tests_properties(study_e2e PROPERTIES LABELS e2e TIMEOUT 600)
 # checkpoints, --resume (bit for bit), SIGTERM, kill -9, near-wall outcomes
 add_test(NAME run_resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_resume.sh $<TARGET_FILE:hookswim>)
 set_tests_properties(run_resume PROPERTIES LABELS e2e TIMEOUT 300)
+
+# ---- fuzzing: corpus replays always, libFuzzer runs with HS_FUZZ (tests/fuzz/) ----
+add_subdirectory(fuzz)
