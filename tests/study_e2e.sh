@@ -84,7 +84,7 @@ out=$("$exe" study "$dir/bad" 2>&1); rc=$?
 [ $rc -eq 2 ] && echo "$out" | grep -q "values" && ok "bad values: exit 2: $out" || bad "bad values: exit $rc: $out"
 printf '[study]\nvary = hook.stiffnes\nvalues = 1\n' > "$dir/bad/study.ini"
 out=$("$exe" study "$dir/bad" 2>&1); rc=$?
-[ $rc -eq 2 ] && echo "$out" | grep -q "point 0" && ok "unknown key: exit 2: $out" || bad "unknown key: exit $rc: $out"
+[ $rc -eq 2 ] && echo "$out" | grep -q "study.ini:2: vary = .hook.stiffnes.: not a scene key" && ok "unknown key: exit 2: $out" || bad "unknown key: exit $rc: $out"
 "$exe" study "$dir/nothere" > /dev/null 2>&1; rc=$?
 [ $rc -eq 2 ] && ok "no study.ini: exit 2" || bad "no study.ini: exit $rc"
 echo "$pass passed, $fail failed"

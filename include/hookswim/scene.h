@@ -4,8 +4,11 @@
  * command-line overrides "section.key=value".  `swimmer.shape` applies a Table I preset
  * first, wherever it stands; every other key then overrides it.  Unknown keys, values
  * that do not parse, values out of range and keys given twice in one file are errors
- * naming the file, the line and the key.  Every key, its unit and its default are in
- * one table (scene.c), printed by hs_scene_write_keys and by `hookswim keys`.
+ * naming the file, the line and the key; reading stops at the first.  A file larger
+ * than 1 MiB, a line longer than 198 characters (comments too), a NUL byte, a key name
+ * of 128 characters or more and a value of 256 or more are refused, never cut.  Every
+ * key, its unit and its default are in one table (scene.c), printed by
+ * hs_scene_write_keys and by `hookswim keys`.
  */
 #ifndef HOOKSWIM_SCENE_H
 #define HOOKSWIM_SCENE_H
@@ -88,6 +91,17 @@ hs_status hs_scene_load(hs_scene *sc, const char *path, const char *const *sets,
 /* Writes the fully resolved scene as an INI file that hs_scene_load reads back to the
  * same scene. */
 int hs_scene_write(const hs_scene *sc, FILE *f);
+
+/* 1 when name ("section.key") is a scene key, else 0. */
+int hs_scene_has_key(const char *name);
+
+/* The keys, in the table's order: their count, and the name of key i (NULL outside). */
+int hs_scene_key_count(void);
+const char *hs_scene_key_name(int i);
+
+/* The value of key name in sc as hs_scene_write writes it (reads back exactly) into buf
+ * (n bytes; 96 hold any value); 0, or -1 for an unknown key. */
+int hs_scene_value(const hs_scene *sc, const char *name, char *buf, size_t n);
 
 /* Writes the table of every key (Markdown): key, values, unit, default, meaning. */
 int hs_scene_write_keys(FILE *f);

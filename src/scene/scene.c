@@ -1,7 +1,7 @@
 /* scene.c - scene files: the key table, parsing with inih, validation, writing. */
 #include "hookswim/scene.h"
 
-#include <ini.h>
+#include "hookswim/ini.h"
 
 #include <errno.h>
 #include <float.h>
@@ -219,38 +219,44 @@ void hs_scene_default(hs_scene *sc)
 
 /* ---- reading ---------------------------------------------------------------------- */
 
+/* A key name or a value this long is refused (never cut). */
+enum { MAX_NAME = 128, MAX_VALUE = 256 };
+
 typedef struct entry {
-    char name[128];
-    char value[256];
+    char name[MAX_NAME];
+    char value[MAX_VALUE];
     char where[600]; /* "file:line" or "--set" */
     int from_file;
 } entry;
 
 typedef struct reader {
-    FILE *f;
-    int line;
     entry *e;
     int n, cap;
-    char section[64];
+    int seen[sizeof keys / sizeof keys[0]]; /* per key: 1 + its entry's index, 0 if not in the file */
     const char *path;
-    hs_error *err;
-    int failed; /* line of the first error the handler found, 0 if none */
 } reader;
 
-static char *read_line(char *str, int num, void *stream)
-{
-    reader *r = stream;
-    char *s = fgets(str, num, r->f);
-    if (s) r->line++;
-    return s;
-}
+int hs_scene_has_key(const char *name) { return find_key(name) != NULL; }
 
-static int add_entry(reader *r, const char *name, const char *value, const char *where, int from_file)
+static int add_entry(reader *r, const char *name, const char *value, const char *where, int from_file,
+                     hs_error *err)
 {
+    if (strlen(name) >= MAX_NAME) {
+        hs_error_set(err, HS_EINPUT, "%s: key '%.40s...' is longer than %d characters", where, name, MAX_NAME - 1);
+        return 0;
+    }
+    if (strlen(value) >= MAX_VALUE) {
+        hs_error_set(err, HS_EINPUT, "%s: %s: a value of %zu characters, longer than the %d a value may have",
+                     where, name, strlen(value), MAX_VALUE - 1);
+        return 0;
+    }
     if (r->n == r->cap) {
         int cap = r->cap ? 2 * r->cap : 32;
         entry *e = realloc(r->e, sizeof(entry) * (size_t)cap);
-        if (!e) return 0;
+        if (!e) {
+            hs_error_set(err, HS_ENOMEM, "%s: out of memory", where);
+            return 0;
+        }
         r->e = e;
         r->cap = cap;
     }
@@ -262,30 +268,37 @@ static int add_entry(reader *r, const char *name, const char *value, const char 
     return 1;
 }
 
-static int on_entry(void *user, const char *section, const char *name, const char *value)
+/* s with every byte outside printable ASCII as '?': a binary file's bytes stay off the
+ * terminal when a message quotes them. */
+static void printable(char *s)
+{
+    for (; *s; s++)
+        if ((unsigned char)*s < 0x20 || (unsigned char)*s >= 0x7f) *s = '?';
+}
+
+/* A key of the file: known (else the first error), once (the table's index finds an
+ * earlier entry of it at once, so a file of many keys is read in linear time). */
+static hs_status on_entry(void *user, const char *section, const char *name, const char *value, int line,
+                          hs_error *err)
 {
     reader *r = user;
-    if (r->failed) return 0; /* keep the first error */
-    char full[128], where[600];
+    char full[2 * MAX_NAME + 2], where[600];
     snprintf(full, sizeof full, "%s.%s", section, name);
-    snprintf(where, sizeof where, "%s:%d", r->path, r->line);
+    snprintf(where, sizeof where, "%s:%d", r->path, line);
     if (!*section) {
-        hs_error_set(r->err, HS_EINPUT, "%s: key '%s' outside any [section]", where, name);
-        r->failed = r->line;
-        return 0;
+        printable(full);
+        return hs_error_set(err, HS_EINPUT, "%s: key '%.80s' outside any [section]", where, full + 1);
     }
-    for (int i = 0; i < r->n; i++)
-        if (r->e[i].from_file && !strcmp(r->e[i].name, full)) {
-            hs_error_set(r->err, HS_EINPUT, "%s: %s given twice (first at %s)", where, full, r->e[i].where);
-            r->failed = r->line;
-            return 0;
-        }
-    if (!add_entry(r, full, value, where, 1)) {
-        hs_error_set(r->err, HS_ENOMEM, "%s: out of memory", where);
-        r->failed = r->line;
-        return 0;
+    const key *k = find_key(full);
+    if (!k) {
+        printable(full);
+        return hs_error_set(err, HS_EINPUT, "%s: unknown key '%.80s' (`hookswim keys` lists them all)", where, full);
     }
-    return 1;
+    int *first = &r->seen[k - keys];
+    if (*first) return hs_error_set(err, HS_EINPUT, "%s: %s given twice (first at %s)", where, full, r->e[*first - 1].where);
+    if (!add_entry(r, full, value, where, 1, err)) return err->status;
+    *first = r->n;
+    return HS_OK;
 }
 
 static hs_status parse_value(const key *k, const entry *e, hs_scene *sc, hs_error *err)
@@ -324,7 +337,11 @@ static hs_status parse_value(const key *k, const entry *e, hs_scene *sc, hs_erro
         double x[3];
         const char *p = v;
         for (int i = 0; i < n; i++) {
-            while (*p == ' ' || *p == '\t' || (i > 0 && *p == ',')) p++;
+            while (*p == ' ' || *p == '\t') p++;
+            if (i > 0 && *p++ != ',') /* one comma between numbers, no more, no fewer */
+                return hs_error_set(err, HS_EINPUT, "%s: %s = '%s': expected %d numbers separated by commas "
+                                    "(%s)", e->where, e->name, v, n, k->unit);
+            while (*p == ' ' || *p == '\t') p++;
             x[i] = strtod(p, &end);
             if (end == p || !isfinite(x[i]) || x[i] < k->lo || x[i] > k->hi)
                 return hs_error_set(err, HS_EINPUT, "%s: %s = '%s': expected %d numbers in [%g, %g] "
@@ -345,6 +362,9 @@ static hs_status parse_value(const key *k, const entry *e, hs_scene *sc, hs_erro
         if (x < k->lo || x > k->hi || (k->lo_open && x <= k->lo))
             return hs_error_set(err, HS_EINPUT, "%s: %s = %ld: expected an integer in %c%g, %g]",
                                 e->where, e->name, x, k->lo_open ? '(' : '[', k->lo, k->hi);
+        if (k->off == SW(flag_hand) && x == 0)
+            return hs_error_set(err, HS_EINPUT, "%s: flagellum.handedness = 0: expected -1 (left) or +1 (right)",
+                                e->where);
         if (must_be_even(k) && x % 2)
             return hs_error_set(err, HS_EINPUT, "%s: %s = %ld: expected an even number (yuv420p movies)",
                                 e->where, e->name, x);
@@ -365,44 +385,28 @@ static hs_status parse_value(const key *k, const entry *e, hs_scene *sc, hs_erro
 hs_status hs_scene_load(hs_scene *sc, const char *path, const char *const *sets, int n_sets,
                         hs_error *err)
 {
-    reader r = {.path = path, .err = err};
+    reader r = {.path = path};
     hs_status st = HS_OK;
     hs_scene_default(sc);
     if (path) {
         snprintf(sc->source, sizeof sc->source, "%s", path);
-        r.f = fopen(path, "r");
-        if (!r.f) return hs_error_set(err, HS_EINPUT, "%s: cannot open: %s", path, strerror(errno));
-        int bad = ini_parse_stream(read_line, &r, on_entry, &r);
-        int read_failed = ferror(r.f);
-        fclose(r.f);
-        if (read_failed) {
-            st = hs_error_set(err, HS_EINPUT, "%s: cannot read (a directory, or a read error)", path);
-            goto end;
-        }
-        if (r.failed && r.failed <= bad) { /* the handler's error came first */
-            st = err->status;
-            goto end;
-        }
-        if (bad > 0) {
-            st = hs_error_set(err, HS_EINPUT, "%s:%d: not an INI line (expected [section] or key = value)",
-                              path, bad);
-            goto end;
-        }
-        if (bad < 0) {
-            st = hs_error_set(err, HS_ENOMEM, "%s: out of memory while reading", path);
-            goto end;
-        }
+        if ((st = hs_ini_parse(path, on_entry, &r, err))) goto end;
     }
     for (int i = 0; i < n_sets; i++) {
         const char *eq = strchr(sets[i], '=');
         if (!eq || eq == sets[i]) {
-            st = hs_error_set(err, HS_EINPUT, "--set '%s': expected SECTION.KEY=VALUE", sets[i]);
+            st = hs_error_set(err, HS_EINPUT, "--set '%.300s': expected SECTION.KEY=VALUE", sets[i]);
             goto end;
         }
-        char name[128];
+        char name[MAX_NAME];
+        if (eq - sets[i] >= MAX_NAME) {
+            st = hs_error_set(err, HS_EINPUT, "--set: key '%.40s...' is longer than %d characters", sets[i],
+                              MAX_NAME - 1);
+            goto end;
+        }
         snprintf(name, sizeof name, "%.*s", (int)(eq - sets[i]), sets[i]);
-        if (!add_entry(&r, name, eq + 1, "--set", 0)) {
-            st = hs_error_set(err, HS_ENOMEM, "out of memory");
+        if (!add_entry(&r, name, eq + 1, "--set", 0, err)) {
+            st = err->status;
             goto end;
         }
     }
@@ -424,11 +428,6 @@ hs_status hs_scene_load(hs_scene *sc, const char *path, const char *const *sets,
     for (int i = 0; i < r.n; i++) {
         if (!strcmp(r.e[i].name, "swimmer.shape")) continue;
         if ((st = parse_value(find_key(r.e[i].name), &r.e[i], sc, err))) goto end;
-    }
-    if (sc->swimmer.flag_hand == 0) {
-        st = hs_error_set(err, HS_EINPUT, "%s: flagellum.handedness = 0: expected -1 (left) or +1 (right)",
-                          sc->source);
-        goto end;
     }
 end:
     free(r.e);
@@ -473,10 +472,26 @@ static void format_value(const key *k, const hs_scene *sc, char *buf, size_t n)
     }
 }
 
+int hs_scene_key_count(void) { return N_KEYS; }
+
+const char *hs_scene_key_name(int i) { return i >= 0 && i < N_KEYS ? keys[i].name : NULL; }
+
+int hs_scene_value(const hs_scene *sc, const char *name, char *buf, size_t n)
+{
+    const key *k = find_key(name);
+    if (!k) return -1;
+    format_value(k, sc, buf, n);
+    return 0;
+}
+
 int hs_scene_write(const hs_scene *sc, FILE *f)
 {
     char section[64] = "";
-    fprintf(f, "; hookswim resolved scene (from %s)\n", sc->source);
+    fputs("; hookswim resolved scene (from ", f);
+    for (const unsigned char *c = (const unsigned char *)sc->source; *c; c++) /* one comment line */
+        if (*c < 0x20 || *c == 0x7f) fprintf(f, "\\x%02x", *c);
+        else fputc(*c, f);
+    fputs(")\n", f);
     for (int i = 0; i < N_KEYS; i++) {
         const char *dot = strchr(keys[i].name, '.');
         int sl = (int)(dot - keys[i].name);

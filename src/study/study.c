@@ -2,9 +2,9 @@
 #include "hookswim/study.h"
 
 #include "hookswim/fileio.h"
+#include "hookswim/ini.h"
 
 #include <cJSON.h>
-#include <ini.h>
 
 #include <errno.h>
 #include <math.h>
@@ -16,7 +16,7 @@
 
 typedef struct parse_ctx {
     hs_study *s;
-    char msg[512];
+    const char *path; /* study.ini */
     int have_vary, have_values;
 } parse_ctx;
 
@@ -49,55 +49,61 @@ static int parse_values(const char *v, hs_study *s, char *msg, size_t n)
     return 0;
 }
 
-static int on_entry(void *user, const char *section, const char *name, const char *value)
+/* One key of study.ini: the first error stops the reading (ini.h), naming the line. */
+static hs_status on_entry(void *user, const char *section, const char *name, const char *value, int line,
+                          hs_error *err)
 {
     parse_ctx *c = user;
     hs_study *s = c->s;
-    if (c->msg[0]) return 0;
-    if (strcmp(section, "study")) {
-        snprintf(c->msg, sizeof c->msg, "section [%s]: expected [study]", section);
-        return 0;
-    }
+    const char *path = c->path;
+    if (strcmp(section, "study"))
+        return hs_error_set(err, HS_EINPUT, "%s:%d: section [%s]: expected [study]", path, line, section);
+    size_t len = strlen(value);
     if (!strcmp(name, "scene")) {
-        if (value[0] == '/') snprintf(s->scene, sizeof s->scene, "%s", value);
-        else snprintf(s->scene, sizeof s->scene, "%s/%s", s->dir, value);
+        int n = value[0] == '/' ? snprintf(s->scene, sizeof s->scene, "%s", value)
+                                : snprintf(s->scene, sizeof s->scene, "%s/%s", s->dir, value);
+        if (n < 0 || n >= (int)sizeof s->scene)
+            return hs_error_set(err, HS_EINPUT, "%s:%d: scene: a path of %zu characters is too long", path, line, len);
     } else if (!strcmp(name, "vary")) {
+        if (!hs_scene_has_key(value))
+            return hs_error_set(err, HS_EINPUT, "%s:%d: vary = '%s': not a scene key (`hookswim keys` lists them)",
+                                path, line, value);
         snprintf(s->key, sizeof s->key, "%s", value);
         c->have_vary = 1;
     } else if (!strcmp(name, "values")) {
         char m[256];
-        if (parse_values(value, s, m, sizeof m)) snprintf(c->msg, sizeof c->msg, "%s", m);
+        if (parse_values(value, s, m, sizeof m)) return hs_error_set(err, HS_EINPUT, "%s:%d: %s", path, line, m);
         c->have_values = 1;
     } else if (!strcmp(name, "set")) {
-        if (s->n_sets == HS_STUDY_MAX_SETS || !strchr(value, '='))
-            snprintf(c->msg, sizeof c->msg, "set = '%s': expected section.key=value (at most %d)", value,
-                     HS_STUDY_MAX_SETS);
-        else snprintf(s->sets[s->n_sets++], sizeof s->sets[0], "%s", value);
+        if (s->n_sets == HS_STUDY_MAX_SETS || !strchr(value, '=') || len >= sizeof s->sets[0])
+            return hs_error_set(err, HS_EINPUT, "%s:%d: set = '%s': expected section.key=value (at most %d, "
+                                "shorter than %zu characters)", path, line, value, HS_STUDY_MAX_SETS,
+                                sizeof s->sets[0]);
+        snprintf(s->sets[s->n_sets++], sizeof s->sets[0], "%s", value);
     } else {
-        snprintf(c->msg, sizeof c->msg, "[study] %s: unknown key (scene, vary, values, set)", name);
+        return hs_error_set(err, HS_EINPUT, "%s:%d: [study] %s: unknown key (scene, vary, values, set)", path, line,
+                            name);
     }
-    return 1;
+    return HS_OK;
 }
 
 hs_status hs_study_load(const char *dir, hs_study *s, hs_error *err)
 {
     memset(s, 0, sizeof *s);
+    if (strlen(dir) >= sizeof s->dir - 32) return hs_error_set(err, HS_EINPUT, "study %.60s...: path too long", dir);
     snprintf(s->dir, sizeof s->dir, "%s", dir);
     char path[1100];
     snprintf(path, sizeof path, "%s/study.ini", dir);
-    FILE *f = fopen(path, "r");
-    if (!f) return hs_error_set(err, HS_EIO, "%s: %s", path, strerror(errno));
-    parse_ctx c = {.s = s};
-    int rc = ini_parse_file(f, on_entry, &c);
-    fclose(f);
-    if (rc > 0 && !c.msg[0]) snprintf(c.msg, sizeof c.msg, "line %d: not an INI line", rc);
-    if (c.msg[0]) return hs_error_set(err, HS_EINPUT, "%s: %s", path, c.msg);
+    if (access(path, F_OK)) return hs_error_set(err, HS_EIO, "%s: %s", path, strerror(errno));
+    parse_ctx c = {.s = s, .path = path};
+    hs_status st = hs_ini_parse(path, on_entry, &c, err);
+    if (st) return st;
     if (!c.have_vary || !c.have_values || s->n == 0)
         return hs_error_set(err, HS_EINPUT, "%s: needs vary = KEY and values = V1, V2, ...", path);
     for (int i = 0; i < s->n; i++) {
         hs_scene sc;
-        hs_status st = hs_study_point_scene(s, i, &sc, err);
-        if (st) return st;
+        hs_status st2 = hs_study_point_scene(s, i, &sc, err);
+        if (st2) return st2;
     }
     return HS_OK;
 }

@@ -37,6 +37,8 @@ hs_status hs_sweep_steady(const hs_sweep_spec *sp, hs_sweep_observer obs, void *
         return hs_error_set(err, HS_EINPUT, "sweep %s = %g:%g:%g: expected a step != 0 towards the end", sp->key,
                             sp->start, sp->stop, sp->step);
     const char *key = sp->key;
+    if (!hs_scene_has_key(key))
+        return hs_error_set(err, HS_EINPUT, "--sweep: unknown key '%s' (`hookswim keys` lists them all)", key);
     /* keys of the hook alone keep the meshes and the BEM's fixed blocks */
     int hook_key = !strcmp(key, "hook.stiffness") || !strcmp(key, "hook.gamma") || !strcmp(key, "hook.length");
     hs_swimmer *s = NULL;
