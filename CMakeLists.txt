@@ -50,8 +50,8 @@ add_library(hookswim_core STATIC
 target_include_directories(hookswim_core PUBLIC include)
 target_link_libraries(hookswim_core PUBLIC PkgConfig::LAPACKE PkgConfig::OPENBLAS m)
 
-# Scene files: INI keys, presets, validation, the resolved scene.
-add_library(hookswim_scene STATIC src/scene/scene.c)
+# Scene files: INI reading (whole lines only), keys, presets, validation, the resolved scene.
+add_library(hookswim_scene STATIC src/scene/ini.c src/scene/scene.c)
 target_link_libraries(hookswim_scene PUBLIC hookswim_core PkgConfig::INIH)
 
 # A run's persistence: checkpoints (file I/O above the core).
@@ -59,7 +59,7 @@ target_link_libraries(hookswim_scene PUBLIC hookswim_core PkgConfig::INIH)
 add_library(hookswim_study STATIC src/study/sweep.c src/study/study.c)
 target_link_libraries(hookswim_study PUBLIC hookswim_run hookswim_scene hookswim_core PkgConfig::CJSON PkgConfig::INIH)
 
-add_library(hookswim_run STATIC src/run/checkpoint.c src/run/fileio.c src/run/csv.c)
+add_library(hookswim_run STATIC src/run/checkpoint.c src/run/fileio.c src/run/csv.c src/run/lock.c)
 target_link_libraries(hookswim_run PUBLIC hookswim_core)
 
 add_executable(hookswim src/cli/main.c src/cli/cli.c src/cli/cmd_resistance.c

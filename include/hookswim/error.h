@@ -15,7 +15,8 @@ typedef enum hs_status {
     HS_EMAXITER, /* an iteration did not converge */
     HS_EIO,      /* reading or writing a file failed */
     HS_EFAIL,    /* any other failed computation */
-    HS_EWALL     /* the swimmer reached the wall (a node on or below z = 0) */
+    HS_EWALL,    /* the swimmer reached the wall (a node on or below z = 0) */
+    HS_EBUSY     /* another process holds what is asked for (a run directory's lock) */
 } hs_status;
 
 typedef struct hs_error {

@@ -4,6 +4,7 @@
  * ones resumed from their checkpoints, so a study can be stopped and started again. */
 #include "cli.h"
 
+#include "hookswim/lock.h"
 #include "hookswim/study.h"
 
 #include <errno.h>
@@ -14,6 +15,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
@@ -67,9 +69,25 @@ static char **point_environ(int jobs)
 }
 
 /* Starts point i: `run POINT.ini --out POINTDIR`, or `run --resume POINTDIR` when it has a
- * checkpoint; its stdout and stderr go to DIR/points/NNN.log.  Returns the pid or -1. */
-static pid_t start_point(char *exe, const hs_study *s, int i, int resume, char **env)
+ * checkpoint; its stdout and stderr go to DIR/points/NNN.log.  The point's lock (lock_fd,
+ * taken by the caller) passes to the run, which adopts it (lock.h).  Returns the pid or -1. */
+static pid_t start_point(char *exe, const hs_study *s, int i, int resume, char **env, int lock_fd)
 {
+    /* the lock's descriptor without close-on-exec, for this child only: the study starts
+     * its children one at a time and closes it at once, so no other child inherits it */
+    int inherit = fcntl(lock_fd, F_DUPFD, 10);
+    if (inherit < 0) return -1;
+    size_t n_env = 0;
+    while (env[n_env]) n_env++;
+    char **child_env = malloc(sizeof(char *) * (n_env + 2)), lock_var[64];
+    if (!child_env) {
+        close(inherit);
+        return -1;
+    }
+    snprintf(lock_var, sizeof lock_var, "%s=%d", HS_LOCK_FD_ENV, inherit);
+    memcpy(child_env, env, sizeof(char *) * n_env);
+    child_env[n_env] = lock_var;
+    child_env[n_env + 1] = NULL;
     char ini[1200], dir[1100], log[1200], run[] = "run", out[] = "--out", res[] = "--resume";
     hs_study_point_ini(s, i, ini, sizeof ini);
     hs_study_point_dir(s, i, dir, sizeof dir);
@@ -81,8 +99,10 @@ static pid_t start_point(char *exe, const hs_study *s, int i, int resume, char *
     char *argv_run[] = {exe, run, ini, out, dir, NULL};
     char *argv_resume[] = {exe, run, res, dir, NULL};
     pid_t pid;
-    int rc = posix_spawn(&pid, exe, &fa, NULL, resume ? argv_resume : argv_run, env);
+    int rc = posix_spawn(&pid, exe, &fa, NULL, resume ? argv_resume : argv_run, child_env);
     posix_spawn_file_actions_destroy(&fa);
+    close(inherit);
+    free(child_env);
     return rc ? -1 : pid;
 }
 
@@ -184,23 +204,51 @@ int hs_cli_study_run(const char *dir, int jobs, int jobs_given, int show, const 
         else if (wanted[i] && i % size == rank) todo[n_todo++] = i;
     }
     child kids[256];
-    int running = 0, next = 0, rc = 0, finished_here = 0, forwarded = 0;
+    int running = 0, next = 0, rc = 0, finished_here = 0, forwarded = 0, elsewhere = 0;
     double spent = 0;
     if (jobs > 256) jobs = 256;
     char **env = point_environ(jobs);
     while ((next < n_todo && !stop_signal) || running) {
         while (!stop_signal && running < jobs && next < n_todo) {
-            int i = todo[next++];
+            int i = todo[next++], lock_fd = -1;
+            /* one writer a point: a point another process runs (a second study, a rank,
+             * a Slurm task) is left to it; the lock passes to this point's run */
+            char pdir[1100];
+            snprintf(pdir, sizeof pdir, "%s/points", s.dir);
+            mkdir(pdir, 0777); /* its failure shows in the point's below */
+            hs_study_point_dir(&s, i, pdir, sizeof pdir);
+            if (mkdir(pdir, 0777) && errno != EEXIST) {
+                fprintf(stderr, "\nhookswim: study: %s: cannot create: %s\n", pdir, strerror(errno));
+                rc = HS_EXIT_COMPUTE;
+                stop_signal = SIGTERM;
+                break;
+            }
+            hs_status lst = hs_lock_dir(pdir, &lock_fd, NULL, &err);
+            if (lst == HS_EBUSY) {
+                elsewhere++;
+                continue;
+            }
+            if (lst) {
+                fprintf(stderr, "\nhookswim: study: %s\n", err.msg);
+                rc = HS_EXIT_COMPUTE;
+                stop_signal = SIGTERM;
+                break;
+            }
             hs_point_status ps = hs_study_point_status(&s, i);
-            if (ps.state == HS_POINT_DONE || ps.state == HS_POINT_FAILED) continue; /* another worker did it */
+            if (ps.state == HS_POINT_DONE || ps.state == HS_POINT_FAILED) { /* another worker did it */
+                hs_lock_release(lock_fd);
+                continue;
+            }
             int resume = ps.state == HS_POINT_PARTIAL;
             if (!resume && hs_study_write_point_scene(&s, i, &err)) {
+                hs_lock_release(lock_fd);
                 fprintf(stderr, "\nhookswim: %s\n", err.msg);
                 rc = HS_EXIT_COMPUTE;
                 stop_signal = SIGTERM;
                 break;
             }
-            pid_t pid = env ? start_point(exe, &s, i, resume, env) : -1;
+            pid_t pid = env ? start_point(exe, &s, i, resume, env, lock_fd) : -1;
+            hs_lock_release(lock_fd); /* the run holds it now */
             if (pid < 0) {
                 fprintf(stderr, "\nhookswim: study: cannot start %s for point %d\n", exe, i);
                 rc = HS_EXIT_COMPUTE;
@@ -256,6 +304,9 @@ int hs_cli_study_run(const char *dir, int jobs, int jobs_given, int show, const 
         printf("%s: %d of %d points done, %d partial, %d to do, %d failed (%s/index.csv)\n", s.dir,
                counts[HS_POINT_DONE], s.n, counts[HS_POINT_PARTIAL], counts[HS_POINT_TODO], counts[HS_POINT_FAILED],
                s.dir);
+    if (elsewhere)
+        printf("%s: %d point%s left to another process that was running %s (its lock held)\n", s.dir, elsewhere,
+               elsewhere > 1 ? "s" : "", elsewhere > 1 ? "them" : "it");
 #ifdef HS_HAVE_MPI
     if (mpi) MPI_Finalize();
 #endif

@@ -35,6 +35,7 @@ const char *hs_status_name(hs_status status)
     case HS_EIO: return "i/o error";
     case HS_EFAIL: return "computation failed";
     case HS_EWALL: return "reached the wall";
+    case HS_EBUSY: return "in use by another process";
     }
     return "unknown";
 }
