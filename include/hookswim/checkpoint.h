@@ -17,7 +17,8 @@
  * whole.  hs_checkpoint_read refuses a file without the closing "end" record, with a
  * record missing or twice, or with numbers that do not parse (naming the line), and a
  * state no run could go on from (numbers not finite, memory flags not 0 or 1, step
- * sizes not positive, Q not a rotation).
+ * sizes not positive, Q not a rotation).  Whether the state belongs to the scene it is
+ * resumed with is the caller's to check (the scene record, hs_state_check).
  */
 #ifndef HOOKSWIM_CHECKPOINT_H
 #define HOOKSWIM_CHECKPOINT_H
@@ -32,6 +33,10 @@ typedef struct hs_checkpoint {
     double newton_total; /* Newton iterations before it (for the summary) */
     int n_extra;         /* the caller's numbers */
     double *extra;       /* hs_checkpoint_read allocates them (free with hs_checkpoint_clear) */
+    char *scene;         /* the caller's text (the run's resolved scene): lines of printable
+                          * characters, each ended by '\n', at most 64 KiB; NULL: none (also
+                          * what a checkpoint written before this record reads as).  Written as
+                          * one "scene LINE" record a line; hs_checkpoint_read allocates it. */
 } hs_checkpoint;
 
 hs_status hs_checkpoint_write(const char *path, const hs_checkpoint *c, hs_error *err);

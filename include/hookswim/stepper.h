@@ -132,6 +132,11 @@ hs_stepper_opts hs_stepper_opts_default(void);
 hs_status hs_state_init(hs_dynamics *d, const double x0[3], const double Q0[9],
                         const hs_hook_state *h, hs_state *s, hs_error *err);
 
+/* Whether s (a state read back from a checkpoint) is one this dynamics could have made:
+ * the hook's twist moment m_3^B equal to -tau^M as in every state, and with a wall x^B
+ * above it.  HS_EINPUT names what is not. */
+hs_status hs_state_check(const hs_dynamics *d, const hs_state *s, hs_error *err);
+
 /* Advances s to o->duration (from s->t, which may be a state saved part-way), calling obs
  * (may be NULL) after every step. */
 hs_status hs_run(hs_dynamics *d, hs_state *s, const hs_stepper_opts *o, hs_observer obs,

@@ -126,7 +126,9 @@ int hs_cli_write_file(const char *dir, const char *name, const char *text)
     char path[4096];
     snprintf(path, sizeof path, "%s/%s", dir, name);
     hs_error err;
-    return hs_file_write_atomic(path, text, strlen(text), &err) ? -1 : 0;
+    if (!hs_file_write_atomic(path, text, strlen(text), &err)) return 0;
+    fprintf(stderr, "hookswim: %s\n", err.msg);
+    return -1;
 }
 
 int hs_cli_make_dir(const char *dir)

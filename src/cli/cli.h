@@ -54,7 +54,7 @@ char *hs_cli_scene_text(const hs_scene *sc);
 int hs_cli_emit(cJSON *root, const hs_scene *sc);
 
 /* Writes text to DIR/name through a temporary file and a rename, so that a reader
- * never sees half a file.  Returns 0 or -1 (errno set). */
+ * never sees half a file.  Returns 0, or -1 with the file and the reason printed. */
 int hs_cli_write_file(const char *dir, const char *name, const char *text);
 
 /* Creates DIR if missing; returns 0 or an exit status (message printed). */

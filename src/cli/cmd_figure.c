@@ -77,7 +77,6 @@ int hs_cmd_figure(int argc, char **argv)
                  r.summary, r.seconds);
         snprintf(file, sizeof file, "%s.txt", figs[i].name);
         if (hs_cli_write_file(out, file, text)) {
-            fprintf(stderr, "hookswim: cannot write %s/%s\n", out, file);
             rc = HS_EXIT_COMPUTE;
         }
         printf("%s: %s (%.1f s)\n  %s\n", figs[i].name, r.png, r.seconds, r.summary);

@@ -17,6 +17,7 @@
 #endif
 
 #include "hookswim/checkpoint.h"
+#include "hookswim/lock.h"
 #include "hookswim/outcome.h"
 #include "hookswim/steady.h"
 #include "hookswim/stepper.h"
@@ -48,7 +49,8 @@ typedef struct run_log {
     long csv_bytes;     /* bytes written up to the last row */
     double duration, t_start, last_report;
     int progress;
-    int io_error;
+    int io_error;       /* a row could not be written: the run stops */
+    char io_msg[300];   /* the first write error: file and reason */
     double newton_total;
     const hs_dynamics *d;
     const char *dir;
@@ -62,6 +64,8 @@ typedef struct run_log {
     int skip_step;      /* resumed: the checkpoint's state is observed again; skip it */
     double checkpoint_every, last_checkpoint, wall_before;
     int checkpoints;
+    double checkpoint_t; /* the time of the last checkpoint written; NAN: none */
+    char *scene;        /* the resolved scene's "key = value" lines, for the checkpoint */
     hs_status ckpt_st;  /* the first checkpoint failure */
     hs_error ckpt_err;
 #ifdef HS_HAVE_RENDER
@@ -87,7 +91,8 @@ static void write_checkpoint(run_log *log)
     double *extra = malloc(sizeof(double) * (size_t)n);
     hs_checkpoint c = {.state = log->last, .csv_bytes = log->csv_bytes,
                        .wall_seconds = log->wall_before + wall_now() - log->t_start,
-                       .newton_total = log->newton_total, .n_extra = n, .extra = extra};
+                       .newton_total = log->newton_total, .n_extra = n, .extra = extra,
+                       .scene = log->scene};
     hs_error e;
     hs_status st;
     if (!extra) {
@@ -101,7 +106,10 @@ static void write_checkpoint(run_log *log)
         log->ckpt_st = st;
         log->ckpt_err = e;
     }
-    if (!st) log->checkpoints++;
+    if (!st) {
+        log->checkpoints++;
+        log->checkpoint_t = c.state.t;
+    }
     log->last_checkpoint = wall_now();
 }
 
@@ -128,8 +136,13 @@ static int observe(const hs_state *s, void *user)
                     s->h.m[0], s->h.m[1], s->h.m[2], s->h.phi, s->h.phi / (2 * M_PI), eT[0], eT[1], eT[2],
                     s->dt, s->newton, log->wall ? s->x[2] : NAN, log->gap, s->roll);
     long pos = -1;
-    if (n < 0 || fflush(log->csv) || (pos = ftell(log->csv)) < 0) log->io_error = 1;
-    else log->csv_bytes = pos;
+    if (n < 0 || fflush(log->csv) || (pos = ftell(log->csv)) < 0) {
+        /* the run stops; its last whole row and that row's state are what it keeps */
+        snprintf(log->io_msg, sizeof log->io_msg, "%s/trajectory.csv: %s", log->dir, strerror(errno));
+        log->io_error = 1;
+        return 1;
+    }
+    log->csv_bytes = pos;
     log->newton_total += s->newton;
     if (log->detect && log->verdict == HS_OUTCOME_RUNNING) {
         const hs_outcome_sample smp = {.t = s->t, .h = s->x[2], .gap = log->gap, .psi = s->pose.psi,
@@ -137,7 +150,7 @@ static int observe(const hs_state *s, void *user)
         log->verdict = hs_outcome_feed(&log->outcome, &smp);
     }
     log->last = *s;
-    log->have_last = !log->io_error;
+    log->have_last = 1;
 #ifdef HS_HAVE_RENDER
     if (log->movie && !log->movie_st) {
         hs_movie_sample ms = {.t = s->t, .h = s->h};
@@ -163,7 +176,9 @@ static int observe(const hs_state *s, void *user)
                 s->t, log->duration, 100 * frac, s->step, frames, wall, eta);
         log->last_report = now;
     }
-    if (log->checkpoint_every > 0 && now - log->last_checkpoint >= log->checkpoint_every) write_checkpoint(log);
+    /* one at t = 0 too: whatever fails later (a full disk), a whole checkpoint is there */
+    if (s->step == 0 || (log->checkpoint_every > 0 && now - log->last_checkpoint >= log->checkpoint_every))
+        write_checkpoint(log);
     return stop_requested || log->io_error || movie_failed || log->verdict != HS_OUTCOME_RUNNING;
 }
 
@@ -333,6 +348,111 @@ static char *resume_history(const char *path)
     return buf;
 }
 
+/* The lock on dir (lock.h): inherited from a study that took it for this point
+ * (HOOKSWIM_LOCK_FD), or taken here.  0 with *fd, or an exit status (message printed). */
+static int lock_run_dir(const char *dir, int *fd)
+{
+    hs_error err;
+    const char *inherited = getenv(HS_LOCK_FD_ENV);
+    if (inherited && *inherited) {
+        char *end;
+        long v = strtol(inherited, &end, 10);
+        if (*end || v < 0 || v > 1 << 20 || hs_lock_adopt(dir, (int)v, &err)) {
+            fprintf(stderr, "hookswim: run: %s\n", *end || v < 0 || v > 1 << 20 ? "bad " HS_LOCK_FD_ENV : err.msg);
+            return HS_EXIT_INPUT;
+        }
+        unsetenv(HS_LOCK_FD_ENV);
+        *fd = (int)v;
+        return 0;
+    }
+    hs_status st = hs_lock_dir(dir, fd, NULL, &err);
+    if (!st) return 0;
+    if (st == HS_EBUSY)
+        fprintf(stderr, "hookswim: run: %s: one writer per run directory (wait for it, stop it, or choose "
+                        "another --out)\n", err.msg);
+    else fprintf(stderr, "hookswim: run: cannot write in %s: %s\n", dir, err.msg);
+    return HS_EXIT_INPUT;
+}
+
+/* The keys a continuation may change: how long it runs, how often it saves, how it would
+ * be drawn, and how the step holds the geometry (a scheme, not the model: the schemes
+ * agree to about 1e-4, README).  Anything else would make it another run. */
+static int resume_may_change(const char *key)
+{
+    return !strcmp(key, "time.duration") || !strcmp(key, "run.checkpoint_every") || !strcmp(key, "time.geometry") ||
+           !strncmp(key, "render.", 7);
+}
+
+/* The resolved scene as "key = value" lines, every key (malloc'd; NULL: out of memory):
+ * what the checkpoint keeps, so that a continuation can tell it goes on with the same model. */
+static char *scene_lines(const hs_scene *sc)
+{
+    char *buf = NULL, v[128];
+    size_t len = 0;
+    FILE *f = open_memstream(&buf, &len);
+    if (!f) return NULL;
+    for (int i = 0; i < hs_scene_key_count(); i++) {
+        hs_scene_value(sc, hs_scene_key_name(i), v, sizeof v);
+        fprintf(f, "%s = %s\n", hs_scene_key_name(i), v);
+    }
+    fclose(f);
+    return buf;
+}
+
+/* Whether the checkpoint ck of the run in dir belongs to the scene sc it is resumed with:
+ * every key but those a continuation may change as the checkpoint's run had it, and the
+ * checkpoint's time within that run's duration.  0, or an exit status (message printed). */
+static int check_resume(const hs_checkpoint *ck, const hs_scene *sc, const char *dir)
+{
+    if (!ck->scene) {
+        fprintf(stderr, "hookswim: --resume: warning: %s/checkpoint was written before checkpoints kept the scene: "
+                        "%s/scene.ini is taken as the run's without a check\n", dir, dir);
+        return 0;
+    }
+    double duration = NAN;
+    for (const char *p = ck->scene; *p;) {
+        size_t len = strcspn(p, "\n");
+        char line[512], v[128];
+        snprintf(line, sizeof line, "%.*s", (int)(len < sizeof line ? len : sizeof line - 1), p);
+        p += len + (p[len] == '\n');
+        char *eq = strstr(line, " = ");
+        if (!eq) {
+            fprintf(stderr, "hookswim: --resume: %s/checkpoint: scene record '%s': expected KEY = VALUE\n", dir, line);
+            return HS_EXIT_INPUT;
+        }
+        *eq = 0;
+        const char *key = line, *then = eq + 3;
+        if (hs_scene_value(sc, key, v, sizeof v)) {
+            fprintf(stderr, "hookswim: --resume: %s/checkpoint: the run had %s = %s, a key this build does not know\n",
+                    dir, key, then);
+            return HS_EXIT_INPUT;
+        }
+        if (!strcmp(key, "time.duration")) duration = strtod(then, NULL);
+        if (strcmp(v, then) && !resume_may_change(key)) {
+            fprintf(stderr, "hookswim: --resume: %s: %s = %s, but the checkpoint's run had %s = %s: a continuation goes "
+                            "on with the same model (only time.duration, run.checkpoint_every, time.geometry and "
+                            "render.* may change)\n", sc->source, key, v, key, then);
+            return HS_EXIT_INPUT;
+        }
+    }
+    if (!(ck->state.t <= duration * (1 + 1e-9))) {
+        fprintf(stderr, "hookswim: --resume: %s/checkpoint: t = %.17g is past the time.duration = %.10g of the run "
+                        "that wrote it: not this run's state\n", dir, ck->state.t, duration);
+        return HS_EXIT_INPUT;
+    }
+    return 0;
+}
+
+/* Removes dir/name if it is there: 0, or -1 with the reason printed. */
+static int remove_stale(const char *dir, const char *name)
+{
+    char path[4200];
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    if (!remove(path) || errno == ENOENT) return 0;
+    fprintf(stderr, "hookswim: cannot remove %s: %s\n", path, strerror(errno));
+    return -1;
+}
+
 int hs_cmd_run(int argc, char **argv)
 {
     hs_args a;
@@ -344,16 +464,21 @@ int hs_cmd_run(int argc, char **argv)
     if (a.resume) {
         if (a.scene) return hs_cli_bad("run --resume DIR continues DIR/scene.ini; no scene file is taken, got", a.scene);
         if (a.out) return hs_cli_bad("run --resume DIR writes into DIR; --out is not taken", NULL);
-        /* a continuation changes only how long it runs, how often it saves, how it would
-         * be drawn, and how the step holds the geometry (a scheme, not the model: the
-         * schemes agree to about 1e-4, README); anything else would make it another run
-         * (the detector's options come from the checkpoint) */
+        /* a continuation changes only the keys resume_may_change names (the detector's
+         * options come from the checkpoint); check_resume holds an edited scene.ini to it */
         for (int k = 0; k < a.n_sets; k++) {
-            if (!strncmp(a.sets[k], "time.geometry=", 14)) new_geometry = a.sets[k] + 14;
-            else if (strncmp(a.sets[k], "time.duration=", 14) && strncmp(a.sets[k], "run.checkpoint_every=", 21) &&
-                     strncmp(a.sets[k], "render.", 7))
+            char key[128];
+            snprintf(key, sizeof key, "%.*s", (int)strcspn(a.sets[k], "="), a.sets[k]);
+            if (!strcmp(key, "time.geometry")) new_geometry = a.sets[k] + 14;
+            else if (!resume_may_change(key))
                 return hs_cli_bad("run --resume: only time.duration, run.checkpoint_every, time.geometry and "
                                   "render.* may change; not", a.sets[k]);
+        }
+        struct stat rs;
+        if (stat(a.resume, &rs) || !S_ISDIR(rs.st_mode)) {
+            fprintf(stderr, "hookswim: run --resume %s: %s\n", a.resume,
+                    stat(a.resume, &rs) ? strerror(errno) : "not a directory");
+            return HS_EXIT_INPUT;
         }
         snprintf(scene_path, sizeof scene_path, "%s/scene.ini", a.resume);
         snprintf(ckpt_path, sizeof ckpt_path, "%s/checkpoint", a.resume);
@@ -374,6 +499,13 @@ int hs_cmd_run(int argc, char **argv)
                           NULL);
 #endif
     const char *dir = a.out ? a.out : "hookswim-run";
+    /* one writer: the lock first, before anything of dir is read or written */
+    int lock_fd = -1;
+    if ((!a.resume && (rc = hs_cli_make_dir(dir))) || (rc = lock_run_dir(dir, &lock_fd))) {
+        free(history);
+        return rc;
+    }
+    char *lines = scene_lines(&sc);
     hs_error err;
     hs_swimmer *s = NULL;
     hs_dynamics *d = NULL;
@@ -395,35 +527,55 @@ int hs_cmd_run(int argc, char **argv)
     oo.min_time = sc.run.settle_after;
     oo.min_span = sc.run.settle_span;
     run_log log = {.duration = sc.time.duration, .t_start = wall_now(), .dir = dir, .wall = o.wall, .skip_step = -1,
-                   .detect = o.wall, .checkpoint_every = sc.run.checkpoint_every,
+                   .detect = o.wall, .checkpoint_every = sc.run.checkpoint_every, .scene = lines,
+                   .checkpoint_t = NAN,
                    .progress = a.progress || isatty(STDERR_FILENO)};
     log.last_checkpoint = log.t_start;
-    if (hs_outcome_init(&log.outcome, &oo, &err)) return hs_cli_fail(&sc, &err);
+    if (!lines) {
+        rc = hs_cli_bad("run: out of memory", NULL);
+        goto end;
+    }
+    if (hs_outcome_init(&log.outcome, &oo, &err)) {
+        rc = hs_cli_fail(&sc, &err);
+        goto end;
+    }
     if (a.resume) {
         hs_status cst = hs_checkpoint_read(ckpt_path, &ck, &err);
         if (cst) {
             fprintf(stderr, "hookswim: --resume: %s\n", err.msg);
-            return cst == HS_EINPUT || cst == HS_EIO ? HS_EXIT_INPUT : HS_EXIT_COMPUTE;
+            rc = cst == HS_EINPUT || cst == HS_EIO ? HS_EXIT_INPUT : HS_EXIT_COMPUTE;
+            goto end;
         }
         if (ck.n_extra != hs_outcome_state_size() || hs_outcome_load(&log.outcome, ck.extra, &err)) {
             fprintf(stderr, "hookswim: --resume: %s: the outcome detector's state (%d numbers, this build "
                     "takes %d): %s\n", ckpt_path, ck.n_extra, hs_outcome_state_size(),
                     ck.n_extra != hs_outcome_state_size() ? "wrong size" : err.msg);
-            hs_checkpoint_clear(&ck);
-            return HS_EXIT_INPUT;
+            rc = HS_EXIT_INPUT;
+            goto end;
         }
+        if ((rc = check_resume(&ck, &sc, dir))) goto end;
+        log.checkpoint_t = ck.state.t;
         /* the verdict so far (a run that ended decided stays decided) */
         hs_outcome_summary os;
         hs_outcome_summarize(&log.outcome, &os);
         log.verdict = os.kind == HS_OUTCOME_UNDECIDED ? HS_OUTCOME_RUNNING : os.kind;
     }
     if (hs_swimmer_create(&sc.swimmer, &s, &err)) {
-        hs_checkpoint_clear(&ck);
-        return hs_cli_fail(&sc, &err);
+        rc = hs_cli_fail(&sc, &err);
+        goto end;
     }
-    if ((rc = hs_cli_make_dir(dir))) goto end;
+    if (hs_dynamics_create(s, &o, &d, &err)) {
+        rc = hs_cli_fail(&sc, &err);
+        goto end;
+    }
+    log.d = d;
+    if (a.resume && hs_state_check(d, &ck.state, &err)) {
+        fprintf(stderr, "hookswim: --resume: %s: not a state of this run: %s\n", ckpt_path, err.msg);
+        rc = HS_EXIT_INPUT;
+        goto end;
+    }
 #ifdef HS_HAVE_RENDER
-    /* the movie first: a GL or encoder failure stops the run before any work; it draws
+    /* the movie next: a GL or encoder failure stops the run before any work; it draws
      * with a pose-only dynamics of its own.  A resumed run does not continue the movie
      * (an MP4 cannot be appended to): `hookswim render DIR` redraws the whole run. */
     if (!a.resume && (sc.render.movie || sc.render.png_every > 0) &&
@@ -444,20 +596,17 @@ int hs_cmd_run(int argc, char **argv)
         text = all;
     }
     if (!text || hs_cli_write_file(dir, "scene.ini", text)) {
+        if (!text) fprintf(stderr, "hookswim: out of memory\n");
         free(text);
-        fprintf(stderr, "hookswim: cannot write %s/scene.ini\n", dir);
         rc = HS_EXIT_COMPUTE;
         goto end;
     }
     free(text);
-    if (hs_dynamics_create(s, &o, &d, &err)) {
-        rc = hs_cli_fail(&sc, &err);
-        goto end;
-    }
-    log.d = d;
     hs_state state;
-    char path[4096];
+    char path[4096], mp4_part[4200];
     snprintf(path, sizeof path, "%s/trajectory.csv", dir);
+    snprintf(mp4_part, sizeof mp4_part, "%s/movie.mp4.part", dir);
+    int movie_part_removed = 0;
     if (a.resume) {
         state = ck.state;
         log.csv_bytes = ck.csv_bytes;
@@ -467,8 +616,15 @@ int hs_cmd_run(int argc, char **argv)
         log.have_last = 1;
         log.skip_step = state.step == 0 ? 0 : -1;
         if (o.wall) log.gap = hs_dynamics_wall_gap(d, state.x, state.Q, &state.pose);
-        if (!(csv = reopen_trajectory(path, ck.csv_bytes))) {
+        if (!(csv = reopen_trajectory(path, ck.csv_bytes))) { /* cut back to the checkpoint: no row lost */
             rc = HS_EXIT_INPUT;
+            goto end;
+        }
+        /* from here on the trajectory grows: an old summary must not call it completed, and
+         * a movie.mp4.part left by a killed run (no index: unplayable) goes */
+        movie_part_removed = access(mp4_part, F_OK) == 0;
+        if (remove_stale(dir, "summary.json") || remove_stale(dir, "movie.mp4.part")) {
+            rc = HS_EXIT_COMPUTE;
             goto end;
         }
     } else {
@@ -499,15 +655,15 @@ int hs_cmd_run(int argc, char **argv)
             rc = hs_cli_fail(&sc, &err);
             goto end;
         }
-        char old[4200];
-        snprintf(old, sizeof old, "%s/checkpoint", dir);
-        if (remove(old) && errno != ENOENT) { /* an earlier run's: it must not be resumed into this one */
-            fprintf(stderr, "hookswim: cannot remove %s: %s\n", old, strerror(errno));
+        /* an earlier run's outputs: its checkpoint must not be resumed into this run, nor
+         * its summary or movie stand beside this run's trajectory */
+        if (remove_stale(dir, "checkpoint") || remove_stale(dir, "summary.json") ||
+            remove_stale(dir, "movie.mp4")) {
             rc = HS_EXIT_COMPUTE;
             goto end;
         }
         if (!(csv = fopen(path, "w"))) {
-            fprintf(stderr, "hookswim: cannot write %s\n", path);
+            fprintf(stderr, "hookswim: cannot write %s: %s\n", path, strerror(errno));
             rc = HS_EXIT_COMPUTE;
             goto end;
         }
@@ -579,6 +735,7 @@ int hs_cmd_run(int argc, char **argv)
     cJSON *root = cJSON_CreateObject();
     cJSON_AddStringToObject(root, "status", status);
     if (st) cJSON_AddStringToObject(root, "error", err.msg);
+    else if (log.io_error) cJSON_AddStringToObject(root, "error", log.io_msg);
     if (log.detect) add_outcome(root, &log);
     if (hit) cJSON_AddStringToObject(root, "collision", hit_msg);
     cJSON_AddNumberToObject(root, "t_end", state.t);
@@ -618,18 +775,33 @@ int hs_cmd_run(int argc, char **argv)
     int steps_here = state.step - (a.resume ? ck.state.step : 0);
     cJSON_AddNumberToObject(tm, "solves_per_step", steps_here > 0 ? (double)calls / steps_here : 0);
 #ifdef HS_HAVE_RENDER
-    if (a.resume && (sc.render.movie || sc.render.png_every > 0))
-        cJSON_AddStringToObject(root, "movie_note", "not continued by --resume; hookswim render DIR redraws the run");
+    if (a.resume) { /* the movie of the first part, if any, does not cover this one */
+        char mp4[4200];
+        snprintf(mp4, sizeof mp4, "%s/movie.mp4", dir);
+        int have = access(mp4, F_OK) == 0;
+        if (have || movie_part_removed || sc.render.movie || sc.render.png_every > 0) {
+            cJSON *mv = cJSON_AddObjectToObject(root, "movie");
+            if (have) cJSON_AddStringToObject(mv, "file", "movie.mp4");
+            else cJSON_AddNullToObject(mv, "file");
+            cJSON_AddBoolToObject(mv, "whole", 0);
+            if (movie_part_removed)
+                cJSON_AddStringToObject(mv, "removed", "movie.mp4.part: left by a run killed while writing it, no index");
+            cJSON_AddStringToObject(mv, "note", "not continued by --resume; hookswim render DIR redraws the run");
+        }
+    }
     if (!a.resume && (sc.render.movie || sc.render.png_every > 0)) {
         cJSON *mv = cJSON_AddObjectToObject(root, "movie");
         if (sc.render.movie) {
             cJSON_AddStringToObject(mv, "file", "movie.mp4");
             cJSON_AddStringToObject(mv, "codec", codec);
         }
-        cJSON_AddNumberToObject(mv, "frames", (double)movie_frames);
-        cJSON_AddNumberToObject(mv, "frames_expected", sc.render.movie ? (double)hs_movie_frame_total(
+        long expected = sc.render.movie ? hs_movie_frame_total(
             &(hs_movie_opts){.fps = sc.render.fps, .time_per_second = sc.render.time_per_second,
-                             .t_end = sc.time.duration}, 0) : 0);
+                             .t_end = sc.time.duration}, 0) : 0;
+        cJSON_AddNumberToObject(mv, "frames", (double)movie_frames);
+        cJSON_AddNumberToObject(mv, "frames_expected", (double)expected);
+        /* whole: every frame of the run's duration, the file closed and renamed */
+        if (sc.render.movie) cJSON_AddBoolToObject(mv, "whole", !log.movie_st && movie_frames == expected);
         cJSON_AddNumberToObject(mv, "fps", sc.render.fps);
         cJSON_AddNumberToObject(mv, "seconds", sc.render.fps > 0 ? (double)movie_frames / sc.render.fps : 0);
         cJSON_AddNumberToObject(mv, "stills", (double)movie_stills);
@@ -640,14 +812,23 @@ int hs_cmd_run(int argc, char **argv)
 #endif
     char *json = cJSON_Print(root);
     cJSON_Delete(root);
+    /* the first failure first: a full disk fails the trajectory before the summary */
+    if (log.io_error) {
+        fprintf(stderr, "hookswim: writing the trajectory failed: %s; the run stopped at t = %.6g tau\n", log.io_msg,
+                log.last.t);
+        if (log.ckpt_st) fprintf(stderr, "hookswim: %s\n", log.ckpt_err.msg);
+        if (isfinite(log.checkpoint_t))
+            fprintf(stderr, "hookswim: the checkpoint at t = %.6g tau is kept: run --resume %s goes on from it\n",
+                    log.checkpoint_t, dir);
+        rc = HS_EXIT_COMPUTE;
+    }
     if (!json || hs_cli_write_file(dir, "summary.json", json)) {
-        fprintf(stderr, "hookswim: cannot write %s/summary.json\n", dir);
+        if (!json) fprintf(stderr, "hookswim: out of memory for %s/summary.json\n", dir);
         rc = HS_EXIT_COMPUTE;
     } else if (st) {
         rc = hs_cli_fail(&sc, &err);
     } else if (log.io_error) {
-        fprintf(stderr, "hookswim: writing %s failed\n", path);
-        rc = HS_EXIT_COMPUTE;
+        /* said above */
     } else {
         char verdict[48] = "";
         if (log.detect) snprintf(verdict, sizeof verdict, ", %s", hs_outcome_name(log.verdict));
@@ -660,6 +841,8 @@ int hs_cmd_run(int argc, char **argv)
 end:
     if (csv) fclose(csv);
     free(history);
+    free(lines);
+    hs_lock_release(lock_fd);
     hs_checkpoint_clear(&ck);
 #ifdef HS_HAVE_RENDER
     hs_movie_close(movie, 0, NULL); /* only on the early failures: NULL after a run */

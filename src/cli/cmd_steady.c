@@ -150,7 +150,7 @@ static int sweep(const hs_args *a, const hs_scene *base)
     } else if (a->out) {
         char *text = hs_cli_scene_text(base);
         if (hs_cli_write_file(a->out, "sweep.csv", csv) || !text || hs_cli_write_file(a->out, "scene.ini", text)) {
-            fprintf(stderr, "hookswim: cannot write into %s\n", a->out);
+            if (!text) fprintf(stderr, "hookswim: out of memory\n");
             rc = HS_EXIT_COMPUTE;
         }
         free(text);

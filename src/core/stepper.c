@@ -28,6 +28,17 @@ hs_status hs_state_init(hs_dynamics *d, const double x0[3], const double Q0[9],
     return st;
 }
 
+hs_status hs_state_check(const hs_dynamics *d, const hs_state *s, hs_error *err)
+{
+    const double tau = hs_dynamics_swimmer(d)->p.motor_torque;
+    if (!(fabs(s->h.m[2] + tau) <= 1e-12 * tau))
+        return hs_error_set(err, HS_EINPUT, "the hook's m_3 = %.17g, not -tau^M = %.17g as in every state", s->h.m[2],
+                            -tau);
+    if (hs_dynamics_wall(d) && !(s->x[2] > 0))
+        return hs_error_set(err, HS_EINPUT, "x^B at height %g: not above the wall", s->x[2]);
+    return HS_OK;
+}
+
 static void rates5(const hs_rates *r, double f[5])
 {
     f[0] = r->ndot[0]; f[1] = r->ndot[1]; f[2] = r->ndot[2];

@@ -11,6 +11,8 @@
 #include <unistd.h>
 
 #define MAGIC "hookswim-checkpoint"
+#define MAX_SCENE (64 * 1024) /* bytes of the scene record's text */
+#define MAX_LINE (32 << 20)   /* bytes of a record (the extra numbers: below 10^6 of them) */
 #define VERSION 1
 
 /* The records of hs_state: name, offset, count, whether the values are ints, and whether
@@ -60,6 +62,11 @@ static void put(FILE *f, const char *name, const double *v, int n)
 
 hs_status hs_checkpoint_write(const char *path, const hs_checkpoint *c, hs_error *err)
 {
+    if (c->scene && strlen(c->scene) > MAX_SCENE)
+        return hs_error_set(err, HS_EINPUT, "checkpoint: a scene of %zu bytes (at most %d)", strlen(c->scene), MAX_SCENE);
+    for (const char *p = c->scene; p && *p; p++)
+        if ((unsigned char)*p < 0x20 && *p != '\n')
+            return hs_error_set(err, HS_EINPUT, "checkpoint: the scene holds a control character");
     char tmp[4200];
     if (snprintf(tmp, sizeof tmp, "%s.tmp", path) >= (int)sizeof tmp)
         return hs_error_set(err, HS_EINPUT, "checkpoint: path too long");
@@ -82,6 +89,11 @@ hs_status hs_checkpoint_write(const char *path, const hs_checkpoint *c, hs_error
     fprintf(f, "csv_bytes %ld\n", c->csv_bytes);
     put(f, "wall_seconds", &c->wall_seconds, 1);
     put(f, "newton_total", &c->newton_total, 1);
+    for (const char *p = c->scene; p && *p;) {
+        size_t len = strcspn(p, "\n");
+        fprintf(f, "scene %.*s\n", (int)len, p);
+        p += len + (p[len] == '\n');
+    }
     fprintf(f, "extra %d", c->n_extra);
     for (int k = 0; k < c->n_extra; k++) fprintf(f, " %a", c->extra[k]);
     fputs("\nend\n", f);
@@ -104,8 +116,26 @@ hs_status hs_checkpoint_write(const char *path, const hs_checkpoint *c, hs_error
 void hs_checkpoint_clear(hs_checkpoint *c)
 {
     free(c->extra);
+    free(c->scene);
     c->extra = NULL;
+    c->scene = NULL;
     c->n_extra = 0;
+}
+
+/* Appends line and a newline to *text (*len bytes so far): 0, or -1 when too long or out
+ * of memory. */
+static int append_line(char **text, size_t *len, const char *line)
+{
+    size_t n = strlen(line);
+    if (*len + n + 1 > MAX_SCENE) return -1;
+    char *t = realloc(*text, *len + n + 2);
+    if (!t) return -1;
+    memcpy(t + *len, line, n);
+    t[*len + n] = '\n';
+    t[*len + n + 1] = 0;
+    *text = t;
+    *len += n + 1;
+    return 0;
 }
 
 /* Reads one integer in [lo, hi] and nothing after it. */
@@ -170,6 +200,7 @@ hs_status hs_checkpoint_read(const char *path, hs_checkpoint *c, hs_error *err)
     char *line = malloc(cap);
     unsigned char seen[N_FIELDS] = {0};
     int lineno = 0, have_end = 0, have_csv = 0, have_wall = 0, have_extra = 0;
+    size_t scene_len = 0;
     hs_status st = HS_OK;
     char *base = (char *)&c->state;
     if (!line) {
@@ -180,6 +211,10 @@ hs_status hs_checkpoint_read(const char *path, hs_checkpoint *c, hs_error *err)
         len = 0;
         int ch;
         while ((ch = fgetc(f)) != EOF && ch != '\n') {
+            if (len + 2 > cap && cap >= MAX_LINE) {
+                st = hs_error_set(err, HS_EINPUT, "%s:%d: a record longer than %d bytes", path, lineno + 1, MAX_LINE);
+                goto end;
+            }
             if (len + 2 > cap) {
                 char *bigger = realloc(line, cap *= 2);
                 if (!bigger) {
@@ -237,6 +272,10 @@ hs_status hs_checkpoint_read(const char *path, hs_checkpoint *c, hs_error *err)
         } else if (!ok && !strcmp(line, "newton_total") && !numbers(rest, &v, 1)) {
             c->newton_total = v;
             ok = 1;
+        } else if (!ok && !strcmp(line, "scene")) {
+            int printable = 1;
+            for (const char *p = rest; *p; p++) printable &= (unsigned char)*p >= 0x20;
+            ok = printable && !append_line(&c->scene, &scene_len, rest);
         } else if (!ok && !strcmp(line, "extra") && !have_extra) {
             char *end;
             long n = strtol(rest, &end, 10);
