@@ -1,17 +1,24 @@
 /* The movie module: interpolation between solver steps (the orientation turns about one
  * axis at a constant rate and stays a rotation; the rest is linear), the frame count of
  * a movie fed at uneven steps, and a movie closed early that keeps the frames so far;
- * drop-lines at their times, axes, and the scene's colours. */
+ * drop-lines at their times, axes, and the scene's colours; counts past movie.h's bounds
+ * and movies of less than one frame refused by hs_movie_create; a feed of 10^5 frames
+ * stopped by a signal through opts.cancel, and going on after it. */
 #include "hookswim/movie.h"
 #include "hookswim/png.h"
 #include "hookswim/scene.h"
 #include "hookswim/vec3.h"
 #include "test_util.h"
 
+#include <limits.h>
 #include <math.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/time.h>
+#include <time.h>
+#include <unistd.h>
 
 static double orthonormality_error(const double Q[9])
 {
@@ -204,11 +211,130 @@ static void test_drops_and_style(void)
     hs_swimmer_free(s);
 }
 
+static int exists(const char *path) { return access(path, F_OK) == 0; }
+
+/* hs_movie_create with o: the status, and the message containing want (NULL: HS_OK). */
+static void expect_create(const hs_movie_opts *o, const hs_dynamics *d, const char *want, const char *what)
+{
+    hs_movie *m = NULL;
+    hs_error err = {0};
+    hs_status st = hs_movie_create(o, d, &m, &err);
+    if (want)
+        hs_test(st == HS_EINPUT && !m && strstr(err.msg, want), "%s refused: %s", what, err.msg);
+    else
+        hs_test(st == HS_OK && m, "%s accepted%s%s", what, st ? ": " : "", st ? err.msg : "");
+    hs_movie_close(m, 0, NULL);
+}
+
+static void test_bounds(const hs_dynamics *d)
+{
+    const char *mp4 = "test_movie_bound.mp4";
+    remove(mp4);
+    hs_movie_opts o = {.width = 16, .height = 16, .time_per_second = 1e-300, .t_end = 0.02, .movie_path = mp4};
+    hs_test(hs_movie_frame_total(&o, 0) == LONG_MAX, "6e299 frames counted without overflow: %ld (LONG_MAX)",
+            hs_movie_frame_total(&o, 0));
+    expect_create(&o, d, "a movie has at most 1000000 frames", "time_per_second 1e-300 (6e299 frames)");
+    hs_test(!exists(mp4) && !exists("test_movie_bound.mp4.part"), "nothing written for the refused movie");
+    o.time_per_second = 5.9e-7; /* 0.02 tau at 30 fps: 1.017e6 frames */
+    expect_create(&o, d, "at least 6e-07", "1.017e6 frames");
+    o.time_per_second = 6.1e-7; /* 983607 frames */
+    expect_create(&o, d, NULL, "983607 frames");
+    o.time_per_second = 0.5; /* 1e5 tau: 6e6 frames */
+    o.t_end = 1e5;
+    expect_create(&o, d, "6e+06 frames", "a run to t = 1e5 at 0.5 tau/s");
+    o.t_start = 1e5 - 1; /* its last tau only: 60 frames */
+    expect_create(&o, d, NULL, "the last tau of it");
+    /* less than one frame interval (1/60 tau): no frame or one, no movie */
+    o.t_start = 0.501;
+    o.t_end = 0.502;
+    expect_create(&o, d, "0.001 tau to show (t = 0.501 to 0.502) is less than one frame interval, 0.01667 tau",
+                  "0.001 tau from t = 0.501 (no frame in it)");
+    o.t_start = 0;
+    o.t_end = 0.01;
+    expect_create(&o, d, "less than one frame interval", "0.01 tau from t = 0 (a single frame)");
+    o.t_end = 0.5 / 30;
+    expect_create(&o, d, NULL, "exactly one frame interval");
+    hs_movie_opts q = {.width = 16, .height = 16, .t_end = 0.02, .still_dir = ".", .png_every = 1e-300};
+    expect_create(&q, d, "a run writes at most 100000 stills", "png_every 1e-300");
+    q.png_every = 0.02 / 99999; /* 100000 stills */
+    expect_create(&q, d, NULL, "100000 stills");
+    q = (hs_movie_opts){.width = 16, .height = 16, .t_end = 0.02, .wall = 1, .drop_every = 1e-300};
+    expect_create(&q, d, "at most 100000 drop-lines", "drop_every 1e-300");
+    remove(mp4);
+}
+
+static volatile sig_atomic_t stop_flag;
+static void on_alarm(int sig) { stop_flag = sig; }
+
+static double seconds(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+
+/* 10^5 frames between two samples; SIGALRM after 0.2 s stops the feed. */
+static void test_cancel(const hs_dynamics *d)
+{
+    hs_movie_opts o = {.width = 16, .height = 16, .fps = 30, .time_per_second = 3e-4, .t_end = 1,
+                       .movie_path = "test_movie_cancel.mp4", .cancel = &stop_flag};
+    hs_movie *m = NULL;
+    hs_error err = {0};
+    hs_status st = hs_movie_create(&o, d, &m, &err);
+    hs_test(st == HS_OK, "a movie of 10^5 frames%s%s", st ? ": " : "", st ? err.msg : "");
+    if (st) return;
+    hs_movie_sample a = {0}, b;
+    hs_m3_identity(a.Q);
+    a.h.m[2] = -1;
+    b = a;
+    b.t = 1;
+    b.x[0] = -1;
+    st = hs_movie_feed(m, &a, &err);
+    struct sigaction sa = {0}, old;
+    sa.sa_handler = on_alarm;
+    sigaction(SIGALRM, &sa, &old);
+    struct itimerval it = {.it_value = {0, 200000}};
+    stop_flag = 0;
+    setitimer(ITIMER_REAL, &it, NULL);
+    double t0 = seconds();
+    if (!st) st = hs_movie_feed(m, &b, &err);
+    double el = seconds() - t0;
+    sigaction(SIGALRM, &old, NULL);
+    long f1 = hs_movie_frames(m);
+    hs_test(st == HS_OK && hs_movie_cancelled(m) && f1 > 1 && f1 < 100000 && el < 2,
+            "a signal stopped the feed after %.2f s, %ld of 100000 frames, HS_OK, cancelled", el, f1);
+    /* going on: the sample was not taken; a nearer one gets the frames up to it, once */
+    stop_flag = 0;
+    b.t = 1e-5 * (f1 + 20); /* 20 frames on (the interval: 1e-5 tau) */
+    if (!st) st = hs_movie_feed(m, &b, &err);
+    hs_test(st == HS_OK && !hs_movie_cancelled(m) && hs_movie_frames(m) == f1 + 21,
+            "fed on: %ld frames (%ld + 21: the frames to t = %g)", hs_movie_frames(m), f1, b.t);
+    hs_movie_close(m, 0, NULL);
+}
+
 int main(void)
 {
     test_interpolation();
     test_frame_total();
     test_feed();
     test_drops_and_style();
+    {
+        hs_swimmer_params p;
+        hs_swimmer_params_preset(&p, 'A');
+        p.hook_model = HS_HOOK_RIGID;
+        p.mesh_nodes = 300;
+        hs_swimmer *s = NULL;
+        hs_dynamics *d = NULL;
+        hs_error err = {0};
+        hs_status st = hs_swimmer_create(&p, &s, &err);
+        if (!st) st = hs_dynamics_create_pose_only(s, &d, &err);
+        hs_test(st == HS_OK, "swimmer for the bounds%s%s", st ? ": " : "", st ? err.msg : "");
+        if (!st) {
+            test_bounds(d);
+            test_cancel(d);
+        }
+        hs_dynamics_free(d);
+        hs_swimmer_free(s);
+    }
     return hs_test_summary();
 }

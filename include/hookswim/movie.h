@@ -21,6 +21,18 @@
 #include "hookswim/gl_context.h"
 #include "hookswim/render.h"
 
+#include <signal.h>
+
+/* Bounds on what one movie may ask for, so that a value such as time_per_second = 1e-300
+ * (10^300 frames) is refused as bad input by hs_movie_create instead of drawing for ever:
+ * at most HS_MOVIE_MAX_FRAMES movie frames (9.3 hours of movie at 30 fps, hours to days of
+ * drawing at 1280x720), HS_MOVIE_MAX_STILLS PNG stills (10^5 files, 10-100 GB at
+ * 1280x720) and HS_MOVIE_MAX_DROPS drop-lines (each drawn in every frame).  The counts
+ * are computed in double, so no value overflows them. */
+#define HS_MOVIE_MAX_FRAMES 1000000L
+#define HS_MOVIE_MAX_STILLS 100000L
+#define HS_MOVIE_MAX_DROPS 100000L
+
 /* What a frame is drawn from: the state the stepper keeps (stepper.h's hs_state), the
  * rates and pose left out (the pose follows from h). */
 typedef struct hs_movie_sample {
@@ -65,7 +77,15 @@ typedef struct hs_movie_opts {
                               * wall at t = 0, drop_every, 2 drop_every, ... (tau-bar) */
     const hs_render_style *style; /* colours; NULL: the renderer's (hs_render_opts_default) */
     double t_end;            /* > 0: no movie frame at or after t_end (the run's duration,
-                              * so that the movie lasts t_end / time_per_second seconds) */
+                              * so that the movie lasts t_end / time_per_second seconds);
+                              * the stream's last time.  With t_end, hs_movie_create checks
+                              * the counts against the bounds above and refuses a movie
+                              * spanning less than one frame interval (t_end - t_start <
+                              * time_per_second / fps: at most one frame, often none) */
+    double t_start;          /* the stream's first time (0 for a run from the start) */
+    const volatile sig_atomic_t *cancel; /* non-NULL: when *cancel becomes non-zero (a signal
+                              * handler's flag), hs_movie_feed stops before its next frame or
+                              * still and returns HS_OK with hs_movie_cancelled(m) = 1 */
     const char *movie_path;  /* MP4 to write, or NULL; written as movie_path.part and renamed
                               * onto movie_path by hs_movie_close(keep = 1) */
     const char *still_dir;   /* directory (existing) for still_NNNNN.png, still N at time
@@ -79,15 +99,22 @@ typedef struct hs_movie hs_movie;
 
 /* Creates the renderer (a GL context) and opens the movie.  d gives the swimmer and the
  * hook's pose (hs_dynamics_create_pose_only is enough); it is borrowed and must outlive
- * the movie.  Errors: HS_EINPUT (bad options), those of hs_render_create and
- * hs_video_open.  Release with hs_movie_close. */
+ * the movie.  Errors: HS_EINPUT (bad options; with t_end > 0 also more frames, stills or
+ * drop-lines than the bounds, or a movie spanning less than one frame interval, the
+ * message giving the numbers), those of hs_render_create and hs_video_open; nothing is
+ * written before the options are checked.  Release with hs_movie_close. */
 hs_status hs_movie_create(const hs_movie_opts *o, const hs_dynamics *d, hs_movie **out,
                           hs_error *err);
 
 /* The next state (time not before the last one's): draws and writes every movie frame
  * and still whose time has come (at or before s->t).  On failure the movie stays
- * closable. */
+ * closable.  HS_EINPUT when an open stream (t_end = 0) would pass the bounds above.
+ * Stopped by opts.cancel: returns HS_OK at once, hs_movie_cancelled(m) = 1, the frames
+ * so far written, s not taken in (feeding it again, once *cancel is zero, goes on). */
 hs_status hs_movie_feed(hs_movie *m, const hs_movie_sample *s, hs_error *err);
+
+/* 1 when the last hs_movie_feed stopped early for opts.cancel, else 0. */
+int hs_movie_cancelled(const hs_movie *m);
 
 /* Flushes and closes the MP4 (NULL-safe).  keep: rename the .part file onto movie_path
  * (a movie of the frames so far, playable, also after an interruption); 0: remove it.
@@ -102,7 +129,8 @@ long hs_movie_stills(const hs_movie *m);
  * state fed), 3 doubles each; *n their count. */
 const double *hs_movie_drop_points(const hs_movie *m, int *n);
 
-/* Movie frames a stream from time 0 to t_end makes (o->t_end > 0), or to t. */
+/* Movie frames a stream from time o->t_start to t_end makes (o->t_end > 0), or to t;
+ * computed in double, LONG_MAX when more (0 without time_per_second). */
 long hs_movie_frame_total(const hs_movie_opts *o, double t);
 
 /* Seconds spent so far: building frames and drawing (pose included), RGBA -> yuv420p and

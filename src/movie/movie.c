@@ -8,6 +8,7 @@
 #include "hookswim/video.h"
 
 #include <errno.h>
+#include <limits.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -42,8 +43,12 @@ struct hs_movie {
     long next_drop;          /* index of the first drop-line time after prev.t */
     hs_movie_sample prev;
     int have_prev;
+    int started;             /* the first sample has set the first frame, still, drop-line */
+    int cancelled;           /* the last feed stopped for opts.cancel */
     double dt_frame;
     long next_frame, next_still, frames, stills;
+    long frame_end;          /* with t_end: the index of the first frame not drawn; else -1 */
+    long dir_stills;         /* stills written into still_dir */
     int still_done;
     hs_movie_times times;
 };
@@ -174,12 +179,66 @@ void hs_movie_sample_from_row(const double *r, hs_movie_sample *s)
 
 /* ---- life cycle -------------------------------------------------------------------- */
 
+/* A frame, still or drop-line index from a double, clamped so that every value converts
+ * (indices that large are refused by the bounds before they matter). */
+static long to_index(double x)
+{
+    x = fmax(-0x1p62, fmin(0x1p62, x)); /* NaN: the other argument */
+    return (long)x;
+}
+
+/* The first index k with k step at or after t (eps: the tolerance in steps). */
+static double first_index(double t, double step, double eps) { return ceil(t / step - eps); }
+
 long hs_movie_frame_total(const hs_movie_opts *o, double t)
 {
     if (!(o->time_per_second > 0)) return 0;
     double dtf = o->time_per_second / (o->fps > 0 ? o->fps : 30);
-    if (o->t_end > 0) return (long)ceil(o->t_end / dtf - 1e-6);
-    return (long)floor(t / dtf + 1e-6) + 1;
+    double end = o->t_end > 0 ? ceil(o->t_end / dtf - 1e-6) : floor(t / dtf + 1e-6) + 1;
+    double n = end - first_index(o->t_start, dtf, 1e-6);
+    if (!(n > 0)) return 0;
+    return n < (double)LONG_MAX ? (long)n : LONG_MAX;
+}
+
+/* With t_end: the counts the options imply against the bounds, and at least one frame. */
+static hs_status check_counts(const hs_movie_opts *o, hs_error *err)
+{
+    double t0 = o->t_start, t1 = o->t_end, span = t1 - t0;
+    if (!(t1 > 0)) return HS_OK; /* an open stream: hs_movie_feed counts */
+    if (!(span >= 0))
+        return hs_error_set(err, HS_EINPUT, "movie: t_start = %g after t_end = %g", t0, t1);
+    if (o->movie_path) {
+        int fps = o->fps > 0 ? o->fps : 30;
+        double dtf = o->time_per_second / fps, n = span / dtf;
+        if (!(n <= HS_MOVIE_MAX_FRAMES))
+            return hs_error_set(err, HS_EINPUT,
+                                "movie: %.3g frames (%g tau from t = %g to %g at render.time_per_second = %g tau "
+                                "per second of movie, %d fps): a movie has at most %ld frames; a larger "
+                                "render.time_per_second (at least %.3g) or a lower render.fps",
+                                n, span, t0, t1, o->time_per_second, fps, HS_MOVIE_MAX_FRAMES,
+                                span * fps / HS_MOVIE_MAX_FRAMES);
+        double frames = ceil(t1 / dtf - 1e-6) - first_index(t0, dtf, 1e-6);
+        if (span < dtf * (1 - 1e-9) || !(frames >= 1))
+            return hs_error_set(err, HS_EINPUT,
+                                "movie: %g tau to show (t = %g to %g) is less than one frame interval, %.4g tau "
+                                "(render.time_per_second = %g / render.fps = %d): %s, no movie; a smaller "
+                                "render.time_per_second (at most %.3g) or a longer span",
+                                span, t0, t1, dtf, o->time_per_second, fps,
+                                frames >= 1 ? "a single frame" : "not one frame falls in it", span * fps);
+    }
+    if (o->still_dir && !(span / o->png_every + 1 <= HS_MOVIE_MAX_STILLS))
+        return hs_error_set(err, HS_EINPUT,
+                            "movie: %.3g stills (t = %g to %g every render.png_every = %g tau): a run writes at "
+                            "most %ld stills; a larger render.png_every (at least %.3g)",
+                            span / o->png_every + 1, t0, t1, o->png_every, HS_MOVIE_MAX_STILLS,
+                            span / (HS_MOVIE_MAX_STILLS - 1));
+    if (o->wall && o->drop_every > 0 && !(span / o->drop_every + 1 <= HS_MOVIE_MAX_DROPS))
+        return hs_error_set(err, HS_EINPUT,
+                            "movie: %.3g drop-lines (t = %g to %g every render.drop_every = %g tau): a movie "
+                            "draws at most %ld drop-lines; a larger render.drop_every (at least %.3g)",
+                            span / o->drop_every + 1, t0, t1, o->drop_every, HS_MOVIE_MAX_DROPS,
+                            span / (HS_MOVIE_MAX_DROPS - 1));
+    return HS_OK;
 }
 
 hs_status hs_movie_create(const hs_movie_opts *o, const hs_dynamics *d, hs_movie **out,
@@ -193,6 +252,11 @@ hs_status hs_movie_create(const hs_movie_opts *o, const hs_dynamics *d, hs_movie
         return hs_error_set(err, HS_EINPUT, "movie: time_per_second = %g: expected > 0", o->time_per_second);
     if (o->still_dir && !(o->png_every > 0))
         return hs_error_set(err, HS_EINPUT, "movie: png_every = %g: expected > 0", o->png_every);
+    if (!(o->drop_every >= 0) || !isfinite(o->t_start) || !isfinite(o->t_end))
+        return hs_error_set(err, HS_EINPUT, "movie: drop_every = %g, t_start = %g, t_end = %g: expected finite, "
+                            "drop_every >= 0", o->drop_every, o->t_start, o->t_end);
+    hs_status st = check_counts(o, err);
+    if (st) return st;
     hs_movie *m = calloc(1, sizeof *m);
     if (!m) return hs_error_set(err, HS_ENOMEM, "movie: out of memory");
     m->o = *o;
@@ -211,7 +275,7 @@ hs_status hs_movie_create(const hs_movie_opts *o, const hs_dynamics *d, hs_movie
     m->d = d;
     m->s = hs_dynamics_swimmer(d);
     m->dt_frame = m->o.time_per_second / m->o.fps;
-    hs_status st = HS_OK;
+    m->frame_end = o->t_end > 0 && o->movie_path ? to_index(ceil(o->t_end / m->dt_frame - 1e-6)) : -1;
     const hs_helix *hx = &m->s->helix;
     m->n_flag = (int)ceil(hx->z_end / hx->pitch * FLAG_POINTS_PER_PITCH) + 1;
     if (m->n_flag < 2) m->n_flag = 2;
@@ -281,6 +345,7 @@ hs_status hs_movie_close(hs_movie *m, int keep, hs_error *err)
 }
 
 long hs_movie_frames(const hs_movie *m) { return m->frames; }
+int hs_movie_cancelled(const hs_movie *m) { return m->cancelled; }
 long hs_movie_stills(const hs_movie *m) { return m->stills; }
 const double *hs_movie_drop_points(const hs_movie *m, int *n)
 {
@@ -327,21 +392,29 @@ static hs_status reserve_drops(hs_movie *m, int n, hs_error *err)
 }
 
 /* Puts x^B at the drop-line times from m->next_drop up to t (between a and b, linear)
- * after the m->n_drops kept points; returns how many, -1 when out of memory. */
-static int drops_until(hs_movie *m, const hs_movie_sample *a, const hs_movie_sample *b, double t, hs_error *err)
+ * after the m->n_drops kept points; *out: how many. */
+static hs_status drops_until(hs_movie *m, const hs_movie_sample *a, const hs_movie_sample *b, double t, int *out,
+                             hs_error *err)
 {
-    if (!(m->o.drop_every > 0)) return 0;
+    *out = 0;
+    if (!(m->o.drop_every > 0)) return HS_OK;
     double de = m->o.drop_every;
-    long k1 = (long)floor(t / de + 1e-9);
-    int n = k1 >= m->next_drop ? (int)(k1 - m->next_drop + 1) : 0;
-    if (reserve_drops(m, n, err)) return -1;
+    double nd = floor(t / de + 1e-9) - (double)m->next_drop + 1; /* in double: no overflow */
+    if (!(nd > 0)) return HS_OK;
+    if (nd > HS_MOVIE_MAX_DROPS - m->n_drops)
+        return hs_error_set(err, HS_EINPUT, "movie: more than %ld drop-lines (every %g tau to t = %g): a larger "
+                            "render.drop_every", HS_MOVIE_MAX_DROPS, de, t);
+    int n = (int)nd;
+    hs_status st = reserve_drops(m, n, err);
+    if (st) return st;
     for (int i = 0; i < n; i++) {
         double td = (m->next_drop + i) * de, s = b->t > a->t ? (td - a->t) / (b->t - a->t) : 1;
         s = fmin(1, fmax(0, s));
         double *p = m->drops + 3 * (m->n_drops + i);
         for (int k = 0; k < 3; k++) p[k] = a->x[k] + s * (b->x[k] - a->x[k]);
     }
-    return n;
+    *out = n;
+    return HS_OK;
 }
 
 /* Draws state s into m->rgba. */
@@ -379,8 +452,8 @@ static hs_status draw(hs_movie *m, const hs_movie_sample *s, hs_error *err)
     }
     f.wall = m->o.wall;
     if (m->o.drop_every > 0) { /* the kept drop-lines and those since the last sample */
-        int n = drops_until(m, m->have_prev ? &m->prev : s, s, s->t, err);
-        if (n < 0) return HS_ENOMEM;
+        int n;
+        if ((st = drops_until(m, m->have_prev ? &m->prev : s, s, s->t, &n, err))) return st;
         f.drops = m->drops;
         f.n_drops = m->n_drops + n;
     }
@@ -427,23 +500,35 @@ static hs_status write_png(hs_movie *m, const char *path, hs_error *err)
     return st;
 }
 
+/* Has opts.cancel asked to stop?  Then the feed returns at once (HS_OK). */
+static int cancel_now(hs_movie *m)
+{
+    if (m->o.cancel && *m->o.cancel) m->cancelled = 1;
+    return m->cancelled;
+}
+
 /* Every frame and still due in (prev.t, s.t], or at s.t for the first sample. */
 hs_status hs_movie_feed(hs_movie *m, const hs_movie_sample *s, hs_error *err)
 {
     const hs_movie_sample *a = m->have_prev ? &m->prev : s;
     hs_movie_sample cur;
     hs_status st;
-    if (!m->have_prev) { /* a stream starting after t = 0 starts with the frames due then */
+    m->cancelled = 0;
+    if (!m->started) { /* a stream starting after t = 0 starts with the frames due then */
         double eps = 1e-6;
-        if (m->v) m->next_frame = (long)ceil(s->t / m->dt_frame - eps);
-        if (m->o.still_dir) m->next_still = (long)ceil(s->t / m->o.png_every - eps);
-        if (m->o.drop_every > 0) m->next_drop = (long)ceil(s->t / m->o.drop_every - 1e-9);
+        if (m->v) m->next_frame = to_index(first_index(s->t, m->dt_frame, eps));
+        if (m->o.still_dir) m->next_still = to_index(first_index(s->t, m->o.png_every, eps));
+        if (m->o.drop_every > 0) m->next_drop = to_index(first_index(s->t, m->o.drop_every, 1e-9));
+        m->started = 1;
     }
     if (m->v) {
-        long total = m->o.t_end > 0 ? hs_movie_frame_total(&m->o, 0) : -1;
         for (;;) {
             double tf = m->next_frame * m->dt_frame;
-            if (tf > s->t + 1e-6 * m->dt_frame || (total >= 0 && m->next_frame >= total)) break;
+            if (tf > s->t + 1e-6 * m->dt_frame || (m->frame_end >= 0 && m->next_frame >= m->frame_end)) break;
+            if (cancel_now(m)) return HS_OK;
+            if (m->frames >= HS_MOVIE_MAX_FRAMES) /* an open stream: create could not count */
+                return hs_error_set(err, HS_EINPUT, "movie: more than %ld frames (t = %g at %g tau per frame): "
+                                    "a larger render.time_per_second", HS_MOVIE_MAX_FRAMES, tf, m->dt_frame);
             hs_movie_interpolate(a, s, tf, &cur);
             cur.t = tf;
             if ((st = draw(m, &cur, err))) return st;
@@ -459,15 +544,21 @@ hs_status hs_movie_feed(hs_movie *m, const hs_movie_sample *s, hs_error *err)
         for (;;) {
             double ts = m->next_still * m->o.png_every;
             if (ts > s->t + 1e-6 * m->o.png_every) break;
+            if (cancel_now(m)) return HS_OK;
+            if (m->dir_stills >= HS_MOVIE_MAX_STILLS)
+                return hs_error_set(err, HS_EINPUT, "movie: more than %ld stills (t = %g every %g tau): a larger "
+                                    "render.png_every", HS_MOVIE_MAX_STILLS, ts, m->o.png_every);
             hs_movie_interpolate(a, s, ts, &cur);
             cur.t = ts;
             char path[4200];
             snprintf(path, sizeof path, "%s/still_%05ld.png", m->o.still_dir, m->next_still);
             if ((st = draw(m, &cur, err)) || (st = write_png(m, path, err))) return st;
+            m->dir_stills++;
             m->next_still++;
         }
     }
     if (m->o.still_path && !m->still_done && m->o.still_time <= s->t + 1e-9 * fmax(1, fabs(s->t))) {
+        if (cancel_now(m)) return HS_OK;
         hs_movie_interpolate(a, s, m->o.still_time, &cur);
         cur.t = m->o.still_time;
         if ((st = draw(m, &cur, err)) || (st = write_png(m, m->o.still_path, err))) return st;
@@ -475,8 +566,8 @@ hs_status hs_movie_feed(hs_movie *m, const hs_movie_sample *s, hs_error *err)
     }
     if ((st = add_path_point(m, s->x, err))) return st;
     if (m->o.drop_every > 0) {
-        int n = drops_until(m, a, s, s->t, err);
-        if (n < 0) return HS_ENOMEM;
+        int n;
+        if ((st = drops_until(m, a, s, s->t, &n, err))) return st;
         m->n_drops += n;
         m->next_drop += n;
     }
