@@ -1,12 +1,15 @@
 /* cmd_render.c - `hookswim render DIR`: re-renders a saved run without simulating.
  *
- * The swimmer comes from DIR/scene.ini (with --set overrides, e.g. another camera, size
- * or frame rate), the states from DIR/trajectory.csv (the columns cmd_run.c writes; this
+ * The swimmer comes from DIR/scene.ini (with --set overrides of render.* keys only, e.g.
+ * another camera, size or frame rate: any other key would draw another physics than the
+ * run's), the states from DIR/trajectory.csv (the columns cmd_run.c writes; this
  * reads them by name: t, x, y, z, eB_*, eP_*, n1..n3, m1..m3, phi_H).  The hook's shape
  * follows from (n, m, phi) by hs_dynamics_pose, so the trajectory holds all a frame needs.
  * Output: DIR/movie.mp4 (through DIR/movie.mp4.part, renamed when complete or
  * interrupted), or with --frame T OUT.png the still at time T.  Everything about the
- * input is checked before anything is written. */
+ * input is checked before anything is written: also a movie of more frames than movie.h's
+ * bound, or spanning less than one frame interval (hs_movie_create).  SIGINT and SIGTERM
+ * stop it between two frames (hs_movie_opts.cancel). */
 #include "cli.h"
 
 #include "hookswim/movie.h"
@@ -98,6 +101,16 @@ int hs_cmd_render(int argc, char **argv)
     if (rc) return rc;
     const char *dir = a.scene;
     if (!dir) return hs_cli_bad("render needs the directory of a run (hookswim render DIR)", NULL);
+    for (int i = 0; i < a.n_sets; i++) { /* the run's physics stays the run's */
+        const char *eq = strchr(a.sets[i], '=');
+        size_t len = eq ? (size_t)(eq - a.sets[i]) : strlen(a.sets[i]);
+        if (strncmp(a.sets[i], "render.", 7) || len <= 7) {
+            fprintf(stderr, "hookswim: render --set %.*s: only render.* keys may be set here (the rest is the "
+                            "saved run's: body, flagellum, hook, ... as in %s/scene.ini)\n",
+                    (int)(len > 200 ? 200 : len), a.sets[i], dir);
+            return HS_EXIT_INPUT;
+        }
+    }
     struct stat sb;
     if (stat(dir, &sb) || !S_ISDIR(sb.st_mode)) {
         fprintf(stderr, "hookswim: render %s: %s\n", dir, stat(dir, &sb) ? strerror(errno) : "not a directory");
@@ -129,6 +142,12 @@ int hs_cmd_render(int argc, char **argv)
     hs_movie *m = NULL;
     if ((rc = hs_cli_read_csv(csv_path, hs_movie_columns, NEED, HS_CSV_FINITE | HS_CSV_INCREASING, &tr))) goto end;
     double t_first = tr.v[0], t_last = tr.v[NEED * (tr.rows - 1)];
+    if (!frame_t && !(t_last > t_first && t_last > 0)) { /* (t_end = 0 would be an open stream) */
+        fprintf(stderr, "hookswim: %s: the run spans no time (t = %g to %g tau): no movie to make\n", csv_path,
+                t_first, t_last);
+        rc = HS_EXIT_INPUT;
+        goto end;
+    }
     if (frame_t && (T < t_first - 1e-12 || T > t_last + 1e-12)) {
         fprintf(stderr, "hookswim: --frame %s: outside the run's times [%g, %g] tau (%s)\n", frame_t, t_first,
                 t_last, csv_path);
@@ -142,26 +161,28 @@ int hs_cmd_render(int argc, char **argv)
     hs_movie_opts mo;
     hs_render_style style;
     hs_cli_movie_opts(&sc, &mo, &style);
+    mo.cancel = &stop_signal; /* a signal stops a long feed between two frames */
     char frames[4096];
     if (frame_t) {
         mo.still_path = frame_out;
         mo.still_time = fmin(fmax(T, t_first), t_last);
     } else {
         mo.movie_path = mp4;
+        mo.t_start = t_first;
         mo.t_end = t_last;
         if (sc.render.png_every > 0) {
             snprintf(frames, sizeof frames, "%s/frames", dir);
-            if (mkdir(frames, 0777) && errno != EEXIST) {
-                fprintf(stderr, "hookswim: %s: cannot create: %s\n", frames, strerror(errno));
-                rc = HS_EXIT_COMPUTE;
-                goto end;
-            }
-            mo.still_dir = frames;
+            mo.still_dir = frames; /* created below, once the options have passed */
             mo.png_every = sc.render.png_every;
         }
     }
     if (hs_movie_create(&mo, d, &m, &err)) {
         rc = hs_cli_fail(&sc, &err);
+        goto end;
+    }
+    if (mo.still_dir && mkdir(frames, 0777) && errno != EEXIST) {
+        fprintf(stderr, "hookswim: %s: cannot create: %s\n", frames, strerror(errno));
+        rc = HS_EXIT_COMPUTE;
         goto end;
     }
     long total = frame_t ? 0 : hs_movie_frame_total(&mo, t_last);
