@@ -1,7 +1,9 @@
-/* png.c - libpng write (via a temporary file and rename) and read. */
+/* png.c - libpng write (via a temporary file and rename, or straight into a device) and
+ * read (the size checked from the header before anything is decoded). */
 #include "hookswim/png.h"
 
 #include <errno.h>
+#include <limits.h>
 #include <png.h>
 #include <setjmp.h>
 #include <stdio.h>
@@ -14,13 +16,46 @@
  * message here and longjmps back to the caller's setjmp. */
 typedef struct png_ctx {
     char msg[256];
+    FILE *f;
+    int nomem;        /* the failure was an allocation */
+    int too_large;    /* the header's size exceeds the limit */
 } png_ctx;
 
 static void on_error(png_structp png, png_const_charp msg)
 {
     png_ctx *c = png_get_error_ptr(png);
-    snprintf(c->msg, sizeof c->msg, "%s", msg);
+    if (msg != c->msg) snprintf(c->msg, sizeof c->msg, "%s", msg);
+    if (strstr(msg, "ut of memory")) c->nomem = 1; /* libpng's own "Out of memory" too */
     png_longjmp(png, 1);
+}
+
+/* Writes and reads through the FILE of the context, so that a failure says why
+ * (strerror: "No space left on device"), not libpng's bare "Write Error". */
+static void write_fn(png_structp png, png_bytep data, size_t n)
+{
+    png_ctx *c = png_get_error_ptr(png);
+    if (fwrite(data, 1, n, c->f) != n) {
+        snprintf(c->msg, sizeof c->msg, "%s", strerror(errno));
+        png_error(png, c->msg);
+    }
+}
+
+static void flush_fn(png_structp png)
+{
+    png_ctx *c = png_get_error_ptr(png);
+    if (fflush(c->f)) {
+        snprintf(c->msg, sizeof c->msg, "%s", strerror(errno));
+        png_error(png, c->msg);
+    }
+}
+
+static void read_fn(png_structp png, png_bytep data, size_t n)
+{
+    png_ctx *c = png_get_error_ptr(png);
+    if (fread(data, 1, n, c->f) != n) {
+        snprintf(c->msg, sizeof c->msg, "%s", ferror(c->f) ? strerror(errno) : "the file ends early");
+        png_error(png, c->msg);
+    }
 }
 
 static void on_warning(png_structp png, png_const_charp msg)
@@ -45,7 +80,8 @@ static int write_rows(FILE *f, png_ctx *c, const uint8_t *pixels, int width, int
         png_destroy_write_struct(&png, &info);
         return -1;
     }
-    png_init_io(png, f);
+    c->f = f;
+    png_set_write_fn(png, c, write_fn, flush_fn);
     png_set_IHDR(png, info, (png_uint_32)width, (png_uint_32)height, 8,
                  channels == 4 ? PNG_COLOR_TYPE_RGBA : PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
                  PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
@@ -81,7 +117,26 @@ hs_status hs_png_write(const char *path, const uint8_t *pixels, int width, int h
 
     hs_status st = HS_OK;
     FILE *f = NULL;
-    png_ctx c = {{0}};
+    png_ctx c = {.f = NULL};
+    struct stat sb;
+    if (stat(path, &sb) == 0 && !S_ISREG(sb.st_mode) && !S_ISDIR(sb.st_mode)) {
+        /* a device or a pipe (/dev/stdout, /dev/full): written into, not replaced */
+        if (!(f = fopen(path, "wb"))) {
+            st = hs_error_set(err, HS_EIO, "png %s: cannot open: %s", path, strerror(errno));
+            goto end;
+        }
+        int bad = write_rows(f, &c, pixels, width, height, channels, stride, level);
+        if (fflush(f) != 0 && !bad) {
+            bad = 1;
+            snprintf(c.msg, sizeof c.msg, "%s", strerror(errno));
+        }
+        if (fclose(f) != 0 && !bad) {
+            bad = 1;
+            snprintf(c.msg, sizeof c.msg, "%s", strerror(errno));
+        }
+        if (bad) st = hs_error_set(err, c.nomem ? HS_ENOMEM : HS_EIO, "png %s: writing failed: %s", path, c.msg);
+        goto end;
+    }
     int fd = mkstemp(tmp);
     if (fd < 0) {
         st = hs_error_set(err, HS_EIO, "png %s: cannot create a temporary file: %s", path,
@@ -107,7 +162,7 @@ hs_status hs_png_write(const char *path, const uint8_t *pixels, int width, int h
     f = NULL;
     if (bad) {
         unlink(tmp);
-        st = hs_error_set(err, HS_EIO, "png %s: writing failed: %s", path, c.msg);
+        st = hs_error_set(err, c.nomem ? HS_ENOMEM : HS_EIO, "png %s: writing failed: %s", path, c.msg);
         goto end;
     }
     /* mkstemp creates 0600; a still is an ordinary output file */
@@ -124,7 +179,8 @@ end:
     return st;
 }
 
-static int read_rows(FILE *f, png_ctx *c, uint8_t **pixels, int *width, int *height, int *channels)
+static int read_rows(FILE *f, png_ctx *c, long max_pixels, uint8_t **pixels, int *width, int *height,
+                     int *channels)
 {
     png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, c, on_error, on_warning);
     if (!png) {
@@ -141,9 +197,17 @@ static int read_rows(FILE *f, png_ctx *c, uint8_t **pixels, int *width, int *hei
         free(rows);
         return -1;
     }
-    png_init_io(png, f);
-    png_read_info(png, info);
+    c->f = f;
+    png_set_read_fn(png, c, read_fn);
+    png_read_info(png, info); /* the chunks before the image data: nothing decoded yet */
     png_uint_32 w = png_get_image_width(png, info), h = png_get_image_height(png, info);
+    if ((double)w * (double)h > (double)max_pixels) {
+        snprintf(c->msg, sizeof c->msg, "%ux%u = %.0f pixels exceeds the limit of %ld pixels", (unsigned)w,
+                 (unsigned)h, (double)w * (double)h, max_pixels);
+        c->too_large = 1;
+        png_destroy_read_struct(&png, &info, NULL);
+        return -1;
+    }
     int type = png_get_color_type(png, info);
     int depth = png_get_bit_depth(png, info);
     if (depth == 16) png_set_strip_16(png);
@@ -154,7 +218,7 @@ static int read_rows(FILE *f, png_ctx *c, uint8_t **pixels, int *width, int *hei
     png_set_interlace_handling(png);
     png_read_update_info(png, info);
     int ch = png_get_channels(png, info);
-    if ((ch != 3 && ch != 4) || w > 1u << 15 || h > 1u << 15) {
+    if ((ch != 3 && ch != 4) || w > INT_MAX || h > INT_MAX) {
         snprintf(c->msg, sizeof c->msg, "unsupported image (%ux%u, %d channels)", (unsigned)w,
                  (unsigned)h, ch);
         png_destroy_read_struct(&png, &info, NULL);
@@ -163,7 +227,10 @@ static int read_rows(FILE *f, png_ctx *c, uint8_t **pixels, int *width, int *hei
     size_t stride = (size_t)w * (size_t)ch;
     buf = malloc(stride * h);
     rows = malloc(sizeof *rows * h);
-    if (!buf || !rows) png_error(png, "out of memory");
+    if (!buf || !rows) {
+        snprintf(c->msg, sizeof c->msg, "out of memory for %ux%u pixels", (unsigned)w, (unsigned)h);
+        png_error(png, c->msg);
+    }
     for (png_uint_32 y = 0; y < h; y++) rows[y] = buf + y * stride;
     png_read_image(png, rows);
     png_read_end(png, NULL);
@@ -176,21 +243,33 @@ static int read_rows(FILE *f, png_ctx *c, uint8_t **pixels, int *width, int *hei
     return 0;
 }
 
-hs_status hs_png_read(const char *path, uint8_t **pixels, int *width, int *height, int *channels,
-                      hs_error *err)
+hs_status hs_png_read_max(const char *path, long max_pixels, uint8_t **pixels, int *width, int *height,
+                          int *channels, hs_error *err)
 {
     *pixels = NULL;
+    if (max_pixels <= 0) max_pixels = HS_PNG_MAX_PIXELS;
     FILE *f = fopen(path, "rb");
     if (!f) return hs_error_set(err, HS_EIO, "png %s: %s", path, strerror(errno));
     unsigned char sig[8];
-    if (fread(sig, 1, 8, f) != 8 || png_sig_cmp(sig, 0, 8)) {
+    size_t got = fread(sig, 1, 8, f);
+    if (got != 8 || png_sig_cmp(sig, 0, 8)) {
+        int e = ferror(f) ? errno : 0;
         fclose(f);
+        if (e) return hs_error_set(err, HS_EIO, "png %s: reading failed: %s", path, strerror(e));
         return hs_error_set(err, HS_EIO, "png %s: not a PNG file", path);
     }
     rewind(f);
-    png_ctx c = {{0}};
-    int bad = read_rows(f, &c, pixels, width, height, channels);
+    png_ctx c = {.f = NULL};
+    int bad = read_rows(f, &c, max_pixels, pixels, width, height, channels);
     fclose(f);
+    if (bad && c.too_large) return hs_error_set(err, HS_EINPUT, "png %s: %s", path, c.msg);
+    if (bad && c.nomem) return hs_error_set(err, HS_ENOMEM, "png %s: reading failed: %s", path, c.msg);
     if (bad) return hs_error_set(err, HS_EIO, "png %s: reading failed: %s", path, c.msg);
     return HS_OK;
+}
+
+hs_status hs_png_read(const char *path, uint8_t **pixels, int *width, int *height, int *channels,
+                      hs_error *err)
+{
+    return hs_png_read_max(path, HS_PNG_MAX_PIXELS, pixels, width, height, channels, err);
 }
