@@ -2,7 +2,9 @@
  * frames match; the whole image shifted by one pixel matches with the shift allowance
  * and not without it; the flagellum removed, the body's colour changed and the body
  * moved by three pixels each mismatch, their differences where the change is; the diff
- * picture marks them; bad input is refused with a message. */
+ * picture marks them; bad input is refused with a message (HS_EINPUT: also a missing or
+ * non-PNG file, an image over max_image_pixels), a diff picture that cannot be written
+ * is a failure (HS_EIO) naming the file and the reason. */
 #include "hookswim/imgdiff.h"
 #include "hookswim/png.h"
 #include "hookswim/render.h"
@@ -11,6 +13,8 @@
 
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 enum { W = 320, H = 180 };
 
@@ -60,7 +64,7 @@ int main(void)
 
     size_t n = (size_t)4 * W * H;
     uint8_t *a = malloc(n), *b = malloc(n), *diff = malloc((size_t)3 * W * H);
-    hs_imgdiff_opts def = hs_imgdiff_opts_default(), exact = {0, 0, 0};
+    hs_imgdiff_opts def = hs_imgdiff_opts_default(), exact = {0, 0, 0, 0};
     draw(&s.frame, a);
     hs_png_write("imgdiff_a.png", a, W, H, 4, 0, 1, NULL);
 
@@ -73,7 +77,7 @@ int main(void)
     for (int y = 0; y < H; y++)
         for (int x = 0; x < W; x++) memcpy(b + 4 * (y * W + x), a + 4 * (y * W + (x > 0 ? x - 1 : 0)), 4);
     res = compare(a, b, &def, NULL);
-    hs_imgdiff_result r0 = compare(a, b, &(hs_imgdiff_opts){def.threshold, 0, 0}, NULL);
+    hs_imgdiff_result r0 = compare(a, b, &(hs_imgdiff_opts){def.threshold, 0, 0, 0}, NULL);
     /* (the right-most column of a has no counterpart in b: at most H pixels there) */
     hs_test(res.differing <= H && res.x0 >= W - 1 && r0.differing > 100,
             "shifted by 1 px: within the shift but for the lost column (%ld differ of %ld changed), %ld differ "
@@ -156,8 +160,8 @@ int main(void)
         hs_status want;
         const char *says;
     } bad[3] = {{"imgdiff_small.png", HS_EINPUT, "sizes must agree"},
-                {"imgdiff_text.png", HS_EIO, "not a PNG"},
-                {"imgdiff_missing.png", HS_EIO, "No such file"}};
+                {"imgdiff_text.png", HS_EINPUT, "not a PNG"},
+                {"imgdiff_missing.png", HS_EINPUT, "No such file"}};
     for (int i = 0; i < 3; i++) {
         hs_error e2 = {0};
         hs_status st = hs_imgdiff_files("imgdiff_a.png", bad[i].b, "imgdiff_never.png", &def, &res, &e2);
@@ -166,8 +170,28 @@ int main(void)
                 "%s: refused, no diff written: %s", bad[i].b, e2.msg);
         if (g) fclose(g);
     }
+    /* larger than max_image_pixels: refused from the header; the default admits 320x180 */
+    hs_imgdiff_opts lim = def;
+    lim.max_image_pixels = W * H - 1;
+    hs_error e4 = {0};
+    hs_status st4 = hs_imgdiff_files("imgdiff_a.png", "imgdiff_a.png", NULL, &lim, &res, &e4);
+    hs_test(st4 == HS_EINPUT && strstr(e4.msg, "imgdiff_a.png") && strstr(e4.msg, "exceeds the limit of 57599"),
+            "max_image_pixels %ld refuses %dx%d: %s", lim.max_image_pixels, W, H, e4.msg);
+    lim.max_image_pixels = W * H;
+    hs_test(hs_imgdiff_files("imgdiff_a.png", "imgdiff_a.png", NULL, &lim, &res, &e4) == HS_OK && res.match,
+            "max_image_pixels %ld admits %dx%d", lim.max_image_pixels, W, H);
+    /* the diff picture onto a full disk (a link to /dev/full): a failure, not bad input */
+    unlink("imgdiff_full.png");
+    if (symlink("/dev/full", "imgdiff_full.png") == 0) {
+        st4 = hs_imgdiff_files("imgdiff_a.png", "imgdiff_a.png", "imgdiff_full.png", &def, &res, &e4);
+        struct stat lb;
+        hs_test(st4 == HS_EIO && strstr(e4.msg, "imgdiff_full.png") && strstr(e4.msg, "No space left on device") &&
+                    lstat("imgdiff_full.png", &lb) == 0 && S_ISLNK(lb.st_mode),
+                "diff onto a full disk: HS_EIO (%d): %s", st4, e4.msg);
+        unlink("imgdiff_full.png");
+    }
     hs_error e3 = {0};
-    hs_test(hs_imgdiff(a, 4, a, 4, W, H, &(hs_imgdiff_opts){2, 1, 0}, &res, NULL, &e3) == HS_EINPUT,
+    hs_test(hs_imgdiff(a, 4, a, 4, W, H, &(hs_imgdiff_opts){2, 1, 0, 0}, &res, NULL, &e3) == HS_EINPUT,
             "threshold 2 refused: %s", e3.msg);
     free(a);
     free(b);

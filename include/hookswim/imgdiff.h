@@ -26,9 +26,11 @@ typedef struct hs_imgdiff_opts {
     double threshold; /* colour distance, 0..1, above which a pixel differs */
     int shift;        /* pixels each way a colour may be found at: 0 (exact place) .. 3 */
     long max_pixels;  /* differing pixels allowed for a match */
+    long max_image_pixels; /* hs_imgdiff_files: larger images are refused from their PNG
+                            * header, before decoding (png.h); 0: HS_PNG_MAX_PIXELS */
 } hs_imgdiff_opts;
 
-/* threshold 0.03 (about 8 grey levels), shift 1, max_pixels 10.  Measured on the
+/* threshold 0.03 (about 8 grey levels), shift 1, max_pixels 10, max_image_pixels 0.  Measured on the
  * regression frames (tests/regress, 320x180, no MSAA): llvmpipe against softpipe differ
  * in place in up to 3200 pixels, after the shift by at most 0.0062 in all but one pixel
  * (the end of a one-pixel-wide drop-line, 0.069); a removed flagellum leaves about 430
@@ -53,9 +55,13 @@ hs_status hs_imgdiff(const uint8_t *a, int channels_a, const uint8_t *b, int cha
                      const hs_imgdiff_opts *o, hs_imgdiff_result *r, uint8_t *diff, hs_error *err);
 
 /* The same for two PNG files; diff_png: NULL, or where to write the difference picture
- * (written only when both images were read and have one size).  HS_EIO for a missing,
- * unreadable or non-PNG file, HS_EINPUT for images of different sizes, each naming the
- * file. */
+ * (written only when both images were read and have one size).  Errors, each naming the
+ * file(s): HS_EINPUT for bad input: a missing, unreadable, damaged or non-PNG file (with
+ * the system's reason where there is one), an image larger than o->max_image_pixels
+ * (checked from its header, before decoding), images of different sizes; HS_ENOMEM out of
+ * memory; HS_EIO when writing the difference picture fails (e.g. "No space left on
+ * device"; none is left half-written, see png.h).  So bad input is HS_EINPUT, and every
+ * other status a failure of this machine. */
 hs_status hs_imgdiff_files(const char *a_png, const char *b_png, const char *diff_png,
                            const hs_imgdiff_opts *o, hs_imgdiff_result *r, hs_error *err);
 

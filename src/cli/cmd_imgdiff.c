@@ -1,6 +1,9 @@
 /* cmd_imgdiff.c - `hookswim imgdiff A.png B.png`: the tolerant comparator (imgdiff.h) as a
- * command for regression tests: exit 0 when the images match, 1 when they differ, 2 on
- * bad input. */
+ * command for regression tests: exit 0 when the images match, 1 when they differ (the
+ * report on stdout) or the comparison failed (out of memory, the difference picture not
+ * written: a message on stderr, nothing on stdout), 2 on bad input (an option, a
+ * missing, damaged or non-PNG file, an image larger than --max-image-pixels, default
+ * png.h's HS_PNG_MAX_PIXELS, checked from its header before decoding). */
 #include "cli.h"
 
 #include "hookswim/imgdiff.h"
@@ -44,6 +47,9 @@ int hs_cmd_imgdiff(int argc, char **argv)
         } else if (!strcmp(a, "--max-pixels")) {
             if (parse_number(a, v, 0, 1e15, 1, &x)) return HS_EXIT_INPUT;
             o.max_pixels = (long)x, i++;
+        } else if (!strcmp(a, "--max-image-pixels")) {
+            if (parse_number(a, v, 1, 1e15, 1, &x)) return HS_EXIT_INPUT;
+            o.max_image_pixels = (long)x, i++;
         } else if (!strcmp(a, "--shift")) {
             if (parse_number(a, v, 0, 3, 1, &x)) return HS_EXIT_INPUT;
             o.shift = (int)x, i++;
@@ -57,13 +63,19 @@ int hs_cmd_imgdiff(int argc, char **argv)
     }
     if (nfiles < 2)
         return hs_cli_bad("usage: hookswim imgdiff A.png B.png [--diff D.png] [--threshold T] "
-                          "[--max-pixels K] [--shift S]",
+                          "[--max-pixels K] [--shift S] [--max-image-pixels N]",
                           NULL);
     hs_imgdiff_result r;
     hs_error err = {0};
-    if (hs_imgdiff_files(files[0], files[1], diff, &o, &r, &err)) {
-        fprintf(stderr, "hookswim: %s\n", err.msg);
+    hs_status st = hs_imgdiff_files(files[0], files[1], diff, &o, &r, &err);
+    if (st == HS_EINPUT) {
+        fprintf(stderr, "hookswim: %s%s\n", err.msg,
+                strstr(err.msg, "exceeds the limit") ? " (--max-image-pixels N allows larger images)" : "");
         return HS_EXIT_INPUT;
+    }
+    if (st) {
+        fprintf(stderr, "hookswim: imgdiff failed: %s\n", err.msg);
+        return HS_EXIT_COMPUTE;
     }
     printf("%s vs %s: %ld of %ld pixels differ (threshold %g, shift %d px; %ld changed in place)\n", files[0],
            files[1], r.differing, r.pixels, o.threshold, o.shift, r.changed);

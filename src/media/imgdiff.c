@@ -3,7 +3,9 @@
 
 #include "hookswim/png.h"
 
+#include <errno.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -12,7 +14,7 @@
 
 hs_imgdiff_opts hs_imgdiff_opts_default(void)
 {
-    return (hs_imgdiff_opts){.threshold = 0.03, .shift = 1, .max_pixels = 10};
+    return (hs_imgdiff_opts){.threshold = 0.03, .shift = 1, .max_pixels = 10, .max_image_pixels = 0};
 }
 
 typedef struct yiq {
@@ -75,7 +77,7 @@ hs_status hs_imgdiff(const uint8_t *a, int channels_a, const uint8_t *b, int cha
     uint8_t *ca = malloc(3 * n), *cb = malloc(3 * n);
     if (!ya || !yb || !ca || !cb) {
         free(ya), free(yb), free(ca), free(cb);
-        return hs_error_set(err, HS_ENOMEM, "imgdiff: out of memory for %dx%d images", w, h);
+        return hs_error_set(err, HS_ENOMEM, "imgdiff: out of memory for %dx%d images (%s)", w, h, strerror(ENOMEM));
     }
     for (size_t k = 0; k < n; k++) {
         ya[k] = to_yiq(a, channels_a, k, ca + 3 * k);
@@ -120,19 +122,41 @@ hs_status hs_imgdiff(const uint8_t *a, int channels_a, const uint8_t *b, int cha
     return HS_OK;
 }
 
+/* An input file's read failure: bad input, unless the memory ran out. */
+static hs_status read_input(const char *png, long max_pixels, uint8_t **px, int *w, int *h, int *ch, hs_error *err)
+{
+    hs_status st = hs_png_read_max(png, max_pixels, px, w, h, ch, err);
+    if (st && st != HS_ENOMEM) {
+        st = HS_EINPUT;
+        if (err) err->status = st; /* the message stays png.c's */
+    }
+    return st;
+}
+
 hs_status hs_imgdiff_files(const char *a_png, const char *b_png, const char *diff_png,
                            const hs_imgdiff_opts *o, hs_imgdiff_result *r, hs_error *err)
 {
+    hs_imgdiff_opts def = hs_imgdiff_opts_default();
+    if (!o) o = &def;
     uint8_t *a = NULL, *b = NULL, *d = NULL;
     int wa, ha, cha, wb, hb, chb;
-    hs_status st = hs_png_read(a_png, &a, &wa, &ha, &cha, err);
-    if (!st) st = hs_png_read(b_png, &b, &wb, &hb, &chb, err);
+    long lim = o->max_image_pixels > 0 ? o->max_image_pixels : HS_PNG_MAX_PIXELS;
+    hs_status st = read_input(a_png, lim, &a, &wa, &ha, &cha, err);
+    if (!st) st = read_input(b_png, lim, &b, &wb, &hb, &chb, err);
     if (!st && (wa != wb || ha != hb))
         st = hs_error_set(err, HS_EINPUT, "imgdiff: %s is %dx%d but %s is %dx%d: the sizes must agree", a_png, wa,
                           ha, b_png, wb, hb);
     if (!st && diff_png && !(d = malloc((size_t)3 * wa * ha)))
-        st = hs_error_set(err, HS_ENOMEM, "imgdiff: out of memory");
-    if (!st) st = hs_imgdiff(a, cha, b, chb, wa, ha, o, r, d, err);
+        st = hs_error_set(err, HS_ENOMEM, "imgdiff %s: out of memory for the %dx%d difference picture (%s)",
+                          diff_png, wa, ha, strerror(ENOMEM));
+    if (!st) {
+        st = hs_imgdiff(a, cha, b, chb, wa, ha, o, r, d, err);
+        if (st == HS_ENOMEM && err) { /* name the files */
+            char msg[sizeof err->msg];
+            snprintf(msg, sizeof msg, "%s", err->msg);
+            hs_error_set(err, st, "%s vs %s: %s", a_png, b_png, msg);
+        }
+    }
     if (!st && d) st = hs_png_write(diff_png, d, wa, ha, 3, 0, 6, err);
     free(a);
     free(b);
