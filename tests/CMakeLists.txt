@@ -41,6 +41,10 @@ if(HS_RENDER)
   # run with render.movie, render DIR, --frame, bad input, SIGINT (ffprobe counts frames)
   add_test(NAME render_e2e COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/render_e2e.sh $<TARGET_FILE:hookswim>)
   set_tests_properties(render_e2e PROPERTIES LABELS "e2e;render" SKIP_RETURN_CODE 77 TIMEOUT 300)
+  # runaway counts refused, a signal stops a long feed, render.* keys only, PNG bombs,
+  # imgdiff's failures (issue 17); every command under a timeout
+  add_test(NAME media_limits COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/media_limits.sh $<TARGET_FILE:hookswim>)
+  set_tests_properties(media_limits PROPERTIES LABELS "e2e;media" TIMEOUT 180)
   # image-diff regression: canonical frames against tests/regress/ (update: see README)
   add_executable(render_regress render_regress.c)
   target_link_libraries(render_regress PRIVATE hookswim_movie)
