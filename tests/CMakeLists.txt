@@ -88,5 +88,9 @@ set_tests_properties(study_e2e PROPERTIES LABELS e2e TIMEOUT 600)
 add_test(NAME run_resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_resume.sh $<TARGET_FILE:hookswim>)
 set_tests_properties(run_resume PROPERTIES LABELS e2e TIMEOUT 300)
 
+# faults a long run must survive: a full disk, kill -9 soak, two writers, edited resume
+add_test(NAME reliability COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reliability.sh $<TARGET_FILE:hookswim>)
+set_tests_properties(reliability PROPERTIES LABELS e2e TIMEOUT 300)
+
 # ---- fuzzing: corpus replays always, libFuzzer runs with HS_FUZZ (tests/fuzz/) ----
 add_subdirectory(fuzz)

@@ -10,7 +10,7 @@ check() { # name expected-status expected-text command...
     local name=$1 want=$2 text=$3
     shift 3
     local out err rc
-    out=$("$@" 2>/tmp/hs_cli_err.$$)
+    out=$(timeout -k 2 30 "$@" 2>/tmp/hs_cli_err.$$) # a regression that hangs fails, after 30 s
     rc=$?
     err=$(cat /tmp/hs_cli_err.$$)
     rm -f /tmp/hs_cli_err.$$
@@ -62,6 +62,60 @@ check "initial.angle out of range" 2 "initial.angle" \
     "$exe" run --set wall.enabled=1 --set initial.angle=100
 check "bad vector value" 2 "initial.force = '1, 2': expected 3 numbers" \
     "$exe" run --set "initial.force=1, 2"
+# issue 17: what used to be cut, parsed on, or read for ever
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+python3 -c "print('[time]\n; ' + 'a long comment ' * 14 + 'duration = 0.07')" > "$tmp/long_comment.ini"
+check "a comment line too long is refused, not cut and parsed" 2 \
+    "long_comment.ini:2: a line of 227 characters, longer than the 198 a line may have" \
+    "$exe" steady "$tmp/long_comment.ini"
+check "a value too long is refused, not cut" 2 "flagellum.pitch: a value of 306 characters, longer than the 255" \
+    "$exe" steady --set "flagellum.pitch=3.$(printf '0%.0s' {1..300})junk"
+check "/dev/zero is refused, not read for ever" 2 "/dev/zero:1: a NUL byte: not a text file" \
+    "$exe" resistance /dev/zero
+head -c 2000000 /dev/urandom | tr -d '\000' > "$tmp/random.ini"
+check "a binary file is refused at its first bad line" 2 "random.ini:" "$exe" resistance "$tmp/random.ini"
+python3 -c "print('; a comment line of some ninety characters, repeated until the file is larger than 1 MiB\n' * 12000, end='')" > "$tmp/big.ini"
+check "a file over 1 MiB is refused" 2 "larger than 1048576 bytes" "$exe" steady "$tmp/big.ini"
+python3 -c "
+print('[body]')
+for i in range(100000): print('k%d = 1' % i)" > "$tmp/many_keys.ini"
+check "100,000 unknown keys: the first one is the error" 2 "many_keys.ini:2: unknown key 'body.k0'" \
+    "$exe" resistance "$tmp/many_keys.ini"
+printf '[flagellum]\nhandedness = 0\n' > "$tmp/hand0.ini"
+check "handedness 0 names its line" 2 "hand0.ini:2: flagellum.handedness = 0" "$exe" steady "$tmp/hand0.ini"
+check "an unknown --sweep key is the sweep's" 2 "--sweep: unknown key 'hook.colour'" \
+    "$exe" steady --sweep hook.colour=1:2:0.5
+check "vector separated by spaces" 2 "initial.force = '1 2 3': expected 3 numbers separated by commas" \
+    "$exe" run --set "initial.force=1 2 3" --set mesh.nodes=100 --set time.duration=0.01 --out "$tmp/never"
+check "vector with empty fields" 2 "initial.force = '1,,,2,3': expected 3 numbers" \
+    "$exe" run --set "initial.force=1,,,2,3" --set mesh.nodes=100 --set time.duration=0.01 --out "$tmp/never"
+[ ! -e "$tmp/never" ] && { echo "PASS: refused runs wrote nothing"; pass=$((pass + 1)); } ||
+    { echo "FAIL: a refused run created its --out"; fail=$((fail + 1)); }
+# a newline in a scene file's name stays inside the resolved scene's first (comment) line
+nl_ini="$tmp/new
+line.ini"
+printf '[time]\nduration = 0.01\n' > "$nl_ini"
+if "$exe" run "$nl_ini" --set mesh.nodes=100 --out "$tmp/nl" 2>/dev/null && [ "$(head -c 1 "$tmp/nl/scene.ini")" = ";" ] &&
+   "$exe" steady "$tmp/nl/scene.ini" --set mesh.nodes=100 > /dev/null 2>&1 &&
+   head -1 "$tmp/nl/scene.ini" | grep -qF 'new\x0aline.ini'; then
+    echo "PASS: a newline in the scene's name: DIR/scene.ini reads back"; pass=$((pass + 1))
+else
+    echo "FAIL: a newline in the scene's name: $(head -2 "$tmp/nl/scene.ini" 2>&1)"; fail=$((fail + 1))
+fi
+# an --out that cannot be written: exit 2 and the reason, whether it exists or not
+if mkdir -p "$tmp/ro" && mount -t tmpfs -o ro,size=64k tmpfs "$tmp/ro" 2>/dev/null; then
+    check "an existing --out that cannot be written" 2 "Read-only file system" "$exe" run --out "$tmp/ro"
+    check "an --out that cannot be created" 2 "Read-only file system" "$exe" run --out "$tmp/ro/sub"
+    umount "$tmp/ro"
+elif [ "$(id -u)" -ne 0 ]; then
+    mkdir -p "$tmp/ro2" && chmod 555 "$tmp/ro2"
+    check "an existing --out that cannot be written" 2 "Permission denied" "$exe" run --out "$tmp/ro2"
+    check "an --out that cannot be created" 2 "Permission denied" "$exe" run --out "$tmp/ro2/sub"
+else
+    echo "SKIP: unwritable --out (root without mount)"
+fi
+
 # and good input works
 if "$exe" steady --set mesh.nodes=300 | grep -q '"U_star"'; then
     echo "PASS: steady prints U_star"; pass=$((pass + 1))
