@@ -82,13 +82,16 @@ grep -qF "at most 1000000 frames" lim.err && ok "render's refusal names the boun
 
 # 1b. a signal stops render inside one feed: ~900000 frames, 450000 of them between the
 # first two rows (the first step is 0.01 of 0.02 tau)
-timeout -k 2 30 "$exe" render lim_base --set render.time_per_second=6.7e-7 --set render.overlay=0 2>lim_int.err &
+"$exe" render lim_base --set render.time_per_second=6.7e-7 --set render.overlay=0 2>lim_int.err &
 pid=$!
+(sleep 30; kill -KILL $pid 2>/dev/null) & # the watchdog (not timeout(1): it would signal twice)
+dog=$!
 sleep 1.5
 t0=$(date +%s.%N)
 kill -TERM $pid
 wait $pid
 rc=$?
+kill $dog 2>/dev/null
 dt=$(python3 -c "import time;print('%.1f'%(time.time()-$t0))")
 if [ $rc -eq 143 ] && python3 -c "import sys;sys.exit(not $dt < 5)" && grep -q "interrupted (SIGTERM)" lim_int.err &&
    [ -s lim_base/movie.mp4 ]; then
