@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/types.h>
 
 hs_status hs_csv_read(const char *path, const char *const *names, int n, int flags, hs_csv *out, hs_error *err)
 {
@@ -20,23 +21,42 @@ hs_status hs_csv_read(const char *path, const char *const *names, int n, int fla
     long lineno = 1;
     double *row = NULL;
     if (!col) goto oom;
-    if (getline(&line, &len, f) < 0) {
+    ssize_t got = getline(&line, &len, f);
+    if (got < 0) {
         hs_error_set(err, HS_EINPUT, "%s:1: empty file (expected the header line)", path);
         goto end;
     }
+    if (strlen(line) != (size_t)got) { /* a NUL byte: not text */
+        hs_error_set(err, HS_EINPUT, "%s:1: a NUL byte in the header", path);
+        goto end;
+    }
     for (int k = 0; k < n; k++) col[k] = -1;
-    for (char *save = NULL, *tok = strtok_r(line, ",\r\n", &save); tok; tok = strtok_r(NULL, ",\r\n", &save), ncol++)
+    /* the header's fields are what lies between its commas, empty ones too (they number
+     * the columns as the rows do); the line ends at "\n" or "\r\n" */
+    size_t hl = strcspn(line, "\n");
+    if (hl && line[hl - 1] == '\r') hl--;
+    line[hl] = 0;
+    for (char *tok = line;; ncol++) {
+        char *comma = strchr(tok, ',');
+        if (comma) *comma = 0;
         for (int k = 0; k < n; k++)
             if (!strcmp(tok, names[k])) col[k] = ncol;
+        if (!comma) {
+            ncol++;
+            break;
+        }
+        tok = comma + 1;
+    }
     for (int k = 0; k < n; k++)
         if (col[k] < 0) {
             hs_error_set(err, HS_EINPUT, "%s:1: no column '%s' in the header", path, names[k]);
             goto end;
         }
     if (!(row = malloc(sizeof(double) * (size_t)ncol))) goto oom;
-    while (getline(&line, &len, f) >= 0) {
+    while ((got = getline(&line, &len, f)) >= 0) {
         lineno++;
-        if (line[0] == '\n' || line[0] == '\0') continue;
+        if (line[0] == '\n' || (line[0] == '\r' && line[1] == '\n')) continue;
+        char *eol = line + got; /* a NUL before it ends a field too early: refused below */
         char *p = line, *endp;
         for (int c = 0; c < ncol; c++) {
             errno = 0;
@@ -45,7 +65,8 @@ hs_status hs_csv_read(const char *path, const char *const *names, int n, int fla
                              * others may be nan (h and gap of a run without a wall) */
             for (int k = 0; k < n; k++) needed |= col[k] == c;
             if (endp == p || (errno && errno != ERANGE) || ((flags & HS_CSV_FINITE) && needed && !isfinite(row[c])) ||
-                (c + 1 < ncol && *endp != ',') || (c + 1 == ncol && *endp != '\n' && *endp != '\r' && *endp)) {
+                (c + 1 < ncol && *endp != ',') ||
+                (c + 1 == ncol && *endp != '\n' && endp != eol && !(endp[0] == '\r' && (endp[1] == '\n' || endp + 1 == eol)))) {
                 hs_error_set(err, HS_EINPUT, "%s:%ld: field %d: expected %d comma-separated numbers", path, lineno,
                              c + 1, ncol);
                 goto end;

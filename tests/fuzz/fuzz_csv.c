@@ -4,7 +4,9 @@
  * run's trajectory columns as `hookswim render` asks for them, a sweep's, one column,
  * a name twice, none).  The oracle, beyond the sanitizers: an accepted read has rows,
  * with HS_CSV_FINITE finite values and with HS_CSV_INCREASING a first column that does
- * not decrease; a refused one leaves the result empty. */
+ * not decrease, and its first row is what a plain split of the text at its commas gives
+ * (the column of a name is the last field of the header so named); a refused one leaves
+ * the result empty. */
 #include "hookswim/csv.h"
 #include "fuzz_util.h"
 
@@ -24,6 +26,60 @@ static const struct {
     int n;
 } sets[] = {{trajectory, 17}, {sweep, 4}, {one, 1}, {twice, 3}, {one, 0}};
 
+/* Field `index` of the line at s (up to its end, "\r\n" or "\n"), NUL-terminated in
+ * out; -1 when the line has fewer fields. */
+static int field(const char *s, const char *end, int index, char *out, size_t cap)
+{
+    for (int i = 0; i < index; i++) {
+        const char *comma = memchr(s, ',', (size_t)(end - s));
+        if (!comma) return -1;
+        s = comma + 1;
+    }
+    const char *comma = memchr(s, ',', (size_t)(end - s));
+    size_t n = (size_t)((comma ? comma : end) - s);
+    if (n >= cap) n = cap - 1;
+    memcpy(out, s, n);
+    out[n] = 0;
+    return 0;
+}
+
+/* The end of the line at s (its '\n', or the text's end), a '\r' before it excluded. */
+static const char *line_end(const char *s, const char *text_end)
+{
+    if (s >= text_end) return text_end;
+    const char *nl = memchr(s, '\n', (size_t)(text_end - s));
+    const char *e = nl ? nl : text_end;
+    if (e > s && e[-1] == '\r') e--;
+    return e;
+}
+
+/* Checks the first row of an accepted read against the text split at its commas. */
+static void check_first_row(const char *text, size_t size, const char *const *names, int n, const double *row)
+{
+    const char *end = text + size, *h_end = line_end(text, end);
+    if (memchr(text, '\0', (size_t)(h_end - text))) return; /* NULs: the text ends early there */
+    const char *r = memchr(text, '\n', size);
+    if (!r) fuzz_fail("rows accepted without a second line", text, size, NULL, 0);
+    r++;
+    while (r < end && (*r == '\n' || (*r == '\r' && r + 1 < end && r[1] == '\n'))) r += *r == '\n' ? 1 : 2;
+    const char *r_end = line_end(r, end);
+    if (memchr(r, '\0', (size_t)(r_end - r))) return;
+    for (int k = 0; k < n; k++) {
+        char *name = malloc(size + 1), *value = malloc(size + 1);
+        int col = -1;
+        if (!name || !value) abort();
+        for (int i = 0; !field(text, h_end, i, name, size + 1); i++)
+            if (!strcmp(name, names[k])) col = i;
+        if (col < 0) fuzz_fail("a column that the header lacks was read", text, size, names[k], strlen(names[k]));
+        if (field(r, r_end, col, value, size + 1)) fuzz_fail("the first row lacks a column read", text, size, NULL, 0);
+        double v = strtod(value, NULL);
+        if (!(isnan(v) && isnan(row[k])) && memcmp(&v, &row[k], sizeof v))
+            fuzz_fail("a value is not the one in its column", text, size, names[k], strlen(names[k]));
+        free(name);
+        free(value);
+    }
+}
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     if (size > MAX_INPUT) return 0;
@@ -39,6 +95,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             }
             if (c.rows <= 0 || c.ncols != n || (n && !c.v) || c.rows > c.cap)
                 fuzz_fail("an accepted read without rows", NULL, 0, NULL, 0);
+            check_first_row((const char *)data, size, sets[s].names, n, c.v);
             for (long r = 0; r < c.rows; r++)
                 for (int k = 0; k < n; k++) {
                     double v = c.v[(size_t)n * (size_t)r + (size_t)k];
