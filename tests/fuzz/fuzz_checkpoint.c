@@ -3,7 +3,8 @@
  * What hs_checkpoint_read accepts is written back with hs_checkpoint_write and read
  * again.  The oracle: the two reads agree bit for bit (the format is hexadecimal floats),
  * the only latitude being a NaN's payload among the caller's numbers (the state itself
- * must be finite), and writing the second read gives the same bytes as the first. */
+ * must be finite), the scene text is the same, and writing the second read gives the
+ * same bytes as the first. */
 #include "hookswim/checkpoint.h"
 #include "fuzz_util.h"
 
@@ -43,6 +44,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         fuzz_fail("csv_bytes, wall_seconds, newton_total or n_extra differ", t1, n1, NULL, 0);
     for (int k = 0; k < a.n_extra; k++)
         if (!same_double(a.extra[k], b.extra[k])) fuzz_fail("extra differs", t1, n1, NULL, 0);
+    if (!a.scene != !b.scene || (a.scene && strcmp(a.scene, b.scene)))
+        fuzz_fail("the scene record differs", a.scene, a.scene ? strlen(a.scene) : 0, b.scene,
+                  b.scene ? strlen(b.scene) : 0);
 
     if (hs_checkpoint_write(p2, &b, &err)) abort();
     char *t2 = fuzz_read_file(p2, &n2);

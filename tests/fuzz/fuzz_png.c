@@ -8,24 +8,9 @@
 
 enum { MAX_INPUT = 1 << 20 };
 
-/* KNOWN ISSUE (being fixed in src/media/png.c): hs_png_read allocates width x height
- * before it decodes a row, up to 32768 x 32768 x 4 bytes, for a file of a few hundred
- * bytes (a decompression bomb), which trips the fuzzer's memory limit on every such
- * input.  Images declaring more than MAX_PIXELS in their IHDR are skipped here until
- * png.c refuses them itself; then remove this. */
-enum { MAX_PIXELS = 1 << 22 };
-
-static int too_large(const uint8_t *d, size_t size)
-{
-    if (size < 24 || memcmp(d + 12, "IHDR", 4)) return 0;
-    unsigned long w = (unsigned long)d[16] << 24 | (unsigned long)d[17] << 16 | (unsigned long)d[18] << 8 | d[19];
-    unsigned long h = (unsigned long)d[20] << 24 | (unsigned long)d[21] << 16 | (unsigned long)d[22] << 8 | d[23];
-    return (unsigned long long)w * h > MAX_PIXELS;
-}
-
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
-    if (size > MAX_INPUT || too_large(data, size)) return 0;
+    if (size > MAX_INPUT) return 0;
     const char *path = fuzz_write_file("input.png", data, size);
     uint8_t *px = NULL;
     int w = 0, h = 0, ch = 0;

@@ -11,22 +11,6 @@
 /* Inputs larger than this are skipped (a scene file is a few kB). */
 enum { MAX_INPUT = 1 << 16 };
 
-/* KNOWN ISSUE (being fixed in src/scene/scene.c): a scene line over 199 characters is
- * cut and its tail parsed as the next line, so such a file "loads" as something it does
- * not say.  Its round trip still holds, but the lines are skipped here so that a find
- * is not buried under them; remove this once scene.c refuses long lines. */
-enum { MAX_LINE = 190 };
-
-static int has_long_line(const uint8_t *data, size_t size)
-{
-    size_t run = 0;
-    for (size_t i = 0; i < size; i++) {
-        run = data[i] == '\n' ? 0 : run + 1;
-        if (run > MAX_LINE) return 1;
-    }
-    return 0;
-}
-
 /* Writes sc to *buf (malloc'd), *n its length.  Aborts when the write fails. */
 static void written(const hs_scene *sc, char **buf, size_t *n)
 {
@@ -71,10 +55,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     hs_error err = {0};
 
     /* 1: the input as a scene file */
-    if (!has_long_line(data, size)) {
-        const char *path = fuzz_write_file("input.ini", data, size);
-        if (!hs_scene_load(&sc, path, NULL, 0, &err)) roundtrip(&sc);
-    }
+    const char *path = fuzz_write_file("input.ini", data, size);
+    if (!hs_scene_load(&sc, path, NULL, 0, &err)) roundtrip(&sc);
 
     /* 2: its lines as --set overrides of the default scene (NULs end a line's text) */
     char *text = malloc(size + 1);
