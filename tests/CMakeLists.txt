@@ -59,14 +59,20 @@ if(HS_RENDER)
   add_executable(render_demo render_demo.c)
   target_link_libraries(render_demo PRIVATE hookswim_render hookswim_media hookswim_core)
   if(HS_SANITIZE)
-    # Mesa leaks a little: OSMesa its framebuffer (suppressed by module in lsan.supp), EGL
-    # two blocks in its driver, which it unloads before the leak check, so no suppression
-    # can name them.  test_render (both back ends) runs without leak detection; our own
-    # code is leak-checked through the OSMesa path.
-    set_tests_properties(test_render PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+    # Mesa leaks a little (lsan.supp, applied to every test below).  EGL leaves two blocks
+    # in its driver, which it unloads before the leak check, so no suppression can name
+    # them: test_render preloads the driver (then it stays, and so do its blocks'
+    # owners) where that works (clang's ASan is linked in; gcc's libasan must come first),
+    # else runs without leak detection.
+    find_file(HS_MESA_SWRAST_DRI swrast_dri.so PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/dri
+              /usr/lib/dri /usr/lib64/dri NO_DEFAULT_PATH)
+    if(CMAKE_C_COMPILER_ID MATCHES "Clang" AND HS_MESA_SWRAST_DRI)
+      set_tests_properties(test_render PROPERTIES ENVIRONMENT "LD_PRELOAD=${HS_MESA_SWRAST_DRI}")
+    else()
+      set_tests_properties(test_render PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+    endif()
     add_test(NAME render_leaks COMMAND render_demo leaks.png 320 180 osmesa)
-    set_tests_properties(render_leaks PROPERTIES LABELS render ENVIRONMENT
-                         "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+    set_tests_properties(render_leaks PROPERTIES LABELS render)
   endif()
 endif()
 
@@ -94,3 +100,14 @@ set_tests_properties(reliability PROPERTIES LABELS e2e TIMEOUT 300)
 
 # ---- fuzzing: corpus replays always, libFuzzer runs with HS_FUZZ (tests/fuzz/) ----
 add_subdirectory(fuzz)
+
+# ---- sanitizer build (HS_SANITIZE): LeakSanitizer suppressions for every test (keep last) ----
+# lsan.supp names only system libraries (Mesa's OSMesa, fontconfig, libltdl) whose own
+# leaks would fail any test that renders, plots or writes text; our code stays checked.
+if(HS_SANITIZE)
+  get_property(hs_all_tests DIRECTORY PROPERTY TESTS)
+  foreach(t ${hs_all_tests})
+    set_property(TEST ${t} APPEND PROPERTY ENVIRONMENT
+                 "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
+  endforeach()
+endif()
