@@ -83,15 +83,14 @@ grep -qF "at most 1000000 frames" lim.err && ok "render's refusal names the boun
 # 1b. a signal stops render inside one feed: ~900000 frames, 450000 of them between the
 # first two rows (the first step is 0.01 of 0.02 tau)
 "$exe" render lim_base --set render.time_per_second=6.7e-7 --set render.overlay=0 2>lim_int.err &
-pid=$!
-(sleep 30; kill -KILL $pid 2>/dev/null) & # the watchdog (not timeout(1): it would signal twice)
-dog=$!
+pid=$! # (not under timeout(1): it would pass the signal on twice)
 sleep 1.5
 t0=$(date +%s.%N)
 kill -TERM $pid
+for i in $(seq 1 50); do kill -0 $pid 2>/dev/null || break; sleep 0.2; done
+kill -KILL $pid 2>/dev/null # still running 10 s after SIGTERM: a failure
 wait $pid
 rc=$?
-kill $dog 2>/dev/null
 dt=$(python3 -c "import time;print('%.1f'%(time.time()-$t0))")
 if [ $rc -eq 143 ] && python3 -c "import sys;sys.exit(not $dt < 5)" && grep -q "interrupted (SIGTERM)" lim_int.err &&
    [ -s lim_base/movie.mp4 ]; then
