@@ -228,7 +228,8 @@ static int read_rows(FILE *f, png_ctx *c, long max_pixels, uint8_t **pixels, int
     buf = malloc(stride * h);
     rows = malloc(sizeof *rows * h);
     if (!buf || !rows) {
-        snprintf(c->msg, sizeof c->msg, "out of memory for %ux%u pixels", (unsigned)w, (unsigned)h);
+        snprintf(c->msg, sizeof c->msg, "out of memory for %ux%u pixels (%s)", (unsigned)w, (unsigned)h,
+                 strerror(ENOMEM));
         png_error(png, c->msg);
     }
     for (png_uint_32 y = 0; y < h; y++) rows[y] = buf + y * stride;
