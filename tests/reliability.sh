@@ -10,7 +10,8 @@
 #    a running study, are refused or share the points (each point computed once);
 #  - resume trusts no edited scene or implausible checkpoint;
 #  - a movie.mp4.part left by kill -9 is removed by --resume, and summary.json says the
-#    movie is not whole.
+#    movie is not whole; a render into a running run's directory is refused; SIGTERM stops
+#    a run inside one long feed of movie frames.
 # The full disk is a tiny tmpfs where mount works (root), else a file-size limit (ulimit
 # -f: writes fail with EFBIG the same way; HS_TEST_NO_MOUNT=1 forces it).  Usage:
 # reliability.sh HOOKSWIM
@@ -115,6 +116,15 @@ assert L[-1]=='' and all(len(r.split(','))==n for r in L[1:-1])"; then
 else
     bad "two writers: exit $rc and $rc2: $(cat two.err two_resume.err)"
 fi
+"$exe" run "${small[@]}" --set time.duration=20 --out two_r 2>/dev/null &
+pid=$!
+wait_rows $pid two_r/trajectory.csv 2
+"$exe" render two_r --set render.width=64 --set render.height=48 2> two_render.err
+rc=$?
+kill -TERM $pid
+wait $pid
+[ $rc = 2 ] && grep -q "in use by another process (pid $pid)" two_render.err && [ ! -e two_r/movie.mp4.part ] &&
+    ok "a render into a running run's directory exits 2 naming pid $pid" || bad "render beside a run: exit $rc, $(cat two_render.err)"
 mkdir st
 printf '[study]\nvary = hook.stiffness\nvalues = 1, 1.5, 2, 2.5\nset = mesh.nodes=100\nset = time.duration=0.2\n' > st/study.ini
 "$exe" study st --jobs 1 > st1.out 2>&1 &
@@ -164,6 +174,24 @@ whole=$(python3 -c "import json;print(json.load(open('mp/summary.json'))['movie'
 "$exe" run "${small[@]}" "${mv[@]}" --set time.duration=0.3 --out mw 2>/dev/null
 whole=$(python3 -c "import json;print(json.load(open('mw/summary.json'))['movie']['whole'])" 2>/dev/null)
 [ "$whole" = True ] && ok "a completed run's movie is whole" || bad "a completed run's movie: whole '$whole'"
+
+# a signal stops a run inside one long feed of movie frames (about 980,000 frames due in
+# the first step): exit 143, interrupted, within seconds (signalled directly: timeout(1)
+# would send a second SIGTERM, which kills at once by design)
+"$exe" run --set mesh.nodes=100 --set time.duration=0.02 --set render.movie=1 --set render.width=16 \
+    --set render.height=16 --set render.time_per_second=6.1e-7 --out long_feed 2>/dev/null &
+pid=$!
+sleep 2.5
+kill -TERM $pid
+t0=$(date +%s.%N)
+for _ in $(seq 1 100); do kill -0 $pid 2>/dev/null || break; sleep 0.1; done
+kill -0 $pid 2>/dev/null && { kill -9 $pid; bad "SIGTERM inside a long feed of frames: still running after 10 s"; }
+wait $pid
+rc=$?
+dt=$(python3 -c "import time;print('%.1f' % (time.time() - $t0))")
+[ $rc = 143 ] && [ "$(field long_feed/summary.json status)" = interrupted ] && [ -f long_feed/movie.mp4 ] &&
+    ok "SIGTERM inside a long feed of movie frames: exit 143 after ${dt} s, interrupted, movie.mp4 kept" ||
+    bad "SIGTERM inside a long feed of frames: exit $rc, status '$(field long_feed/summary.json status)'"
 
 echo "$pass passed, $fail failed"
 [ $fail -eq 0 ]

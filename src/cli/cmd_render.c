@@ -12,6 +12,7 @@
  * stop it between two frames (hs_movie_opts.cancel). */
 #include "cli.h"
 
+#include "hookswim/lock.h"
 #include "hookswim/movie.h"
 #include "hookswim/vec3.h"
 
@@ -140,6 +141,7 @@ int hs_cmd_render(int argc, char **argv)
     hs_swimmer *s = NULL;
     hs_dynamics *d = NULL;
     hs_movie *m = NULL;
+    int lock_fd = -1;
     if ((rc = hs_cli_read_csv(csv_path, hs_movie_columns, NEED, HS_CSV_FINITE | HS_CSV_INCREASING, &tr))) goto end;
     double t_first = tr.v[0], t_last = tr.v[NEED * (tr.rows - 1)];
     if (!frame_t && !(t_last > t_first && t_last > 0)) { /* (t_end = 0 would be an open stream) */
@@ -174,6 +176,16 @@ int hs_cmd_render(int argc, char **argv)
             snprintf(frames, sizeof frames, "%s/frames", dir);
             mo.still_dir = frames; /* created below, once the options have passed */
             mo.png_every = sc.render.png_every;
+        }
+    }
+    /* a movie writes into DIR: one writer at a time (lock.h), the run's or a render's */
+    if (!frame_t) {
+        hs_status lst = hs_lock_dir(dir, &lock_fd, NULL, &err);
+        if (lst) {
+            fprintf(stderr, "hookswim: render: %s%s\n", err.msg,
+                    lst == HS_EBUSY ? ": one writer per run directory (render --frame T OUT.png writes elsewhere)" : "");
+            rc = lst == HS_EBUSY || lst == HS_EIO ? HS_EXIT_INPUT : HS_EXIT_COMPUTE;
+            goto end;
         }
     }
     if (hs_movie_create(&mo, d, &m, &err)) {
@@ -237,6 +249,7 @@ int hs_cmd_render(int argc, char **argv)
     }
 end:
     hs_movie_close(m, 0, NULL);
+    hs_lock_release(lock_fd);
     hs_dynamics_free(d);
     hs_swimmer_free(s);
     free(tr.v);

@@ -194,14 +194,19 @@ static hs_status open_movie(const hs_scene *sc, const char *dir, const hs_dynami
     hs_render_style style;
     hs_cli_movie_opts(sc, &mo, &style);
     mo.t_end = sc->time.duration;
+    mo.cancel = &stop_requested; /* SIGINT/SIGTERM stop a long feed of frames between two frames */
     mo.movie_path = sc->render.movie ? mp4 : NULL;
     if (sc->render.png_every > 0) {
-        if (mkdir(frames, 0777) && errno != EEXIST)
-            return hs_error_set(err, HS_EIO, "%s: cannot create: %s", frames, strerror(errno));
-        mo.still_dir = frames;
+        mo.still_dir = frames; /* created once the options have passed */
         mo.png_every = sc->render.png_every;
     }
-    return hs_movie_create(&mo, d, m, err);
+    hs_status st = hs_movie_create(&mo, d, m, err);
+    if (!st && mo.still_dir && mkdir(frames, 0777) && errno != EEXIST) {
+        st = hs_error_set(err, HS_EIO, "%s: cannot create: %s", frames, strerror(errno));
+        hs_movie_close(*m, 0, NULL);
+        *m = NULL;
+    }
+    return st;
 }
 #endif
 

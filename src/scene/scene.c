@@ -136,14 +136,16 @@ static const key keys[] = {
     {"render.fps", K_INT, RD(fps), 1, 240, 0, NULL, "1/s", "movie frames per second"},
     {"render.time_per_second", K_DOUBLE, RD(time_per_second), 0, 1e6, 1, NULL, "tau",
      "simulated time per second of movie; frames are at even times tau/fps apart, the state "
-     "interpolated between solver steps"},
+     "interpolated between solver steps; a movie of more than 10^6 frames, or spanning less than one "
+     "frame, is refused"},
     {"render.camera", K_ENUM, RD(camera), 0, 0, 0, "follow|fixed|top|orbit", "-",
      "follow: keeps the swimmer in view; fixed: the follow view of the first frame, kept; top: "
      "looking down the z axis; orbit: follow, the view turning about the vertical 30 degrees per second of movie"},
     {"render.gl", K_ENUM, RD(gl), 0, 0, 0, "auto|osmesa|egl", "-",
      "off-screen OpenGL back end (auto: OSMesa, then EGL surfaceless)"},
     {"render.png_every", K_DOUBLE, RD(png_every), 0, 1e6, 0, NULL, "tau",
-     "time between PNG stills DIR/frames/still_NNNNN.png (at t = N png_every); 0: none"},
+     "time between PNG stills DIR/frames/still_NNNNN.png (at t = N png_every; at most 10^5 of "
+     "them); 0: none"},
     {"render.path", K_BOOL, RD(path), 0, 1, 0, NULL, "-", "draw the path of x^B so far"},
     {"render.overlay", K_BOOL, RD(overlay), 0, 1, 0, NULL, "-",
      "draw the line of text: t, k^H, psi"},
