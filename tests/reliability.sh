@@ -185,13 +185,14 @@ sleep 2.5
 kill -TERM $pid
 t0=$(date +%s.%N)
 for _ in $(seq 1 100); do kill -0 $pid 2>/dev/null || break; sleep 0.1; done
-kill -0 $pid 2>/dev/null && { kill -9 $pid; bad "SIGTERM inside a long feed of frames: still running after 10 s"; }
+hung=0
+kill -0 $pid 2>/dev/null && { kill -9 $pid; hung=1; }
 wait $pid
 rc=$?
 dt=$(python3 -c "import time;print('%.1f' % (time.time() - $t0))")
 [ $rc = 143 ] && [ "$(field long_feed/summary.json status)" = interrupted ] && [ -f long_feed/movie.mp4 ] &&
     ok "SIGTERM inside a long feed of movie frames: exit 143 after ${dt} s, interrupted, movie.mp4 kept" ||
-    bad "SIGTERM inside a long feed of frames: exit $rc, status '$(field long_feed/summary.json status)'"
+    bad "SIGTERM inside a long feed of frames: exit $rc$([ $hung = 1 ] && echo ' (still running 10 s later: killed)'), status '$(field long_feed/summary.json status)'"
 
 echo "$pass passed, $fail failed"
 [ $fail -eq 0 ]
