@@ -497,11 +497,16 @@ int hs_cmd_run(int argc, char **argv)
         if (new_geometry && !strcmp(new_geometry, old_geometry)) new_geometry = NULL; /* no change */
         if (!(history = resume_history(scene_path))) return hs_cli_bad("run --resume: out of memory", NULL);
     }
-    if ((rc = hs_cli_load(&a, &sc))) return rc;
+    if ((rc = hs_cli_load(&a, &sc))) {
+        free(history);
+        return rc;
+    }
 #ifndef HS_HAVE_RENDER
-    if (sc.render.movie || sc.render.png_every > 0)
+    if (sc.render.movie || sc.render.png_every > 0) {
+        free(history);
         return hs_cli_bad("run: render.movie and render.png_every need the renderer (built with -DHS_RENDER=OFF)",
                           NULL);
+    }
 #endif
     const char *dir = a.out ? a.out : "hookswim-run";
     /* one writer: the lock first, before anything of dir is read or written */
