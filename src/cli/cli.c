@@ -9,6 +9,8 @@
 #include <string.h>
 #include <sys/stat.h>
 
+int hs_cli_dry_run;
+
 int hs_cli_bad(const char *what, const char *arg)
 {
     fprintf(stderr, "hookswim: %s%s%s\n(hookswim --help for usage)\n", what, arg ? ": " : "",

@@ -29,6 +29,13 @@ typedef struct hs_args {
     const char *resume;               /* --resume DIR */
 } hs_args;
 
+/* hookswim --dry-run COMMAND ...: set by main.c before the command runs.  Each command
+ * returns 0 as soon as its arguments, and the scene (study, run directory) they name
+ * when it exists, have been parsed and validated, before it creates a directory, takes
+ * a lock, writes a file or computes anything.  tests/readme_commands.sh checks every
+ * command line of README.md this way. */
+extern int hs_cli_dry_run;
+
 /* Which options a command takes. */
 enum { HS_OPT_HEIGHT = 1, HS_OPT_OUT = 2, HS_OPT_SWEEP = 4, HS_OPT_PROGRESS = 8, HS_OPT_RESUME = 16 };
 

@@ -50,6 +50,7 @@ int hs_cmd_figure(int argc, char **argv)
     int n;
     const hs_figure_info *figs = hs_figure_list(&n);
     if (list) {
+        if (hs_cli_dry_run) return 0;
         for (int i = 0; i < n; i++) printf("%-6s %s\n", figs[i].name, figs[i].what);
         return 0;
     }
@@ -57,6 +58,7 @@ int hs_cmd_figure(int argc, char **argv)
     int all = !strcmp(name, "all"), found = all;
     for (int i = 0; i < n && !found; i++) found = !strcmp(figs[i].name, name);
     if (!found) return hs_cli_bad("figure: no such figure (hookswim figure --list)", name);
+    if (hs_cli_dry_run) return 0;
     int rc = hs_cli_make_dir(out);
     if (rc) return rc;
     for (int i = 0; i < n && !rc; i++) {

@@ -65,6 +65,7 @@ int hs_cmd_imgdiff(int argc, char **argv)
         return hs_cli_bad("usage: hookswim imgdiff A.png B.png [--diff D.png] [--threshold T] "
                           "[--max-pixels K] [--shift S] [--max-image-pixels N]",
                           NULL);
+    if (hs_cli_dry_run) return 0; /* the images may be an earlier command's outputs */
     hs_imgdiff_result r;
     hs_error err = {0};
     hs_status st = hs_imgdiff_files(files[0], files[1], diff, &o, &r, &err);

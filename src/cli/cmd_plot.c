@@ -60,6 +60,7 @@ int hs_cmd_plot(int argc, char **argv)
     size_t l = strlen(png);
     if (l < 5 || strcmp(png + l - 4, ".png")) return hs_cli_bad("plot: the output must be a .png file, got", png);
     snprintf(svg, sizeof svg, "%.*s.svg", (int)(l - 4), png);
+    if (hs_cli_dry_run) return 0; /* the CSV may be an earlier command's output */
 
     /* the columns: x, then the comma-separated y's */
     char *ys = strdup(ycols);

@@ -113,7 +113,17 @@ int hs_cmd_render(int argc, char **argv)
         }
     }
     struct stat sb;
-    if (stat(dir, &sb) || !S_ISDIR(sb.st_mode)) {
+    int pending = 0; /* --dry-run of a run an earlier command would make: its keys checked */
+    if (hs_cli_dry_run && stat(dir, &sb)) {
+        hs_scene sc0;
+        hs_error err0;
+        if (hs_scene_load(&sc0, NULL, a.sets, a.n_sets, &err0)) {
+            fprintf(stderr, "hookswim: %s\n", err0.msg);
+            return err0.status == HS_EINPUT ? HS_EXIT_INPUT : HS_EXIT_COMPUTE;
+        }
+        pending = 1;
+    }
+    if (!pending && (stat(dir, &sb) || !S_ISDIR(sb.st_mode))) {
         fprintf(stderr, "hookswim: render %s: %s\n", dir, stat(dir, &sb) ? strerror(errno) : "not a directory");
         return HS_EXIT_INPUT;
     }
@@ -127,6 +137,7 @@ int hs_cmd_render(int argc, char **argv)
         if (l < 5 || strcmp(frame_out + l - 4, ".png"))
             return hs_cli_bad("--frame: the output must be a .png file, got", frame_out);
     }
+    if (pending) return 0;
     char scene_path[4096], csv_path[4096], mp4[4096];
     snprintf(scene_path, sizeof scene_path, "%s/scene.ini", dir);
     snprintf(csv_path, sizeof csv_path, "%s/trajectory.csv", dir);
@@ -156,6 +167,7 @@ int hs_cmd_render(int argc, char **argv)
         rc = HS_EXIT_INPUT;
         goto end;
     }
+    if (hs_cli_dry_run) goto end; /* rc = 0: checked, nothing drawn or written */
     if (hs_swimmer_create(&sc.swimmer, &s, &err) || hs_dynamics_create_pose_only(s, &d, &err)) {
         rc = hs_cli_fail(&sc, &err);
         goto end;

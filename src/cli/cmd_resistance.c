@@ -22,6 +22,7 @@ int hs_cmd_resistance(int argc, char **argv)
                 a.height, bx, bx);
         return HS_EXIT_INPUT;
     }
+    if (hs_cli_dry_run) return 0;
     hs_mesh m = {0};
     hs_bem_opts o = hs_bem_opts_default();
     o.layer = sc.quad;

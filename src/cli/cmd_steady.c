@@ -125,6 +125,27 @@ static int sweep_point(const hs_sweep_point *pt, void *user)
     return 0;
 }
 
+/* --dry-run: the swept key exists and the scene takes its first and last values. */
+static int dry_sweep(const hs_args *a, const char *key, const double v[3])
+{
+    if (!hs_scene_has_key(key)) {
+        fprintf(stderr, "hookswim: --sweep: unknown key '%s' (`hookswim keys` lists them all)\n", key);
+        return HS_EXIT_INPUT;
+    }
+    if (a->n_sets >= HS_MAX_SETS) return hs_cli_bad("too many --set options", NULL);
+    hs_args b = *a;
+    char set[2][192];
+    for (int k = 0; k < 2; k++) {
+        snprintf(set[k], sizeof set[k], "%s=%.12g", key, v[k]);
+        b.sets[a->n_sets] = set[k];
+        b.n_sets = a->n_sets + 1;
+        hs_scene sc;
+        int rc = hs_cli_load(&b, &sc);
+        if (rc) return rc;
+    }
+    return 0;
+}
+
 static int sweep(const hs_args *a, const hs_scene *base)
 {
     char key[128];
@@ -134,6 +155,7 @@ static int sweep(const hs_args *a, const hs_scene *base)
     if (base->swimmer.hook_model != HS_HOOK_KIRCHHOFF)
         return hs_cli_bad("--sweep: steady states need hook.model = kirchhoff", NULL);
     int rc = 0;
+    if (hs_cli_dry_run) return dry_sweep(a, key, v);
     if (a->out && (rc = hs_cli_make_dir(a->out))) return rc;
     char *csv = NULL;
     size_t csv_len = 0;
@@ -169,5 +191,6 @@ int hs_cmd_steady(int argc, char **argv)
     if (rc || (rc = hs_cli_load(&a, &sc))) return rc;
     if (a.out && !a.sweep) return hs_cli_bad("--out goes with --sweep", NULL);
     if (a.sweep) return sweep(&a, &sc);
+    if (hs_cli_dry_run) return 0;
     return sc.swimmer.hook_model == HS_HOOK_RIGID ? rigid_steady(&sc) : elastic_steady(&sc);
 }

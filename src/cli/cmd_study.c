@@ -154,6 +154,12 @@ int hs_cli_study_run(const char *dir, int jobs, int jobs_given, int show, const 
 {
     hs_study s;
     hs_error err = {0};
+    if (hs_cli_dry_run) { /* a study an earlier command would write need not exist yet */
+        char ini[4096];
+        struct stat sb;
+        snprintf(ini, sizeof ini, "%s/study.ini", dir);
+        if (stat(ini, &sb)) return 0;
+    }
     if (hs_study_load(dir, &s, &err)) {
         fprintf(stderr, "hookswim: %s\n", err.msg);
         return HS_EXIT_INPUT;
@@ -167,6 +173,7 @@ int hs_cli_study_run(const char *dir, int jobs, int jobs_given, int show, const 
         }
         wanted[only[k]] = 1;
     }
+    if (hs_cli_dry_run) return 0;
     char exe[1024];
     ssize_t l = readlink("/proc/self/exe", exe, sizeof exe - 1);
     if (l <= 0) {

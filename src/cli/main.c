@@ -9,7 +9,7 @@
 #endif
 
 static const char usage[] =
-    "usage: hookswim COMMAND [SCENE] [options]\n"
+    "usage: hookswim [--dry-run] COMMAND [SCENE] [options]\n"
     "\n"
     "Shum, Gaffney & Phan-Thien (2012) monotrichous bacterium in Stokes flow (BEM).\n"
     "\n"
@@ -61,7 +61,8 @@ static const char usage[] =
     "\n"
     "options:\n"
     "  --set SECTION.KEY=VALUE   override a scene key (repeatable)\n"
-    "  -h, --help                this text\n"
+    "  --dry-run COMMAND ...     (first) check the command's arguments and scene, exit 0;\n"
+    "                            nothing written or computed\n"    "  -h, --help                this text\n"
     "  --version                 version and build\n"
     "\n"
     "Without SCENE the built-in default scene (shape A, elastic hook, k^H = 1) is used.\n"
@@ -70,6 +71,12 @@ static const char usage[] =
 
 int main(int argc, char **argv)
 {
+    if (argc >= 2 && !strcmp(argv[1], "--dry-run")) { /* hookswim --dry-run COMMAND ARGS... */
+        hs_cli_dry_run = 1;
+        argv[1] = argv[0];
+        argv++;
+        argc--;
+    }
     if (argc < 2) {
         fputs(usage, stderr);
         return HS_EXIT_INPUT;
@@ -80,6 +87,7 @@ int main(int argc, char **argv)
         return 0;
     }
     if (!strcmp(cmd, "--version")) {
+        if (hs_cli_dry_run) return 0;
         printf("hookswim %s\nbuild: C11, LAPACK through LAPACKE (OpenBLAS), inih, cJSON\n", HS_VERSION);
 #ifdef HS_HAVE_RENDER
         printf("renderer: OpenGL (OSMesa/EGL), libpng, FFmpeg: yes\n");
@@ -118,6 +126,7 @@ int main(int argc, char **argv)
 #endif
     if (!strcmp(cmd, "keys")) {
         if (argc > 2) return hs_cli_bad("keys takes no arguments, got", argv[2]);
+        if (hs_cli_dry_run) return 0;
         return hs_scene_write_keys(stdout) ? HS_EXIT_COMPUTE : 0;
     }
     return hs_cli_bad("unknown command", cmd);
