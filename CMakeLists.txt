@@ -54,13 +54,15 @@ target_link_libraries(hookswim_core PUBLIC PkgConfig::LAPACKE PkgConfig::OPENBLA
 add_library(hookswim_scene STATIC src/scene/ini.c src/scene/scene.c)
 target_link_libraries(hookswim_scene PUBLIC hookswim_core PkgConfig::INIH)
 
-# A run's persistence: checkpoints (file I/O above the core).
 # Studies and sweeps: drive the core over many scenes (above scene files, below the CLI).
 add_library(hookswim_study STATIC src/study/sweep.c src/study/study.c)
 target_link_libraries(hookswim_study PUBLIC hookswim_run hookswim_scene hookswim_core PkgConfig::CJSON PkgConfig::INIH)
 
-add_library(hookswim_run STATIC src/run/checkpoint.c src/run/fileio.c src/run/csv.c src/run/lock.c)
-target_link_libraries(hookswim_run PUBLIC hookswim_core)
+# A run and its directory (file I/O above the core): checkpoints, whole-or-nothing
+# writes, CSV reading, the directory's lock, and the run driver (run_dir.h).
+add_library(hookswim_run STATIC src/run/checkpoint.c src/run/fileio.c src/run/csv.c src/run/lock.c
+            src/run/run_dir.c)
+target_link_libraries(hookswim_run PUBLIC hookswim_scene hookswim_core PkgConfig::CJSON)
 
 add_executable(hookswim src/cli/main.c src/cli/cli.c src/cli/cmd_resistance.c
   src/cli/cmd_steady.c src/cli/cmd_run.c src/cli/cmd_study.c)

@@ -31,6 +31,8 @@ hs_test(test_steady physics hookswim_core)
 hs_test(test_stepper physics hookswim_core)
 hs_test(test_held_geometry physics hookswim_core)
 hs_test(test_wall_dynamics physics hookswim_core)
+# the run driver in-process: stopped through the API, continued, byte for byte
+hs_test(test_run_dir e2e hookswim_run)
 
 if(HS_RENDER)
   hs_test(test_png media hookswim_media)
