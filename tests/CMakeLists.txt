@@ -106,10 +106,17 @@ add_subdirectory(fuzz)
 # ---- sanitizer build (HS_SANITIZE): LeakSanitizer suppressions for every test (keep last) ----
 # lsan.supp names only system libraries (Mesa's OSMesa, fontconfig, libltdl) whose own
 # leaks would fail any test that renders, plots or writes text; our code stays checked.
+# ASan makes the tests 2-4 times slower: their timeouts are tripled (run_resume takes
+# about 290 s of its 300 beside another test on 2 cores).
 if(HS_SANITIZE)
   get_property(hs_all_tests DIRECTORY PROPERTY TESTS)
   foreach(t ${hs_all_tests})
     set_property(TEST ${t} APPEND PROPERTY ENVIRONMENT
                  "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
+    get_test_property(${t} TIMEOUT hs_timeout)
+    if(hs_timeout)
+      math(EXPR hs_timeout "${hs_timeout} * 3")
+      set_tests_properties(${t} PROPERTIES TIMEOUT ${hs_timeout})
+    endif()
   endforeach()
 endif()
