@@ -120,3 +120,8 @@ if(HS_SANITIZE)
     endif()
   endforeach()
 endif()
+
+# Every hookswim command line in README.md parses: each runs as `hookswim --dry-run ...`.
+add_test(NAME readme_commands COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_commands.sh
+         $<TARGET_FILE:hookswim> ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR})
+set_tests_properties(readme_commands PROPERTIES LABELS e2e)
