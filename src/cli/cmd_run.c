@@ -280,6 +280,7 @@ int hs_cmd_run(int argc, char **argv)
                                   "render.* may change; not", a.sets[k]);
         }
         struct stat rs;
+        if (hs_cli_dry_run && stat(a.resume, &rs)) return 0; /* a run an earlier command would make */
         if (stat(a.resume, &rs) || !S_ISDIR(rs.st_mode)) {
             fprintf(stderr, "hookswim: run --resume %s: %s\n", a.resume,
                     stat(a.resume, &rs) ? strerror(errno) : "not a directory");
@@ -301,6 +302,7 @@ int hs_cmd_run(int argc, char **argv)
         return hs_cli_bad("run: render.movie and render.png_every need the renderer (built with -DHS_RENDER=OFF)",
                           NULL);
 #endif
+    if (hs_cli_dry_run) return 0; /* the arguments and the scene hold; nothing is made */
     const char *dir = a.out ? a.out : "hookswim-run";
     /* one writer: the lock first, before anything of dir is read or written */
     int lock_fd = -1;
