@@ -103,6 +103,11 @@ set_tests_properties(reliability PROPERTIES LABELS e2e TIMEOUT 300)
 # ---- fuzzing: corpus replays always, libFuzzer runs with HS_FUZZ (tests/fuzz/) ----
 add_subdirectory(fuzz)
 
+# Every hookswim command line in README.md parses: each runs as `hookswim --dry-run ...`.
+add_test(NAME readme_commands COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_commands.sh
+         $<TARGET_FILE:hookswim> ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR})
+set_tests_properties(readme_commands PROPERTIES LABELS e2e)
+
 # ---- sanitizer build (HS_SANITIZE): LeakSanitizer suppressions for every test (keep last) ----
 # lsan.supp names only system libraries (Mesa's OSMesa, fontconfig, libltdl) whose own
 # leaks would fail any test that renders, plots or writes text; our code stays checked.
@@ -120,8 +125,3 @@ if(HS_SANITIZE)
     endif()
   endforeach()
 endif()
-
-# Every hookswim command line in README.md parses: each runs as `hookswim --dry-run ...`.
-add_test(NAME readme_commands COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_commands.sh
-         $<TARGET_FILE:hookswim> ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR})
-set_tests_properties(readme_commands PROPERTIES LABELS e2e)
