@@ -9,6 +9,9 @@
 
 static int hs_test_failed, hs_test_passed;
 
+#if defined(__GNUC__)
+__attribute__((format(printf, 2, 0)))
+#endif
 static inline void hs_test_report(int ok, const char *fmt, va_list ap)
 {
     printf("%s ", ok ? "PASS:" : "FAIL:");
@@ -19,6 +22,9 @@ static inline void hs_test_report(int ok, const char *fmt, va_list ap)
 }
 
 /* Passes when cond holds. */
+#if defined(__GNUC__)
+__attribute__((format(printf, 2, 3)))
+#endif
 static inline void hs_test(int cond, const char *fmt, ...)
 {
     va_list ap;

@@ -15,7 +15,11 @@ typedef struct fig_ctx {
 } fig_ctx;
 
 /* Progress to the caller's callback (fraction 0..1 of the figure). */
-void fig_progress(fig_ctx *c, double fraction, const char *fmt, ...);
+void fig_progress(fig_ctx *c, double fraction, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
 
 /* OUT/NAME<suffix>, e.g. suffix ".svg" or "_A.ini". */
 void fig_path(const fig_ctx *c, const char *suffix, char *buf, size_t n);

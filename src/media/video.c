@@ -39,6 +39,9 @@ static double now(void)
  * last error-level line (added to our error messages) and drops the rest. */
 static _Thread_local char last_log[256];
 
+#if defined(__GNUC__)
+__attribute__((format(printf, 3, 0))) /* FFmpeg's callback: fmt is FFmpeg's own */
+#endif
 static void on_log(void *avcl, int level, const char *fmt, va_list ap)
 {
     (void)avcl;
