@@ -11,7 +11,8 @@
 #  - resume trusts no edited scene or implausible checkpoint;
 #  - a movie.mp4.part left by kill -9 is removed by --resume, and summary.json says the
 #    movie is not whole; a render into a running run's directory is refused; SIGTERM stops
-#    a run inside one long feed of movie frames.
+#    a run inside one long feed of movie frames, and one during its set-up (at once, the
+#    directory untouched).
 # The full disk is a tiny tmpfs where mount works (root), else a file-size limit (ulimit
 # -f: writes fail with EFBIG the same way; HS_TEST_NO_MOUNT=1 forces it).  Usage:
 # reliability.sh HOOKSWIM
@@ -193,6 +194,28 @@ dt=$(python3 -c "import time;print('%.1f' % (time.time() - $t0))")
 [ $rc = 143 ] && [ "$(field long_feed/summary.json status)" = interrupted ] && [ -f long_feed/movie.mp4 ] &&
     ok "SIGTERM inside a long feed of movie frames: exit 143 after ${dt} s, interrupted, movie.mp4 kept" ||
     bad "SIGTERM inside a long feed of frames: exit $rc$([ $hung = 1 ] && echo ' (still running 10 s later: killed)'), status '$(field long_feed/summary.json status)'"
+
+# with standard input closed the lock may get descriptor 0: still the run's own
+"$exe" run "${small[@]}" --set time.duration=0.02 --out stdin_closed 0<&- 2> stdin_closed.err
+rc=$?
+[ $rc = 0 ] && [ "$(field stdin_closed/summary.json status)" = completed ] && ok "a run with standard input closed" ||
+    bad "a run with standard input closed: exit $rc, $(cat stdin_closed.err)"
+
+# a signal during the set-up (the BEM of 2000 nodes, the steady hook) ends the process at
+# once, the directory's earlier run untouched
+"$exe" run "${small[@]}" --set time.duration=0.02 --out setup 2>/dev/null
+sums=$(md5sum setup/summary.json setup/scene.ini setup/trajectory.csv)
+"$exe" run --set mesh.nodes=2000 --set initial.hook=steady --out setup 2>/dev/null &
+pid=$!
+sleep 1
+kill -TERM $pid
+for _ in $(seq 1 50); do kill -0 $pid 2>/dev/null || break; sleep 0.1; done
+kill -0 $pid 2>/dev/null && kill -9 $pid
+wait $pid
+rc=$?
+[ $rc = 143 ] && [ "$(md5sum setup/summary.json setup/scene.ini setup/trajectory.csv)" = "$sums" ] &&
+    ok "SIGTERM during the set-up: exit 143 at once, the earlier run untouched" ||
+    bad "SIGTERM during the set-up: exit $rc, the earlier run's files $( [ "$(md5sum setup/summary.json setup/scene.ini setup/trajectory.csv 2>/dev/null)" = "$sums" ] && echo kept || echo changed)"
 
 echo "$pass passed, $fail failed"
 [ $fail -eq 0 ]

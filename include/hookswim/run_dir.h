@@ -49,14 +49,21 @@ typedef struct hs_run_opts {
     const char *dir;      /* the run directory; it must exist */
     int resume;           /* 1: continue DIR/checkpoint; 0: a new run (an earlier run's
                            * checkpoint, summary and movie in DIR are removed) */
-    int lock_fd;          /* a lock on dir the caller holds (lock.h); 0 or less: taken here
-                           * (HS_EBUSY when another process holds it) */
+    int have_lock;        /* 1: lock_fd is a lock on dir the caller holds (lock.h); 0: the
+                           * lock is taken here (HS_EBUSY when another process holds it) */
+    int lock_fd;
     const volatile sig_atomic_t *stop; /* non-zero: end after the state in hand */
     hs_observer observer; /* called for each state after its row is written; non-zero
                            * stops the run (then finish says whether it failed) */
     void *observer_user;
-    void (*progress)(const hs_run_progress *p, void *user); /* about once a second and at the end */
+    void (*progress)(const hs_run_progress *p, void *user); /* about once a second, and when
+                           * t reaches the duration */
     void *progress_user;
+    /* Called once, when the input has held and the directory is about to change, just
+     * before the stepping (a CLI installs its signal handlers there: until then a signal
+     * may end the process with nothing changed). */
+    void (*started)(void *user);
+    void *started_user;
     const char *geometry_before; /* a continuation that changes time.geometry: the old one
                            * (noted in DIR/scene.ini); NULL: unchanged */
     /* Called before summary.json is written, with its cJSON object (cJSON *): the caller's
@@ -76,20 +83,28 @@ typedef struct hs_run_report {
     double resumed_at;
     int movie_part_removed; /* the continuation removed a movie.mp4.part a killed run left
                            * (set before opts.finish is called) */
+    int resume_unchecked; /* the checkpoint was written before checkpoints kept the scene:
+                           * DIR/scene.ini was taken as the run's without a check */
+    double last_row_t;    /* the time of the last whole row of the trajectory */
     int checkpoints;      /* written by this part */
     double checkpoint_t;  /* the time of the last whole checkpoint in DIR; NAN: none */
     char checkpoint_error[1024]; /* the first checkpoint failure; "" if none */
     char io_error[1024];  /* the first failed write of the trajectory: file and reason */
-    int summary_written;  /* 0: summary.json could not be written (the reason in err) */
+    int summary_written;  /* 0: summary.json could not be written (why: summary_error) */
+    char summary_error[1024];
 } hs_run_report;
 
-/* Runs (or continues) sc into o->dir.  Returns HS_OK when the run went to its end or was
- * stopped (rep->status "completed" or "interrupted"); HS_EINPUT when the scene, the
- * checkpoint or the directory's files are not fit to run (nothing in DIR changed);
- * HS_EBUSY when another process holds the directory; HS_EIO when writing failed
- * (rep->status "io-error": the first failure in err, the last whole checkpoint kept);
- * another status when the computation failed (rep->status "failed", summary written).
- * rep is filled in every case where the run started. */
+/* Runs (or continues) sc into o->dir.  Returns:
+ *  - HS_OK when the run went to its end or was stopped (rep->status "completed" or
+ *    "interrupted"), or HS_EIO (err) when only summary.json could not be written;
+ *  - HS_EINPUT when the scene, the checkpoint or the trajectory is not fit to run: DIR is
+ *    then as it was (but for run.lock);
+ *  - HS_EBUSY when another process holds the directory;
+ *  - HS_EIO when writing failed: during the run rep->status is "io-error" (the first
+ *    failure in err, the last whole checkpoint kept), before it "failed";
+ *  - another status when the computation failed (rep->status "failed"; summary.json
+ *    written if it could be).
+ * rep->status is "failed" until the run has started. */
 hs_status hs_run_dir(const hs_scene *sc, const hs_run_opts *o, hs_run_report *rep, hs_error *err);
 
 /* 1 when a continuation may change key ("section.key"): how long it runs, how often it

@@ -40,6 +40,9 @@ typedef struct run_cli {
     const hs_run_report *rep; /* the driver's, for what it removed */
     int resume;
     const char *dir;
+    int progress_shown;       /* a progress line is on the terminal */
+    struct sigaction old_int, old_term;
+    int handlers;             /* SIGINT and SIGTERM are ours (started) */
 #ifdef HS_HAVE_RENDER
     hs_movie *movie;          /* NULL: no movie or stills */
     hs_status movie_st;       /* the movie's first failure */
@@ -92,6 +95,7 @@ static int feed_movie(const hs_state *s, void *user)
 static hs_status finish_movie(void *summary, void *user, hs_error *err)
 {
     run_cli *rc = user;
+    (void)rc;
     (void)summary;
     (void)err;
 #ifdef HS_HAVE_RENDER
@@ -156,7 +160,7 @@ static hs_status finish_movie(void *summary, void *user, hs_error *err)
 static void show_progress(const hs_run_progress *p, void *user)
 {
     run_cli *rc = user;
-    (void)rc;
+    rc->progress_shown = 1;
     double frac = p->t / p->duration;
     double eta = frac > 0 ? p->elapsed * (1 - frac) / frac : 0;
     char frames[48] = "", wall[64] = "";
@@ -166,6 +170,19 @@ static void show_progress(const hs_run_progress *p, void *user)
     if (p->wall) snprintf(wall, sizeof wall, ", h = %.3f, gap = %.3f", p->h, p->gap);
     fprintf(stderr, "\rhookswim run: t = %.4f / %.4f tau (%3.0f%%), %d steps%s%s, ETA %.0f s   ", p->t, p->duration,
             100 * frac, p->step, frames, wall, eta);
+}
+
+/* The driver's start of the run: from here on SIGINT and SIGTERM stop it with a
+ * checkpoint (before, during the set-up, they end the process at once, nothing changed). */
+static void catch_signals(void *user)
+{
+    run_cli *rc = user;
+    struct sigaction sa = {0};
+    sa.sa_handler = on_signal;
+    sa.sa_flags = SA_RESETHAND; /* a second signal stops at once, like kill -9 */
+    sigaction(SIGINT, &sa, &rc->old_int);
+    sigaction(SIGTERM, &sa, &rc->old_term);
+    rc->handlers = 1;
 }
 
 /* The lock on dir (lock.h): inherited from a study that took it for this point
@@ -224,11 +241,15 @@ static int scene_key_value(const char *path, const char *key, char *val, size_t 
 static int report(const hs_scene *sc, const char *dir, int resume, hs_status st, const hs_run_report *rep,
                   const hs_error *err)
 {
+    if (rep->resume_unchecked)
+        fprintf(stderr, "hookswim: --resume: warning: %s/checkpoint was written before checkpoints kept the scene: "
+                        "%s/scene.ini is taken as the run's without a check\n", dir, dir);
     if (st == HS_EBUSY) {
         fprintf(stderr, "hookswim: run: %s: one writer per run directory\n", err->msg);
         return HS_EXIT_INPUT;
     }
     if (!strcmp(rep->status, "failed")) { /* not fit to run (nothing changed), or the computation failed */
+        if (!rep->summary_written && rep->summary_error[0]) fprintf(stderr, "hookswim: %s\n", rep->summary_error);
         if (st == HS_EINPUT && resume) {
             fprintf(stderr, "hookswim: --resume: %s\n", err->msg);
             return HS_EXIT_INPUT;
@@ -237,7 +258,7 @@ static int report(const hs_scene *sc, const char *dir, int resume, hs_status st,
     }
     if (!strcmp(rep->status, "io-error")) { /* the first failure first: the trajectory's */
         fprintf(stderr, "hookswim: writing the trajectory failed: %s; the run stopped at t = %.6g tau\n",
-                rep->io_error, rep->state.t);
+                rep->io_error, rep->last_row_t);
         if (rep->checkpoint_error[0]) fprintf(stderr, "hookswim: %s\n", rep->checkpoint_error);
         if (isfinite(rep->checkpoint_t))
             fprintf(stderr, "hookswim: the checkpoint at t = %.6g tau is kept: run --resume %s goes on from it\n",
@@ -310,9 +331,10 @@ int hs_cmd_run(int argc, char **argv)
     hs_error err;
     hs_run_report rep = {0};
     run_cli cli = {.sc = &sc, .rep = &rep, .resume = a.resume != NULL, .dir = dir};
-    hs_run_opts ro = {.dir = dir, .resume = a.resume != NULL, .lock_fd = lock_fd, .stop = &stop_requested,
-                      .geometry_before = new_geometry ? old_geometry : NULL, .finish = finish_movie,
-                      .finish_user = &cli, .progress_user = &cli};
+    hs_run_opts ro = {.dir = dir, .resume = a.resume != NULL, .have_lock = 1, .lock_fd = lock_fd,
+                      .stop = &stop_requested, .geometry_before = new_geometry ? old_geometry : NULL,
+                      .started = catch_signals, .started_user = &cli, .finish = finish_movie, .finish_user = &cli,
+                      .progress_user = &cli};
     int progress = a.progress || isatty(STDERR_FILENO);
     if (progress) ro.progress = show_progress;
 #ifdef HS_HAVE_RENDER
@@ -331,15 +353,12 @@ int hs_cmd_run(int argc, char **argv)
         ro.observer_user = &cli;
     }
 #endif
-    struct sigaction sa = {0}, old_int, old_term;
-    sa.sa_handler = on_signal;
-    sa.sa_flags = SA_RESETHAND; /* a second signal stops at once, like kill -9 */
-    sigaction(SIGINT, &sa, &old_int);
-    sigaction(SIGTERM, &sa, &old_term);
     hs_status st = hs_run_dir(&sc, &ro, &rep, &err);
-    sigaction(SIGINT, &old_int, NULL);
-    sigaction(SIGTERM, &old_term, NULL);
-    if (progress && rep.status) fputc('\n', stderr);
+    if (cli.handlers) {
+        sigaction(SIGINT, &cli.old_int, NULL);
+        sigaction(SIGTERM, &cli.old_term, NULL);
+    }
+    if (cli.progress_shown) fputc('\n', stderr);
     rc = report(&sc, dir, a.resume != NULL, st, &rep, &err);
 #ifdef HS_HAVE_RENDER
 end:

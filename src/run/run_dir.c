@@ -242,8 +242,8 @@ static FILE *reopen_trajectory(const char *path, long bytes, hs_error *err)
         fclose(f);
         return NULL;
     }
-    if (!f || ftruncate(fileno(f), bytes) || fseek(f, 0, SEEK_END)) {
-        hs_error_set(err, HS_EIO, "%s: %s", path, strerror(errno));
+    if (!f || ftruncate(fileno(f), bytes) || fseek(f, 0, SEEK_END)) { /* not a trajectory to go on with */
+        hs_error_set(err, HS_EINPUT, "%s: %s", path, strerror(errno));
         if (f) fclose(f);
         return NULL;
     }
@@ -405,10 +405,10 @@ hs_status hs_run_dir(const hs_scene *sc, const hs_run_opts *o, hs_run_report *re
     snprintf(ckpt_path, sizeof ckpt_path, "%s/checkpoint", dir);
     snprintf(path, sizeof path, "%s/trajectory.csv", dir);
     snprintf(scene_path, sizeof scene_path, "%s/scene.ini", dir);
-    int lock_fd = o->lock_fd > 0 ? o->lock_fd : -1;
-    hs_status st = lock_fd < 0 ? hs_lock_dir(dir, &lock_fd, NULL, err) : HS_OK;
+    int lock_fd = o->have_lock ? o->lock_fd : -1;
+    hs_status st = o->have_lock ? HS_OK : hs_lock_dir(dir, &lock_fd, NULL, err);
     if (st) return st;
-    int own_lock = o->lock_fd <= 0;
+    int own_lock = !o->have_lock;
     hs_swimmer *s = NULL;
     hs_dynamics *d = NULL;
     hs_checkpoint ck = {0};
@@ -440,13 +440,15 @@ hs_status hs_run_dir(const hs_scene *sc, const hs_run_opts *o, hs_run_report *re
             if (st == HS_EIO) st = HS_EINPUT; /* no checkpoint to go on from: the input's fault */
             goto end;
         }
-        if (ck.n_extra != hs_outcome_state_size() || hs_outcome_load(&c.outcome, ck.extra, err)) {
+        hs_error oe = {0};
+        if (ck.n_extra != hs_outcome_state_size() || hs_outcome_load(&c.outcome, ck.extra, &oe)) {
             st = hs_error_set(err, HS_EINPUT, "%s: the outcome detector's state (%d numbers, this build takes %d): %s",
                               ckpt_path, ck.n_extra, hs_outcome_state_size(),
-                              ck.n_extra != hs_outcome_state_size() ? "wrong size" : err->msg);
+                              ck.n_extra != hs_outcome_state_size() ? "wrong size" : oe.msg);
             goto end;
         }
         if ((st = check_resume(&ck, sc, ckpt_path, &unchecked, err))) goto end;
+        rep->resume_unchecked = unchecked;
         c.checkpoint_t = ck.state.t;
         /* the verdict so far (a run that ended decided stays decided) */
         hs_outcome_summary os;
@@ -471,7 +473,14 @@ hs_status hs_run_dir(const hs_scene *sc, const hs_run_opts *o, hs_run_report *re
     } else if ((st = initial_state(sc, s, &bo, d, &state, err))) {
         goto end;
     }
+    /* a continuation's trajectory, cut back to the checkpoint (no row the checkpoint
+     * vouches for is lost): the last of the input's checks */
+    if (o->resume && !(c.csv = reopen_trajectory(path, ck.csv_bytes, err))) {
+        st = err->status;
+        goto end;
+    }
     /* the input holds: from here on the directory changes */
+    if (o->started) o->started(o->started_user);
     if ((st = write_scene(sc, dir, history, o->resume ? o->geometry_before : NULL, ck.state.t, err))) goto end;
     if (o->resume) {
         c.csv_bytes = ck.csv_bytes;
@@ -481,10 +490,6 @@ hs_status hs_run_dir(const hs_scene *sc, const hs_run_opts *o, hs_run_report *re
         c.have_last = 1;
         c.skip_step = state.step == 0 ? 0 : -1;
         if (bo.wall) c.gap = hs_dynamics_wall_gap(d, state.x, state.Q, &state.pose);
-        if (!(c.csv = reopen_trajectory(path, ck.csv_bytes, err))) { /* cut back to the checkpoint: no row lost */
-            st = err->status;
-            goto end;
-        }
         /* the trajectory grows: an old summary must not call it completed, and a
          * movie.mp4.part left by a killed run (no index: unplayable) goes */
         char part[4200];
@@ -529,9 +534,10 @@ hs_status hs_run_dir(const hs_scene *sc, const hs_run_opts *o, hs_run_report *re
         c.verdict = hs_outcome_finish(&c.outcome);
     /* even a cut step's predicted pose reached through the wall: the swimmer hit it */
     int hit = run_st == HS_EWALL && c.detect;
+    char hit_msg[sizeof run_err.msg] = "";
     if (hit) {
         c.verdict = HS_OUTCOME_COLLIDED;
-        cJSON_AddStringToObject(root, "collision", run_err.msg);
+        snprintf(hit_msg, sizeof hit_msg, "%s", run_err.msg);
         run_st = HS_OK;
     }
     double cpu = (double)clock() / CLOCKS_PER_SEC - c0, wall = wall_now() - c.t_start;
@@ -541,9 +547,14 @@ hs_status hs_run_dir(const hs_scene *sc, const hs_run_opts *o, hs_run_report *re
     }
     c.csv = NULL;
     /* the caller's part (its movie closed, so that it plays after an interruption) */
+    cJSON *tail = cJSON_CreateObject(); /* the caller's fields, last in the summary */
+    if (!tail) {
+        st = hs_error_set(err, HS_ENOMEM, "run: out of memory");
+        goto end;
+    }
     if (o->finish) {
         hs_error ferr;
-        hs_status fst = o->finish(root, o->finish_user, &ferr);
+        hs_status fst = o->finish(tail, o->finish_user, &ferr);
         if (fst && !run_st) {
             run_st = fst;
             run_err = ferr;
@@ -555,6 +566,7 @@ hs_status hs_run_dir(const hs_scene *sc, const hs_run_opts *o, hs_run_report *re
     if (run_st) cJSON_AddStringToObject(root, "error", run_err.msg);
     else if (c.io_error) cJSON_AddStringToObject(root, "error", c.io_msg);
     if (c.detect) add_outcome(root, &c);
+    if (hit) cJSON_AddStringToObject(root, "collision", hit_msg);
     cJSON_AddNumberToObject(root, "t_end", state.t);
     cJSON_AddNumberToObject(root, "steps", state.step);
     cJSON_AddNumberToObject(root, "step_cuts", state.cuts);
@@ -580,12 +592,18 @@ hs_status hs_run_dir(const hs_scene *sc, const hs_run_opts *o, hs_run_report *re
         cJSON_AddStringToObject(root, "resume_note", "the checkpoint was written before checkpoints kept the scene: "
                                                      "scene.ini was taken as the run's without a check");
     add_timing(root, d, o->resume, state.step - (o->resume ? ck.state.step : 0));
+    while (tail->child) {
+        cJSON *item = cJSON_DetachItemViaPointer(tail, tail->child);
+        cJSON_AddItemToObject(root, item->string, item); /* the key is copied before the old one goes */
+    }
+    cJSON_Delete(tail);
     rep->state = state;
     rep->steps = state.step - (o->resume ? ck.state.step : 0);
     rep->detect = c.detect;
     rep->verdict = c.verdict;
     rep->checkpoints = c.checkpoints;
     rep->checkpoint_t = c.checkpoint_t;
+    rep->last_row_t = c.last.t;
     if (c.ckpt_st) snprintf(rep->checkpoint_error, sizeof rep->checkpoint_error, "%s", c.ckpt_err.msg);
     if (c.io_error) snprintf(rep->io_error, sizeof rep->io_error, "%s", c.io_msg);
     /* the first failure is the run's: a full disk fails the trajectory before the summary */
@@ -597,6 +615,7 @@ hs_status hs_run_dir(const hs_scene *sc, const hs_run_opts *o, hs_run_report *re
                          : hs_error_set(&serr, HS_ENOMEM, "%s: out of memory", spath);
     free(json);
     rep->summary_written = !sst;
+    if (sst) snprintf(rep->summary_error, sizeof rep->summary_error, "%s", serr.msg);
     if (run_st) {
         st = run_st;
         *err = run_err;
