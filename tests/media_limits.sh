@@ -11,10 +11,7 @@
 set -u
 exe=$1
 export OPENBLAS_NUM_THREADS=1
-pass=0
-fail=0
-ok() { echo "PASS: $*"; pass=$((pass + 1)); }
-bad() { echo "FAIL: $*"; fail=$((fail + 1)); }
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 # check NAME STATUS TEXT COMMAND...: exit STATUS within 20 s, TEXT on stderr, stdout empty
 check() {
     local name=$1 want=$2 text=$3
@@ -158,5 +155,4 @@ else
     echo "info: AddressSanitizer build: the out-of-memory case (ulimit -v) is skipped"
 fi
 
-echo "$pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+summary

@@ -19,19 +19,7 @@
 set -u
 exe=$(realpath "$1")
 export OPENBLAS_NUM_THREADS=1
-pass=0
-fail=0
-ok() { echo "PASS: $*"; pass=$((pass + 1)); }
-bad() { echo "FAIL: $*"; fail=$((fail + 1)); }
-field() { python3 -c "import json,sys;print(json.load(open(sys.argv[1])).get(sys.argv[2], ''))" "$1" "$2" 2>/dev/null; }
-rows() { [ -f "$1" ] && echo $(($(wc -l < "$1") - 1)) || echo 0; }
-wait_rows() { # pid, file, rows: until the running pid has written that many rows (at most 2 min)
-    for _ in $(seq 1 600); do
-        kill -0 "$1" 2>/dev/null || return
-        [ "$(rows "$2")" -ge "$3" ] && return
-        sleep 0.2
-    done
-}
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 work=$(mktemp -d)
 mounted=()
 cleanup() { for m in "${mounted[@]}"; do umount "$m" 2>/dev/null; done; rm -rf "$work"; }
@@ -100,7 +88,7 @@ cmp -s ref/trajectory.csv soak/trajectory.csv && ok "kill -9 soak: $kills kills,
 # ---- two writers -------------------------------------------------------------------------
 "$exe" run "${small[@]}" --set time.duration=20 --out two 2>/dev/null &
 pid=$!
-wait_rows $pid two/trajectory.csv 2
+wait_rows $pid two/trajectory.csv 2 120
 "$exe" run "${small[@]}" --set time.duration=0.05 --out two 2> two.err
 rc=$?
 "$exe" run --resume two 2> two_resume.err
@@ -108,18 +96,14 @@ rc2=$?
 kill -TERM $pid
 wait $pid
 if [ $rc = 2 ] && grep -q "in use by another process (pid $pid)" two.err && [ $rc2 = 2 ] &&
-   grep -q "pid $pid" two_resume.err && python3 -c "
-import sys
-L=open('two/trajectory.csv').read().split('\n')
-n=len(L[0].split(','))
-assert L[-1]=='' and all(len(r.split(','))==n for r in L[1:-1])"; then
+   grep -q "pid $pid" two_resume.err && [ -n "$(rows_ok two/trajectory.csv)" ]; then
     ok "two writers: the second run and a --resume exit 2 naming pid $pid, the trajectory whole"
 else
     bad "two writers: exit $rc and $rc2: $(cat two.err two_resume.err)"
 fi
 "$exe" run "${small[@]}" --set time.duration=20 --out two_r 2>/dev/null &
 pid=$!
-wait_rows $pid two_r/trajectory.csv 2
+wait_rows $pid two_r/trajectory.csv 2 120
 "$exe" render two_r --set render.width=64 --set render.height=48 2> two_render.err
 rc=$?
 kill -TERM $pid
@@ -163,7 +147,7 @@ resume_refused "m_3 of the wrong sign" "the hook's m_3 = 1, not -tau^M"
 mv=(--set render.movie=1 --set render.width=64 --set render.height=48 --set render.time_per_second=0.05)
 "$exe" run "${small[@]}" "${mv[@]}" --set time.duration=1 --out mp 2>/dev/null &
 pid=$!
-wait_rows $pid mp/trajectory.csv 15
+wait_rows $pid mp/trajectory.csv 15 120
 kill -9 $pid
 wait $pid 2>/dev/null
 had_part=$([ -f mp/movie.mp4.part ] && echo 1 || echo 0)
@@ -217,5 +201,4 @@ rc=$?
     ok "SIGTERM during the set-up: exit 143 at once, the earlier run untouched" ||
     bad "SIGTERM during the set-up: exit $rc, the earlier run's files $( [ "$(md5sum setup/summary.json setup/scene.ini setup/trajectory.csv 2>/dev/null)" = "$sums" ] && echo kept || echo changed)"
 
-echo "$pass passed, $fail failed"
-[ $fail -eq 0 ]
+summary

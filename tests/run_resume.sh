@@ -9,28 +9,7 @@
 set -u
 exe=$1
 export OPENBLAS_NUM_THREADS=1
-pass=0
-fail=0
-ok() { echo "PASS: $*"; pass=$((pass + 1)); }
-bad() { echo "FAIL: $*"; fail=$((fail + 1)); }
-field() { python3 -c "import json,sys;print(json.load(open(sys.argv[1]))[sys.argv[2]])" "$1" "$2" 2>/dev/null; }
-rows_ok() { # every row of the CSV has the header's number of fields
-    python3 -c "
-import sys
-L=open(sys.argv[1]).read().split('\n')
-assert L[-1]=='' and len(L)>2
-n=len(L[0].split(','))
-assert all(len(r.split(','))==n for r in L[1:-1])
-print(len(L)-2)" "$1" 2>/dev/null
-}
-rows() { [ -f "$1" ] && echo $(($(wc -l < "$1") - 1)) || echo 0; }
-wait_rows() { # pid, file, rows: until the running pid has written that many rows (at most 5 min)
-    for _ in $(seq 1 1500); do
-        kill -0 "$1" 2>/dev/null || return
-        [ "$(rows "$2")" -ge "$3" ] && return
-        sleep 0.2
-    done
-}
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 wall=(--set wall.enabled=1 --set mesh.nodes=300 --set initial.height=1.6 --set initial.angle=5)
 
 for model in rigid kirchhoff; do
@@ -180,5 +159,4 @@ cp rr_g/scene.ini rr_g/scene.before
 out=$("$exe" run --resume rr_g --set time.geometry=bogus 2>&1)
 [ $? = 2 ] && echo "$out" | grep -q "time.geometry" && cmp -s rr_g/scene.ini rr_g/scene.before &&
     ok "--resume --set time.geometry=bogus: exit 2, the scene untouched ($out)" || bad "--resume geometry=bogus: $out"
-echo "$pass passed, $fail failed"
-[ $fail = 0 ]
+summary

@@ -95,6 +95,22 @@ static int write_rows(FILE *f, png_ctx *c, const uint8_t *pixels, int width, int
     return 0;
 }
 
+/* write_rows, then f flushed and closed: non-zero on the first failure (c->msg says why). */
+static int write_close(FILE *f, png_ctx *c, const uint8_t *pixels, int width, int height, int channels,
+                       int stride, int level)
+{
+    int bad = write_rows(f, c, pixels, width, height, channels, stride, level);
+    if (fflush(f) != 0 && !bad) {
+        bad = 1;
+        snprintf(c->msg, sizeof c->msg, "%s", strerror(errno));
+    }
+    if (fclose(f) != 0 && !bad) {
+        bad = 1;
+        snprintf(c->msg, sizeof c->msg, "%s", strerror(errno));
+    }
+    return bad;
+}
+
 hs_status hs_png_write(const char *path, const uint8_t *pixels, int width, int height,
                        int channels, int stride, int level, hs_error *err)
 {
@@ -125,15 +141,7 @@ hs_status hs_png_write(const char *path, const uint8_t *pixels, int width, int h
             st = hs_error_set(err, HS_EIO, "png %s: cannot open: %s", path, strerror(errno));
             goto end;
         }
-        int bad = write_rows(f, &c, pixels, width, height, channels, stride, level);
-        if (fflush(f) != 0 && !bad) {
-            bad = 1;
-            snprintf(c.msg, sizeof c.msg, "%s", strerror(errno));
-        }
-        if (fclose(f) != 0 && !bad) {
-            bad = 1;
-            snprintf(c.msg, sizeof c.msg, "%s", strerror(errno));
-        }
+        int bad = write_close(f, &c, pixels, width, height, channels, stride, level);
         if (bad) st = hs_error_set(err, c.nomem ? HS_ENOMEM : HS_EIO, "png %s: writing failed: %s", path, c.msg);
         goto end;
     }
@@ -150,15 +158,7 @@ hs_status hs_png_write(const char *path, const uint8_t *pixels, int width, int h
         st = hs_error_set(err, HS_EIO, "png %s: %s", path, strerror(errno));
         goto end;
     }
-    int bad = write_rows(f, &c, pixels, width, height, channels, stride, level);
-    if (fflush(f) != 0 && !bad) {
-        bad = 1;
-        snprintf(c.msg, sizeof c.msg, "%s", strerror(errno));
-    }
-    if (fclose(f) != 0 && !bad) {
-        bad = 1;
-        snprintf(c.msg, sizeof c.msg, "%s", strerror(errno));
-    }
+    int bad = write_close(f, &c, pixels, width, height, channels, stride, level);
     f = NULL;
     if (bad) {
         unlink(tmp);
