@@ -48,6 +48,9 @@ add_library(hookswim_core STATIC
   src/core/stepper.c
   src/core/outcome.c)
 target_include_directories(hookswim_core PUBLIC include)
+# the quadrature's kernel loops vectorise only when sqrt need not set errno (results
+# are the same: sqrt is correctly rounded either way)
+set_source_files_properties(src/core/layer.c PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 target_link_libraries(hookswim_core PUBLIC PkgConfig::LAPACKE PkgConfig::OPENBLAS m)
 
 # Scene files: INI reading (whole lines only), keys, presets, validation, the resolved scene.

@@ -43,11 +43,9 @@ typedef struct hs_layer_elem {
     hs_elem_geom g;     /* geometry */
     double centroid[3]; /* x(1/3, 1/3) */
     double size;        /* twice the largest centroid-to-node distance */
-    double q7[7][4];    /* x, y, z, weight * Jacobian */
-    double q16[16][4];
-    /* the same points laid out for vector loops: coordinates, then weight * Jacobian *
-     * shape function k of each point (k = 0..5) */
-    double s7[3][16], w7[6][16]; /* 8 used: 7 points and a padding one */
+    /* the points of the 7- and 16-point rules laid out for vector loops: coordinates,
+     * then weight * Jacobian * shape function k of each point (k = 0..5) */
+    double s7[3][16], w7[6][16]; /* 8 used: 7 points and a padding one of weight 0 */
     double s16[3][16], w16[6][16];
 } hs_layer_elem;
 

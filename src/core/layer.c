@@ -7,7 +7,7 @@
 #include "hookswim/vec3.h"
 
 #include <math.h>
-#include <string.h>
+#include <stddef.h>
 
 hs_layer_opts hs_layer_opts_default(void)
 {
@@ -15,22 +15,24 @@ hs_layer_opts hs_layer_opts_default(void)
         .eta_far = 30.0, .eta_near = 1.0, .max_aspect = 3.5, .max_depth = 24, .n_duffy = 8};
 }
 
-/* Shape functions at the points of the two cached rules (the same for every element). */
-static double N7[7][6], N16[16][6];
-static int shapes_ready;
-
-static void init_shapes(void)
+/* The points of rule r on element g, laid out for vector loops (n_pad >= r->n; the
+ * padding repeats point 0 with weight 0). */
+static void cache_rule(const hs_elem_geom *g, const hs_tri_rule *r, int n_pad, double s[3][16],
+                       double w[6][16])
 {
-    if (shapes_ready) return;
-    const hs_tri_rule *r7 = hs_tri_rule7(), *r16 = hs_tri_rule16();
-    for (int p = 0; p < 7; p++) hs_shape6(r7->p[3 * p], r7->p[3 * p + 1], N7[p]);
-    for (int p = 0; p < 16; p++) hs_shape6(r16->p[3 * p], r16->p[3 * p + 1], N16[p]);
-    shapes_ready = 1;
+    for (int p = 0; p < n_pad; p++) {
+        int q = p < r->n ? p : 0;
+        double x[3], N[6], xi = r->p[3 * q], eta = r->p[3 * q + 1];
+        double J = hs_elem_map(g, xi, eta, x, NULL, NULL);
+        double wJ = p < r->n ? r->p[3 * q + 2] * J : 0.0;
+        hs_shape6(xi, eta, N);
+        for (int d = 0; d < 3; d++) s[d][p] = x[d];
+        for (int k = 0; k < 6; k++) w[k][p] = wJ * N[k];
+    }
 }
 
 void hs_layer_elem_init(hs_layer_elem *E, const hs_elem_geom *g)
 {
-    init_shapes();
     E->g = *g;
     const double *X = g->X;
     hs_elem_map(g, 1.0 / 3, 1.0 / 3, E->centroid, NULL, NULL);
@@ -40,26 +42,8 @@ void hs_layer_elem_init(hs_layer_elem *E, const hs_elem_geom *g)
         if (d > r) r = d;
     }
     E->size = 2 * r;
-    const hs_tri_rule *r7 = hs_tri_rule7(), *r16 = hs_tri_rule16();
-    for (int p = 0; p < 7; p++) {
-        double J = hs_elem_map(g, r7->p[3 * p], r7->p[3 * p + 1], E->q7[p], NULL, NULL);
-        E->q7[p][3] = r7->p[3 * p + 2] * J;
-    }
-    for (int p = 0; p < 16; p++) {
-        double J = hs_elem_map(g, r16->p[3 * p], r16->p[3 * p + 1], E->q16[p], NULL, NULL);
-        E->q16[p][3] = r16->p[3 * p + 2] * J;
-    }
-    memset(E->s7, 0, sizeof E->s7);
-    memset(E->w7, 0, sizeof E->w7); /* the eighth point is padding of weight 0 */
-    for (int p = 0; p < 7; p++)
-        for (int d = 0; d < 3; d++) E->s7[d][p] = E->q7[p][d];
-    for (int d = 0; d < 3; d++) E->s7[d][7] = E->q7[0][d]; /* padding: point 0 again */
-    for (int p = 0; p < 16; p++)
-        for (int d = 0; d < 3; d++) E->s16[d][p] = E->q16[p][d];
-    for (int k = 0; k < 6; k++) {
-        for (int p = 0; p < 7; p++) E->w7[k][p] = E->q7[p][3] * N7[p][k];
-        for (int p = 0; p < 16; p++) E->w16[k][p] = E->q16[p][3] * N16[p][k];
-    }
+    cache_rule(g, hs_tri_rule7(), 8, E->s7, E->w7);
+    cache_rule(g, hs_tri_rule16(), 16, E->s16, E->w16);
 }
 
 static inline void kernel_eval(hs_kernel kernel, const double x0[3], const double x[3], double G[9])
@@ -93,19 +77,10 @@ static inline void accumulate(double *B, const double N[6], double w, const doub
     }
 }
 
-static void cached_rule(const double (*q)[4], const double (*N)[6], int n, hs_kernel kernel,
-                        const double x0[3], double *B)
-{
-    for (int p = 0; p < n; p++) {
-        double G[9];
-        kernel_eval(kernel, x0, q[p], G);
-        accumulate(B, N[p], q[p][3], G, kernel);
-    }
-}
-
 /* The cached rule of n points (n = 8 or 16, a multiple of the vector width) for the
- * Stokeslet, in loops the compiler vectorises: the six distinct components of G at
- * every point, then B_k,m += sum_p w_kp G_m(p). */
+ * Stokeslet, in loops the compiler vectorises (with -fno-math-errno, CMakeLists.txt): the
+ * six distinct components of G at every point, then B_k,m += sum_p w_kp G_m(p), point by
+ * point into 36 accumulators at once (independent sums, each in the order of the points). */
 static void cached_free(const double (*s)[16], const double (*w)[16], int n, const double x0[3],
                         double *B)
 {
@@ -120,12 +95,54 @@ static void cached_free(const double (*s)[16], const double (*w)[16], int n, con
         g[4][p] = dx * dz * ir3;
         g[5][p] = dy * dz * ir3;
     }
+    double acc[6][6] = {{0}};
+    for (int p = 0; p < n; p++)
+        for (int k = 0; k < 6; k++)
+            for (int m = 0; m < 6; m++) acc[k][m] += w[k][p] * g[m][p];
     for (int k = 0; k < 6; k++)
-        for (int m = 0; m < 6; m++) {
-            double acc = 0;
-            for (int p = 0; p < n; p++) acc += w[k][p] * g[m][p];
-            B[6 * k + m] += acc;
-        }
+        for (int m = 0; m < 6; m++) B[6 * k + m] += acc[k][m];
+}
+
+/* The same for the wall image part of Blake's tensor (greens.h).  With R = x0 - y*,
+ * h = y_3, and x0_3 in place of R_3 - h, its nine components (eight distinct: G_xy = G_yx)
+ * are
+ *     G_ab = R_a R_b alpha - d_ab beta           (a, b in x, y)
+ *     G_a3 = R_a (2h/R^3 - R_3 gamma),  G_3a = R_a (2h/R^3 + R_3 alpha)
+ *     G_33 = 2h x0_3/R^3 - 1/R - R_3^2 gamma
+ * with alpha = 6h x0_3/R^5 - 1/R^3, beta = 1/R + 2h x0_3/R^3, gamma = 1/R^3 + 6h x0_3/R^5.
+ * B holds all nine per k. */
+static void cached_image(const double (*s)[16], const double (*w)[16], int n, const double x0[3],
+                         double *B)
+{
+    double g[8][16];
+    const double z0 = x0[2];
+    for (int p = 0; p < n; p++) {
+        double h = s[2][p], R0 = x0[0] - s[0][p], R1 = x0[1] - s[1][p], R2 = z0 + h;
+        double iR = 1.0 / sqrt(R0 * R0 + R1 * R1 + R2 * R2), iR3 = iR * iR * iR;
+        double th = 2.0 * h, ths = th * z0 * iR3, thq = 3.0 * th * z0 * iR3 * iR * iR;
+        double alpha = thq - iR3, beta = iR + ths, gamma = iR3 + thq;
+        double c3 = th * iR3 - R2 * gamma, c3t = th * iR3 + R2 * alpha;
+        g[0][p] = R0 * R0 * alpha - beta;  /* xx */
+        g[1][p] = R1 * R1 * alpha - beta;  /* yy */
+        g[2][p] = ths - iR - R2 * R2 * gamma; /* zz */
+        g[3][p] = R0 * R1 * alpha;         /* xy = yx */
+        g[4][p] = R0 * c3;                 /* xz */
+        g[5][p] = R1 * c3;                 /* yz */
+        g[6][p] = R0 * c3t;                /* zx */
+        g[7][p] = R1 * c3t;                /* zy */
+    }
+    double acc[6][8] = {{0}};
+    for (int p = 0; p < n; p++)
+        for (int k = 0; k < 6; k++)
+            for (int m = 0; m < 8; m++) acc[k][m] += w[k][p] * g[m][p];
+    for (int k = 0; k < 6; k++) {
+        const double *a = acc[k];
+        double *b = B + 9 * k;
+        b[0] += a[0]; b[4] += a[1]; b[8] += a[2];
+        b[1] += a[3]; b[3] += a[3];
+        b[2] += a[4]; b[5] += a[5];
+        b[6] += a[6]; b[7] += a[7];
+    }
 }
 
 /* A rule on the parametric sub-triangle P (3 points of 2). */
@@ -288,10 +305,10 @@ static void integrate(const hs_layer_elem *E, const double x0[3], int singular_n
     double d = hs_v3_dist(t, E->centroid);
     if (d >= o->eta_far * E->size) {
         if (kernel == HS_KERNEL_FREE) cached_free((const double (*)[16])E->s7, (const double (*)[16])E->w7, 8, x0, B);
-        else cached_rule((const double (*)[4])E->q7, (const double (*)[6])N7, 7, kernel, x0, B);
+        else cached_image((const double (*)[16])E->s7, (const double (*)[16])E->w7, 8, x0, B);
     } else if (d >= o->eta_near * E->size) {
         if (kernel == HS_KERNEL_FREE) cached_free((const double (*)[16])E->s16, (const double (*)[16])E->w16, 16, x0, B);
-        else cached_rule((const double (*)[4])E->q16, (const double (*)[6])N16, 16, kernel, x0, B);
+        else cached_image((const double (*)[16])E->s16, (const double (*)[16])E->w16, 16, x0, B);
     } else {
         static const double P[3][2] = {{0, 0}, {1, 0}, {0, 1}};
         const double xv[3][3] = {{E->g.X[0], E->g.X[1], E->g.X[2]},
