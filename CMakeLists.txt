@@ -32,6 +32,8 @@ pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
 pkg_check_modules(OPENBLAS REQUIRED IMPORTED_TARGET openblas)
 pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
+# the matrix assembly's threads (include/hookswim/parallel.h)
+find_package(Threads REQUIRED)
 
 # Physics core: geometry, kernels, quadrature, BEM, swimmer.  No GL, no FFmpeg, no I/O.
 add_library(hookswim_core STATIC
@@ -40,6 +42,7 @@ add_library(hookswim_core STATIC
   src/core/mesh.c
   src/core/layer.c
   src/core/bem.c
+  src/core/parallel.c
   src/core/helix.c
   src/core/rod.c
   src/core/swimmer.c
@@ -51,7 +54,8 @@ target_include_directories(hookswim_core PUBLIC include)
 # the quadrature's kernel loops vectorise only when sqrt need not set errno (results
 # are the same: sqrt is correctly rounded either way)
 set_source_files_properties(src/core/layer.c PROPERTIES COMPILE_OPTIONS -fno-math-errno)
-target_link_libraries(hookswim_core PUBLIC PkgConfig::LAPACKE PkgConfig::OPENBLAS m)
+target_link_libraries(hookswim_core PUBLIC PkgConfig::LAPACKE PkgConfig::OPENBLAS Threads::Threads
+                      ${CMAKE_DL_LIBS} m)
 
 # Scene files: INI reading (whole lines only), keys, presets, validation, the resolved scene.
 add_library(hookswim_scene STATIC src/scene/ini.c src/scene/scene.c)
@@ -162,6 +166,8 @@ add_executable(bench_bem tests/bench/bench_bem.c)
 target_link_libraries(bench_bem PRIVATE hookswim_core ${CMAKE_DL_LIBS})
 add_executable(bench_run tests/bench/bench_run.c)
 target_link_libraries(bench_run PRIVATE hookswim_core ${CMAKE_DL_LIBS})
+add_executable(bench_assembly tests/bench/bench_assembly.c)
+target_link_libraries(bench_assembly PRIVATE hookswim_core ${CMAKE_DL_LIBS})
 add_executable(bench_wall tests/bench/bench_wall.c)
 target_link_libraries(bench_wall PRIVATE hookswim_core ${CMAKE_DL_LIBS})
 add_executable(bench_study tests/bench/bench_study.c)

@@ -12,6 +12,9 @@
  * sqrt(S/4 pi)).  That changes nothing for velocities of rigid motion (their flux
  * through the part vanishes) and makes the traction unique and the system well
  * conditioned.
+ *
+ * The assemblies below run on hs_parallel_threads() threads (parallel.h); what they write
+ * is bitwise the same on any number of them.
  */
 #ifndef HOOKSWIM_BEM_H
 #define HOOKSWIM_BEM_H

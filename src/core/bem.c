@@ -1,6 +1,7 @@
 /* bem.c - assembly and solution of the single-layer boundary-element system. */
 #include "hookswim/bem.h"
 
+#include "hookswim/parallel.h"
 #include "hookswim/vec3.h"
 
 #include <lapacke.h>
@@ -31,36 +32,87 @@ static hs_status check_wall(const hs_mesh *m, const hs_bem_opts *o, hs_error *er
     return HS_OK;
 }
 
+enum { ROWS = 8 }; /* target nodes per task of the assembly */
+
+/* What the assembly's tasks share: the target nodes rows, the elements elems and their
+ * quadrature E. */
+typedef struct assembly {
+    const hs_mesh *m;
+    const hs_layer_opts *lo;
+    int free_part, image_part;
+    const int *rows, *elems;
+    int nr, ne;
+    hs_layer_elem *E;
+    double *A;
+    int lda;
+} assembly;
+
+static void init_elem(void *ctx, int k, int w)
+{
+    (void)w;
+    assembly *as = ctx;
+    hs_elem_geom g;
+    hs_mesh_elem_geom(as->m, as->elems[k], &g);
+    hs_layer_elem_init(&as->E[k], &g);
+}
+
+/* Task t: the integrals for target nodes rows[ROWS t ...] (up to ROWS of them) against
+ * the elements in their order, added to the nodes' rows of A.  Element by element the
+ * writes stay within a few cache lines of 18 columns. */
+static void assemble_rows(void *ctx, int t, int w)
+{
+    (void)w;
+    const assembly *as = ctx;
+    const hs_mesh *m = as->m;
+    const int *rows = as->rows + ROWS * t;
+    const int nrow = as->nr - ROWS * t < ROWS ? as->nr - ROWS * t : ROWS;
+    const double c = 1.0 / (8.0 * M_PI);
+    for (int k = 0; k < as->ne; k++) {
+        const int *el = m->elem + 6 * as->elems[k];
+        for (int r = 0; r < nrow; r++) {
+            const int i = rows[r];
+            const double *x0 = m->x + 3 * i;
+            double B[54] = {0};
+            if (as->free_part)
+                hs_layer_integrate(&as->E[k], x0, local_index(el, i), HS_KERNEL_FREE, as->lo, B);
+            if (as->image_part) hs_layer_integrate(&as->E[k], x0, -1, HS_KERNEL_IMAGE, as->lo, B);
+            for (int s = 0; s < 6; s++)
+                for (int b = 0; b < 3; b++) {
+                    double *colp = as->A + (size_t)(3 * el[s] + b) * as->lda + 3 * i;
+                    for (int a = 0; a < 3; a++) colp[a] += c * B[9 * s + 3 * a + b];
+                }
+        }
+    }
+}
+
 /* The free-space and/or wall-image integrals of the row_part nodes against the elem_part
- * elements, added to A. */
+ * elements, added to A.  The target nodes are cut into tasks of ROWS, each run by one
+ * thread (parallel.h), whichever; each entry of A gets its elements' terms in the
+ * elements' order: the same operations whatever the number of threads. */
 static hs_status assemble(const hs_mesh *m, const hs_layer_opts *lo, int row_part, int elem_part,
                           int free_part, int image_part, double *A, int lda, hs_error *err)
 {
     const int N = m->n_nodes;
-    const double c = 1.0 / (8.0 * M_PI);
     if (lda < 3 * N) return hs_error_set(err, HS_EFAIL, "bem: leading dimension too small");
-    for (int e = 0; e < m->n_elems; e++) {
-        if (elem_part >= 0 && m->elem_part[e] != elem_part) continue;
-        const int *el = m->elem + 6 * e;
-        hs_elem_geom g;
-        hs_layer_elem E;
-        hs_mesh_elem_geom(m, e, &g);
-        hs_layer_elem_init(&E, &g);
-        for (int i = 0; i < N; i++) {
-            if (row_part >= 0 && m->node_part[i] != row_part) continue;
-            double B[54] = {0};
-            const double *x0 = m->x + 3 * i;
-            if (free_part) hs_layer_integrate(&E, x0, local_index(el, i), HS_KERNEL_FREE, lo, B);
-            if (image_part) hs_layer_integrate(&E, x0, -1, HS_KERNEL_IMAGE, lo, B);
-            for (int k = 0; k < 6; k++) {
-                int j = el[k];
-                for (int b = 0; b < 3; b++) {
-                    double *colp = A + (size_t)(3 * j + b) * lda + 3 * i;
-                    for (int a = 0; a < 3; a++) colp[a] += c * B[9 * k + 3 * a + b];
-                }
-            }
-        }
+    assembly as = {.m = m, .lo = lo, .free_part = free_part, .image_part = image_part, .A = A,
+                   .lda = lda};
+    int *rows = malloc(sizeof(int) * ((size_t)N + 1));
+    int *elems = malloc(sizeof(int) * ((size_t)m->n_elems + 1));
+    as.E = malloc(sizeof *as.E * ((size_t)m->n_elems + 1));
+    if (!rows || !elems || !as.E) {
+        free(rows); free(elems); free(as.E);
+        return hs_error_set(err, HS_ENOMEM, "bem: out of memory for the assembly of %d nodes", N);
     }
+    for (int i = 0; i < N; i++)
+        if (row_part < 0 || m->node_part[i] == row_part) rows[as.nr++] = i;
+    for (int e = 0; e < m->n_elems; e++)
+        if (elem_part < 0 || m->elem_part[e] == elem_part) elems[as.ne++] = e;
+    as.rows = rows;
+    as.elems = elems;
+    const int workers = hs_parallel_threads();
+    hs_parallel_for(as.ne, workers, init_elem, &as);
+    hs_parallel_for((as.nr + ROWS - 1) / ROWS, workers, assemble_rows, &as);
+    free(rows); free(elems); free(as.E);
     return HS_OK;
 }
 

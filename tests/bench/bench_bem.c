@@ -2,39 +2,12 @@
  * default resolution and at 2x and 4x the nodes, on one core; LU GFLOP/s next to this
  * machine's dgemm GFLOP/s.  A benchmark: it prints figures, it asserts nothing. */
 #include "hookswim/swimmer.h"
+#include "bench_util.h"
 
 #include <cblas.h>
-#include <dlfcn.h>
 #include <lapacke.h>
 #include <stdio.h>
 #include <stdlib.h>
-#include <time.h>
-
-static double now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return t.tv_sec + 1e-9 * t.tv_nsec;
-}
-
-static int cmp(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
-static double median(double *v, int n)
-{
-    qsort(v, n, sizeof *v, cmp);
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-static void one_core(void)
-{
-    /* OpenBLAS reads its thread count at start-up; ask it at run time when it is there */
-    void (*set)(int) = (void (*)(int))(uintptr_t)dlsym(RTLD_DEFAULT, "openblas_set_num_threads");
-    if (set) set(1);
-}
 
 static double dgemm_gflops(int n)
 {
@@ -55,7 +28,7 @@ int main(int argc, char **argv)
 {
     int reps = argc > 1 ? atoi(argv[1]) : 3;
     if (reps < 1) reps = 1;
-    one_core();
+    threads(1); /* the assembly and OpenBLAS */
     printf("hookswim BEM benchmark: shape-A rigid-hook swimmer, one core, median of %d\n", reps);
     printf("dgemm (n = 1500): %.1f GFLOP/s\n\n", dgemm_gflops(1500));
     printf("%7s %6s %10s %10s %10s %10s %9s %12s\n", "nodes", "n", "assemble/s", "LU/s",

@@ -1,13 +1,12 @@
-/* bench_util.h - what the benchmarks share: a wall clock, OpenBLAS's thread count (found
- * at run time, so that the benchmarks build against any BLAS), and an observer that
- * counts Newton iterations. */
+/* bench_util.h - what the benchmarks share: a wall clock, a median, the thread count (the
+ * assembly's and OpenBLAS's, parallel.h), and an observer that counts Newton iterations. */
 #ifndef HOOKSWIM_BENCH_UTIL_H
 #define HOOKSWIM_BENCH_UTIL_H
 
+#include "hookswim/parallel.h"
 #include "hookswim/stepper.h"
 
-#include <dlfcn.h>
-#include <stdint.h>
+#include <stdlib.h>
 #include <time.h>
 
 static inline double now(void)
@@ -17,11 +16,20 @@ static inline double now(void)
     return t.tv_sec + 1e-9 * t.tv_nsec;
 }
 
-static inline void threads(int n)
+static inline int cmp_double(const void *a, const void *b)
 {
-    void (*set)(int) = (void (*)(int))(uintptr_t)dlsym(RTLD_DEFAULT, "openblas_set_num_threads");
-    if (set) set(n);
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
 }
+
+/* The median of v[0..n) (sorts v). */
+static inline double median(double *v, int n)
+{
+    qsort(v, (size_t)n, sizeof *v, cmp_double);
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+static inline void threads(int n) { hs_parallel_set_threads(n); }
 
 static inline int count_newton(const hs_state *s, void *user)
 {
