@@ -1,7 +1,9 @@
 /* Steady states of the elastic hook: Newton converges; at the steady state the coupled
  * BEM-hook system agrees with the rigid-swimmer solve of the same geometry (the hook
  * rates vanish, so the flagellum turns rigidly with the motor); the rates do not depend
- * on the hook's phase; Gamma leaves the steady state unchanged. */
+ * on the hook's phase; Gamma leaves the steady state unchanged; hs_steady_find (the
+ * command's solve) at k^H = 3 lands on the old continuation's steady state and on plain
+ * Newton's from another start. */
 #include "hookswim/steady.h"
 #include "hookswim/vec3.h"
 #include "test_util.h"
@@ -120,6 +122,35 @@ int main(void)
         hs_dynamics_free(dg);
         hs_swimmer_free(sg);
     }
+    /* hs_steady_find at k^H = 3 (what `hookswim steady --set hook.stiffness=3` runs) lands
+     * on the steady state of the old continuation from k^H = 1 in steps of at most 0.1
+     * (measured with it: psi* = 0.70771537, U* = -0.26856588, Lambda = -11.818253; 478
+     * Newton iterations, 12.5 min) and on that of plain Newton from another start (the
+     * kept state at k^H = 3 with n^B, m_1, m_2 2 % off; from the kept states interpolated at
+     * k^H = 2.7 it did not converge in 40 iterations: the basin is narrow up here). */
+    hs_swimmer_params p3 = s->p;
+    p3.hook_stiffness = 3;
+    hs_steady f3, n3;
+    int newton = 0;
+    rc = hs_dynamics_set_hook(d, p3.hook_length, 3, p3.hook_gamma, &err);
+    if (!rc) rc = hs_steady_find(d, &p3, &f3, &newton, &err);
+    printf("find k^H = 3: psi* = %.8f, U* = %.8f, Lambda = %.6f, %d iterations, %d solves\n", f3.psi_star,
+           f3.U_star, f3.Lambda, newton, f3.evaluations);
+    hs_test(rc == HS_OK && f3.converged, "hs_steady_find converges at k^H = 3 (%s)", rc ? err.msg : "ok");
+    hs_test_rel(f3.psi_star, 0.70771537, 1e-6, "find k^H = 3: psi* against the old continuation");
+    hs_test_rel(f3.U_star, -0.26856588, 1e-6, "find k^H = 3: U* against the old continuation");
+    hs_test_rel(f3.Lambda, -11.818253, 1e-5, "find k^H = 3: Lambda against the old continuation");
+    double kn;
+    hs_hook_state near, g3 = hs_steady_guess(&p3, 3, &kn, &near);
+    for (int a = 0; a < 3; a++) g3.n[a] *= 1.02;
+    g3.m[0] *= 0.98;
+    g3.m[1] *= 1.02;
+    rc = hs_steady_solve(d, &g3, &so, &n3, &err);
+    printf("Newton k^H = 3 from 2 %% off: psi* = %.8f, U* = %.8f, %d iterations\n", n3.psi_star, n3.U_star,
+           n3.iterations);
+    hs_test(rc == HS_OK && n3.converged, "plain Newton converges at k^H = 3 from 2 %% off");
+    hs_test_rel(f3.psi_star, n3.psi_star, 1e-6, "find k^H = 3: psi* against plain Newton");
+    hs_test_rel(f3.U_star, n3.U_star, 1e-6, "find k^H = 3: U* against plain Newton");
     hs_dynamics_free(d);
     hs_swimmer_free(s);
     return hs_test_summary();

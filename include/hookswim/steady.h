@@ -33,7 +33,7 @@ typedef struct hs_steady {
     double residual;    /* shape change per motor radian at the end (see tol) */
     int iterations;
     int converged;
-    int evaluations;    /* BEM solves used */
+    int evaluations;    /* BEM solves used (of the whole continuation: hs_steady_continue) */
 } hs_steady;
 
 /* Newton from guess (m[2] is forced to -tau^M).  Returns HS_EMAXITER when it does not
@@ -44,11 +44,27 @@ hs_status hs_steady_solve(hs_dynamics *d, const hs_hook_state *guess, const hs_s
 /* Shape A's steady hook at k^H = 1 (550 nodes, contour length): a start for Newton. */
 hs_hook_state hs_steady_default_guess(void);
 
-/* Newton at hook length `length`, stiffness k_to and gamma, from guess (a steady state at
- * stiffness k_from); where Newton fails from there, k^H is walked from k_from to k_to in
- * steps of at most 0.1 that halve on failure.  *newton adds up the iterations. */
+/* The steady state at hook length `length`, stiffness k_to and gamma by continuation in
+ * k^H from guess (a steady state at stiffness k_from; k_from = k_to: Newton from guess):
+ * the first step at most 0.25, a step that converged in at most 4 iterations doubles the
+ * next (to at most 1), one that did not converge in 8 is halved and retried (down to
+ * 0.004); the points before k_to are converged to 1e-4 only and start the next through
+ * the secant of the last two; Newton's Jacobian is kept along the way and corrected by
+ * Broyden updates, differenced afresh when a step makes too little progress.  *newton adds
+ * up the iterations; out->iterations and out->evaluations count the whole continuation. */
 hs_status hs_steady_continue(hs_dynamics *d, double gamma, double length, double k_to,
                              double k_from, const hs_hook_state *guess, hs_steady *out,
                              int *newton, hs_error *err);
+
+/* A start for Newton at stiffness k for swimmer p: the steady states of shape A (or B,
+ * by p's body aspect) kept in steady.c along k^H = 0.3 ... 3, interpolated linearly.
+ * *k_near and *near: the nearest kept stiffness and its steady state. */
+hs_hook_state hs_steady_guess(const hs_swimmer_params *p, double k, double *k_near, hs_hook_state *near);
+
+/* The steady state of swimmer p (its hook's length, stiffness and Gamma set on d): Newton
+ * (at most 10 iterations) from hs_steady_guess, and where that fails, hs_steady_continue
+ * from the nearest kept state.  Errors as hs_steady_continue. */
+hs_status hs_steady_find(hs_dynamics *d, const hs_swimmer_params *p, hs_steady *out, int *newton,
+                         hs_error *err);
 
 #endif

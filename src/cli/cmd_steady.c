@@ -50,13 +50,11 @@ static int elastic_steady(const hs_scene *sc)
     o.layer = sc->quad;
     hs_steady res;
     int newton = 0, rc;
-    const hs_hook_state guess0 = hs_steady_default_guess();
     double U_R;
     const hs_swimmer_params *p = &sc->swimmer;
     hs_status st = hs_swimmer_create(p, &s, &err);
     if (!st) st = hs_dynamics_create(s, &o, &d, &err);
-    if (!st) st = hs_steady_continue(d, p->hook_gamma, p->hook_length, p->hook_stiffness, 1.0,
-                                   &guess0, &res, &newton, &err);
+    if (!st) st = hs_steady_find(d, p, &res, &newton, &err);
     if (!st) st = hs_sweep_rigid_speed(p, &sc->quad, &U_R, &err);
     if (st) {
         rc = hs_cli_fail(sc, &err);
@@ -81,6 +79,7 @@ static int elastic_steady(const hs_scene *sc)
     cJSON_AddItemToObject(root, "eigenvalues_im", cJSON_CreateDoubleArray(res.eig_im, 5));
     cJSON_AddBoolToObject(root, "converged", res.converged);
     cJSON_AddNumberToObject(root, "iterations", newton);
+    cJSON_AddNumberToObject(root, "evaluations", res.evaluations);
     cJSON_AddNumberToObject(root, "residual", res.residual);
     cJSON_AddStringToObject(root, "units", "abar, tau = 16 pi^2 abar^3 mu/tau^M, tau^M = 1; n_B, m_B in "
                                            "the hook frame d_i^B; U_B, Omega_B in the body frame");

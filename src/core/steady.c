@@ -74,58 +74,123 @@ static hs_status jacobian(hs_dynamics *d, const double z[5], double m3, const do
     return HS_OK;
 }
 
-hs_status hs_steady_solve(hs_dynamics *d, const hs_hook_state *guess, const hs_steady_opts *o,
-                          hs_steady *out, hs_error *err)
+/* Solves J dz = -F (J row-major). */
+static int newton_step(const double J[25], const double F[5], double dz[5])
 {
-    const double m3 = -hs_dynamics_swimmer(d)->p.motor_torque;
-    double z[5] = {guess->n[0], guess->n[1], guess->n[2], guess->m[0], guess->m[1]}, F[5], Jm[25];
-    hs_rates r;
-    memset(out, 0, sizeof *out);
-    hs_status st = eval(d, z, m3, F, &r, &out->evaluations, err);
-    if (st) return st;
-    double sc[5];
+    double M[25];
+    lapack_int ipiv[5];
+    memcpy(M, J, sizeof M);
+    for (int k = 0; k < 5; k++) dz[k] = -F[k];
+    return LAPACKE_dgesv(LAPACK_ROW_MAJOR, 5, 1, M, 5, ipiv, dz, 1) != 0;
+}
+
+/* Broyden's update of J after the step dz changed F by dF, in the scaled unknowns z/sc:
+ * J += (dF - J dz) (dz/sc^2)^T / |dz/sc|^2. */
+static void broyden(double J[25], const double dz[5], const double dF[5], const double sc[5])
+{
+    double w[5], ww = 0;
+    for (int c = 0; c < 5; c++) {
+        w[c] = dz[c] / (sc[c] * sc[c]);
+        ww += w[c] * dz[c];
+    }
+    if (!(ww > 0)) return;
+    for (int k = 0; k < 5; k++) {
+        double rk = dF[k];
+        for (int c = 0; c < 5; c++) rk -= J[5 * k + c] * dz[c];
+        for (int c = 0; c < 5; c++) J[5 * k + c] += rk * w[c] / ww;
+    }
+}
+
+/* Newton's method at the hook of d from z (updated in place) to shape rate tol, at most
+ * max_iter iterations.  J (in/out, *have_J says whether it holds one): with broyden the
+ * Jacobian is kept and corrected by Broyden updates, and differenced afresh only when a
+ * step makes no progress or the merit falls by less than half; without, it is differenced
+ * at every iteration (plain Newton).  *r, *res: the rates and shape rate at the end. */
+typedef struct newton_run {
+    double J[25];
+    int have_J, broyden;
+    int iterations, evaluations;
+    double res0, res; /* shape rate at the start and at the end */
+    hs_rates r0, r;   /* rates at the start and at the end */
+} newton_run;
+
+static hs_status newton(hs_dynamics *d, double z[5], double m3, double tol, int max_iter, double fd_rel,
+                        newton_run *nr, hs_error *err)
+{
+    double F[5], sc[5];
     const double L = hs_dynamics_hook_length(d);
+    hs_status st = eval(d, z, m3, F, &nr->r, &nr->evaluations, err);
+    if (st) return st;
     hs_dynamics_scales(d, z, sc);
-    double res = shape_rate(&r, L), mer = merit(F, sc, r.omega_M);
-    int it = 0;
-    for (; it < o->max_iter && res >= o->tol; it++) {
+    double res = shape_rate(&nr->r, L), mer = merit(F, sc, nr->r.omega_M);
+    nr->res0 = res;
+    nr->r0 = nr->r;
+    int it = 0, steps = 0, fresh = 0;
+    for (; it < max_iter && res >= tol; it++) {
         hs_dynamics_scales(d, z, sc);
-        if ((st = jacobian(d, z, m3, sc, o->fd_rel, Jm, &out->evaluations, err))) return st;
-        double M[25], dz[5];
-        lapack_int ipiv[5];
-        memcpy(M, Jm, sizeof M);
-        for (int k = 0; k < 5; k++) dz[k] = -F[k];
-        if (LAPACKE_dgesv(LAPACK_ROW_MAJOR, 5, 1, M, 5, ipiv, dz, 1))
+        if (!nr->have_J || !nr->broyden) {
+            if ((st = jacobian(d, z, m3, sc, fd_rel, nr->J, &nr->evaluations, err))) return st;
+            nr->have_J = fresh = 1;
+        }
+        double dz[5];
+        if (newton_step(nr->J, F, dz)) {
+            if (!fresh) { /* a stale Jacobian: difference it again */
+                nr->have_J = 0;
+                continue;
+            }
             return hs_error_set(err, HS_ESING, "steady: singular Jacobian at iteration %d", it + 1);
-        /* backtracking: halve the step until the residual falls */
+        }
+        /* backtracking: halve the step until the residual falls (twice with a Broyden
+         * Jacobian, which is then differenced afresh instead) */
         double lam = 1.0, zn[5] = {0}, Fn[5] = {0}, mern = INFINITY;
         hs_rates rn;
-        for (int ls = 0; ls < 8; ls++, lam *= 0.5) {
+        for (int ls = 0; ls < (fresh ? 8 : 2); ls++, lam *= 0.5) {
             for (int k = 0; k < 5; k++) zn[k] = z[k] + lam * dz[k];
             hs_error e2;
-            if (eval(d, zn, m3, Fn, &rn, &out->evaluations, &e2)) continue; /* e.g. into the body */
+            if (eval(d, zn, m3, Fn, &rn, &nr->evaluations, &e2)) continue; /* e.g. into the body */
             mern = merit(Fn, sc, rn.omega_M);
             if (mern < mer) break;
         }
-        if (!(mern < mer)) break; /* no progress: stop, report unconverged */
-        memcpy(z, zn, sizeof z);
+        if (!(mern < mer)) {
+            if (fresh) break; /* no progress with a fresh Jacobian: stop, unconverged */
+            nr->have_J = 0;
+            continue;
+        }
+        if (nr->broyden) {
+            double step[5], dF[5];
+            for (int k = 0; k < 5; k++) step[k] = zn[k] - z[k], dF[k] = Fn[k] - F[k];
+            broyden(nr->J, step, dF, sc);
+            if (mern > 0.5 * mer) nr->have_J = 0; /* slow: a fresh Jacobian next */
+        }
+        fresh = 0;
+        steps++;
+        memcpy(z, zn, sizeof zn);
         memcpy(F, Fn, sizeof F);
-        r = rn;
+        nr->r = rn;
         mer = mern;
-        res = shape_rate(&r, L);
+        res = shape_rate(&nr->r, L);
     }
-    out->iterations = it;
-    out->residual = res;
-    out->converged = res < o->tol;
+    nr->iterations += steps;
+    nr->res = res;
+    return HS_OK;
+}
+
+/* Fills out at the hook state z whose rates are r: pose, psi*, U*, and Lambda from a
+ * central-difference Jacobian there. */
+static hs_status finish(hs_dynamics *d, const double z[5], double m3, const hs_rates *r, double fd_rel,
+                        hs_steady *out, hs_error *err)
+{
     to_state(z, m3, &out->h);
-    out->r = r;
-    if ((st = hs_dynamics_pose(d, &out->h, &out->pose, NULL, err))) return st;
+    out->r = *r;
+    hs_status st = hs_dynamics_pose(d, &out->h, &out->pose, NULL, err);
+    if (st) return st;
     out->psi_star = out->pose.psi;
     const double eB[3] = {1, 0, 0};
-    out->U_star = hs_mean_speed(r.U, r.Omega, r.omega_M, eB);
+    out->U_star = hs_mean_speed(r->U, r->Omega, r->omega_M, eB);
     /* stability: eigenvalues of the Jacobian at the last iterate */
+    double sc[5], Jm[25];
     hs_dynamics_scales(d, z, sc);
-    if ((st = jacobian(d, z, m3, sc, o->fd_rel, Jm, &out->evaluations, err))) return st;
+    if ((st = jacobian(d, z, m3, sc, fd_rel, Jm, &out->evaluations, err))) return st;
     double wr[5], wi[5], vl[1], vr[1];
     if (LAPACKE_dgeev(LAPACK_ROW_MAJOR, 'N', 'N', 5, Jm, 5, wr, wi, vl, 1, vr, 1))
         return hs_error_set(err, HS_EFAIL, "steady: eigenvalues did not converge");
@@ -135,9 +200,26 @@ hs_status hs_steady_solve(hs_dynamics *d, const hs_hook_state *guess, const hs_s
         out->eig_im[k] = wi[k];
         if (wr[k] > out->Lambda) out->Lambda = wr[k];
     }
+    return HS_OK;
+}
+
+hs_status hs_steady_solve(hs_dynamics *d, const hs_hook_state *guess, const hs_steady_opts *o,
+                          hs_steady *out, hs_error *err)
+{
+    const double m3 = -hs_dynamics_swimmer(d)->p.motor_torque;
+    double z[5] = {guess->n[0], guess->n[1], guess->n[2], guess->m[0], guess->m[1]};
+    memset(out, 0, sizeof *out);
+    newton_run nr = {.broyden = 0};
+    hs_status st = newton(d, z, m3, o->tol, o->max_iter, o->fd_rel, &nr, err);
+    out->evaluations = nr.evaluations;
+    if (st) return st;
+    out->iterations = nr.iterations;
+    out->residual = nr.res;
+    out->converged = nr.res < o->tol;
+    if ((st = finish(d, z, m3, &nr.r, o->fd_rel, out, err))) return st;
     if (!out->converged)
         return hs_error_set(err, HS_EMAXITER, "steady: Newton stopped at residual %.2e after %d iterations",
-                            res, it);
+                            nr.res, nr.iterations);
     return HS_OK;
 }
 
@@ -146,33 +228,135 @@ hs_hook_state hs_steady_default_guess(void)
     return (hs_hook_state){{0.1369, 0.2635, -0.2144}, {0.6785, -0.2532, -1.0}, 0};
 }
 
-/* Newton at the hook of d, from guess (a steady state at stiffness k_from); where Newton
- * fails from there, k^H is walked from k_from in steps that halve on failure. */
+/* Continuation in k^H (steady.h): the first step is at most CONT_FIRST; a step that
+ * converged in at most CONT_EASY iterations doubles the next (up to CONT_MAX); a step that
+ * does not converge in CONT_ITER iterations is halved and tried again, down to CONT_MIN.
+ * The points between converge to CONT_TOL only (they only start the next), the last to
+ * the default tol. */
+enum { CONT_ITER = 8, CONT_EASY = 4, FIND_ITER = 10 };
+static const double CONT_FIRST = 0.25, CONT_MAX = 1.0, CONT_MIN = 0.004, CONT_TOL = 1e-4;
+
 hs_status hs_steady_continue(hs_dynamics *d, double gamma, double length, double k_to,
                              double k_from, const hs_hook_state *guess, hs_steady *out,
-                             int *newton, hs_error *err)
+                             int *newton_total, hs_error *err)
 {
-    hs_steady_opts so = hs_steady_opts_default();
-    hs_status st = hs_dynamics_set_hook(d, length, k_to, gamma, err);
-    if (st) return st;
-    st = hs_steady_solve(d, guess, &so, out, err);
-    *newton += out->iterations;
-    if (st != HS_EMAXITER || k_from == k_to) return st;
-    hs_hook_state g = *guess;
-    double k = k_from, step = (k_to - k_from) / ceil(fabs(k_to - k_from) / 0.1);
-    while (k != k_to) {
-        double kn = (fabs(k_to - k) <= fabs(step)) ? k_to : k + step;
+    const hs_steady_opts so = hs_steady_opts_default();
+    const double m3 = -hs_dynamics_swimmer(d)->p.motor_torque;
+    double z[5] = {guess->n[0], guess->n[1], guess->n[2], guess->m[0], guess->m[1]}, zp[5] = {0}, zn[5];
+    double k = k_from, kp = k_from, step = k_to - k_from;
+    if (fabs(step) > CONT_FIRST) step = copysign(CONT_FIRST, step);
+    int have_prev = 0, have_J_ok = 0, done = 0;
+    double J_ok[25]; /* the Jacobian as it was at the last point reached */
+    newton_run nr = {.broyden = 1};
+    hs_status st;
+    memset(out, 0, sizeof *out);
+    for (;;) {
+        const int last = fabs(k_to - k) <= fabs(step);
+        const double kn = last ? k_to : k + step, tol = last ? so.tol : CONT_TOL;
+        for (int c = 0; c < 5; c++) /* predictor: the secant through the last two points */
+            zn[c] = have_prev ? z[c] + (z[c] - zp[c]) * (kn - k) / (k - kp) : z[c];
         if ((st = hs_dynamics_set_hook(d, length, kn, gamma, err))) return st;
-        st = hs_steady_solve(d, &g, &so, out, err);
-        *newton += out->iterations;
-        if (st == HS_OK) {
-            g = out->h;
+        const int it0 = nr.iterations;
+        st = newton(d, zn, m3, tol, last ? so.max_iter : CONT_ITER, so.fd_rel, &nr, err);
+        if (st && st != HS_EINPUT) return st; /* HS_EINPUT: the predictor reached into the body */
+        if (!st && nr.res < tol) {
+            if (last) {
+                done = 1;
+                break;
+            }
+            memcpy(zp, z, sizeof z);
+            memcpy(z, zn, sizeof z);
+            kp = k;
             k = kn;
-        } else if (st == HS_EMAXITER && fabs(step) > 0.004) {
-            step *= 0.5;
-        } else {
-            return st;
+            have_prev = 1;
+            memcpy(J_ok, nr.J, sizeof J_ok);
+            have_J_ok = nr.have_J;
+            if (nr.iterations - it0 <= CONT_EASY && fabs(2 * step) <= CONT_MAX) step *= 2;
+            continue;
         }
+        if (fabs(step) * 0.5 < CONT_MIN) break; /* give up, reporting this attempt */
+        step *= 0.5;
+        memcpy(nr.J, J_ok, sizeof J_ok);
+        nr.have_J = have_J_ok;
     }
+    *newton_total += nr.iterations;
+    out->iterations = nr.iterations;
+    out->evaluations = nr.evaluations;
+    out->residual = nr.res;
+    out->converged = done;
+    if (st) return st;
+    if ((st = finish(d, zn, m3, &nr.r, so.fd_rel, out, err))) return st;
+    if (!done)
+        return hs_error_set(err, HS_EMAXITER, "steady: continuation from k^H = %g stopped at %g (residual %.2e)",
+                            k_from, k, nr.res);
     return HS_OK;
+}
+
+/* Steady states of the two presets (Table I; 550 nodes, contour length, L^H and Gamma = 1
+ * as preset) along k^H, as hs_steady_continue finds them from k^H = 1: z = (n_1, n_2, n_3,
+ * m_1, m_2).  Starts for Newton, interpolated linearly in k^H. */
+typedef struct steady_row {
+    double k, z[5];
+} steady_row;
+
+static const steady_row ROWS_A[] = {
+    {0.3, {0.02190938464, -0.2605824363, -0.2497887046, -0.07794801174, -0.3716621589}},
+    {0.5, {0.2944889145, -0.001863077357, -0.2398471398, 0.2284293636, -0.3452048893}},
+    {1.0, {0.1369235962, 0.2635372281, -0.2143745945, 0.6785366921, -0.2532239778}},
+    {1.5, {0.01196334343, 0.2557243697, -0.1733635634, 1.029793023, -0.03184475553}},
+    {1.75, {-0.0274380192, 0.205283596, -0.1402401709, 1.11796878, 0.1740095044}},
+    {2.0, {-0.04160136691, 0.1173729521, -0.09784092222, 0.9701050017, 0.4658804157}},
+    {2.5, {-0.0258511599, 0.05169513157, -0.07322536815, 0.6161168871, 0.6565975359}},
+    {3.0, {-0.01665767309, 0.03733586815, -0.06843300472, 0.4650450718, 0.6984375089}},
+};
+static const steady_row ROWS_B[] = {
+    {0.3, {0.03706319206, -0.4595619325, -0.4189518543, -0.05928824208, -0.3818719214}},
+    {0.5, {0.4777812491, 0.01965922309, -0.3979121222, 0.2295864532, -0.340853635}},
+    {1.0, {0.1713045649, 0.4030267937, -0.3627346828, 0.6816154791, -0.2861366304}},
+    {1.5, {-0.01407531725, 0.3558290543, -0.3147993815, 1.079057498, -0.1405625731}},
+    {1.75, {-0.0599535484, 0.2881175989, -0.2800544541, 1.25100046, -0.01685105387}},
+    {2.0, {-0.0763517442, 0.1865958322, -0.2286328951, 1.369452196, 0.1807562093}},
+};
+
+static hs_hook_state row_state(const double z[5], double m3)
+{
+    hs_hook_state h;
+    to_state(z, m3, &h);
+    return h;
+}
+
+hs_hook_state hs_steady_guess(const hs_swimmer_params *p, double k, double *k_near, hs_hook_state *near)
+{
+    const int b = p->body_aspect < 0.5 * (2.0 + 1.625); /* shape B's body (aspect 1.625) */
+    const steady_row *t = b ? ROWS_B : ROWS_A;
+    const int n = b ? (int)(sizeof ROWS_B / sizeof *ROWS_B) : (int)(sizeof ROWS_A / sizeof *ROWS_A);
+    const double m3 = -p->motor_torque;
+    int i = 0; /* the interval [t[i].k, t[i+1].k] holding k, or the nearest one */
+    while (i < n - 2 && k > t[i + 1].k) i++;
+    double w = (k - t[i].k) / (t[i + 1].k - t[i].k), z[5];
+    w = fmin(1, fmax(0, w));
+    for (int c = 0; c < 5; c++) z[c] = (1 - w) * t[i].z[c] + w * t[i + 1].z[c];
+    const steady_row *r = &t[w < 0.5 ? i : i + 1];
+    *k_near = r->k;
+    *near = row_state(r->z, m3);
+    return row_state(z, m3);
+}
+
+hs_status hs_steady_find(hs_dynamics *d, const hs_swimmer_params *p, hs_steady *out, int *newton_total,
+                         hs_error *err)
+{
+    double k_near;
+    hs_hook_state near, g = hs_steady_guess(p, p->hook_stiffness, &k_near, &near);
+    hs_status st = hs_dynamics_set_hook(d, p->hook_length, p->hook_stiffness, p->hook_gamma, err);
+    if (st) return st;
+    hs_steady_opts so = hs_steady_opts_default();
+    so.max_iter = FIND_ITER;
+    st = hs_steady_solve(d, &g, &so, out, err);
+    *newton_total += out->iterations;
+    const int ev = out->evaluations;
+    if (st != HS_EMAXITER && st != HS_EINPUT) return st;
+    st = hs_steady_continue(d, p->hook_gamma, p->hook_length, p->hook_stiffness, k_near, &near, out, newton_total,
+                            err);
+    out->evaluations += ev;
+    return st;
 }
