@@ -5,19 +5,22 @@
 # most one checkpoint interval is lost and the resumed run is again identical; a run
 # pointed at the wall ends collided, one pointed away ends escaped; bad --resume input
 # exits 2; a continuation may change time.geometry, and its scene says so.  Both hook
-# models.  Usage: run_resume.sh HOOKSWIM
+# models, and the elastic one with adaptive steps and the GMRES solver (time.adaptive,
+# solver.method).  Usage: run_resume.sh HOOKSWIM
 set -u
 exe=$1
 export OPENBLAS_NUM_THREADS=1
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 wall=(--set wall.enabled=1 --set mesh.nodes=300 --set initial.height=1.6 --set initial.angle=5)
 
-for model in rigid kirchhoff; do
+for model in rigid kirchhoff adaptive; do
     # stopped after about a fifth of the run: by rows written, not by seconds (a loaded
     # machine may take its time to start)
     if [ $model = rigid ]; then dur=1.2; kill_rows=25; else dur=0.6; kill_rows=12; fi
-    base=(--set hook.model=$model --set time.duration=$dur "${wall[@]}")
-    [ $model = kirchhoff ] && base+=(--set initial.hook=steady)
+    hm=$model; [ $model = adaptive ] && hm=kirchhoff
+    base=(--set hook.model=$hm --set time.duration=$dur "${wall[@]}")
+    [ $hm = kirchhoff ] && base+=(--set initial.hook=steady)
+    [ $model = adaptive ] && base+=(--set time.adaptive=1 --set time.rtol=1e-3 --set solver.method=gmres)
     rm -rf rr_full_$model rr_term_$model rr_kill_$model
     "$exe" run "${base[@]}" --out rr_full_$model 2>/dev/null
     [ "$(field rr_full_$model/summary.json status)" = completed ] && ok "$model: uninterrupted run completed" ||
@@ -68,14 +71,17 @@ print('%.1e' % max(abs(float(x)-float(y)) for i,(x,y) in enumerate(zip(a[-1],b[-
 
     # a finished run extended by --resume --set time.duration: its last step was a whole
     # step (t reaches the old end only up to rounding), so BDF2 goes on as in one run
-    # straight through, byte for byte
+    # straight through, byte for byte (fixed steps only: an adaptive run's last step is cut
+    # to end at its time.duration, so the continuation starts from there)
     rm -rf rr_ext
+    [ $model = adaptive ] || {
     half=$(python3 -c "print($dur / 2)")
     "$exe" run "${base[@]}" --set time.duration=$half --out rr_ext 2>/dev/null
     "$exe" run --resume rr_ext --set time.duration=$dur 2>/dev/null
     cmp -s rr_full_$model/trajectory.csv rr_ext/trajectory.csv &&
         ok "$model: a finished run (to $half) extended by --resume = the longer run, byte for byte" ||
         bad "$model: a finished run extended by --resume differs from the longer run"
+    }
 
     # kill -9 with a checkpoint every second
     "$exe" run "${base[@]}" --set run.checkpoint_every=1 --out rr_kill_$model 2>/dev/null &

@@ -6,6 +6,7 @@
 #include "hookswim/dynamics.h"
 #include "hookswim/vec3.h"
 #include "test_util.h"
+#include "test_swimmer.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -67,18 +68,9 @@ static int check(hs_dynamics *d, const char *where)
 int main(void)
 {
     hs_error err;
-    hs_swimmer_params p;
-    hs_swimmer_params_preset(&p, 'A');
-    p.mesh_nodes = 300;
-    hs_swimmer *s = NULL;
-    hs_dynamics *d = NULL, *dw = NULL;
-    hs_bem_opts o = hs_bem_opts_default(), ow = o;
-    ow.wall = 1;
-    if (hs_swimmer_create(&p, &s, &err) || hs_dynamics_create(s, &o, &d, &err) ||
-        hs_dynamics_create(s, &ow, &dw, &err)) {
-        printf("error: %s\n", err.msg);
-        return 1;
-    }
+    hs_swimmer *s;
+    hs_dynamics *d, *dw;
+    if (test_swimmer(HS_HOOK_KIRCHHOFF, 300, &s, &d, &dw)) return 1;
     if (check(d, "free space")) return 1;
     /* above the wall: x^B at 1.2, the body tilted 0.1 rad towards it */
     const double x[3] = {0, 0, 1.2}, c = cos(0.1), sn = sin(0.1);

@@ -146,6 +146,35 @@ hs_status hs_dynamics_hold_geometry(hs_dynamics *d, const hs_hook_state *h, hs_e
 void hs_dynamics_release_geometry(hs_dynamics *d);
 int hs_dynamics_geometry_held(const hs_dynamics *d);
 
+/* The linear solver of the held geometry (hs_dynamics_hold_geometry: the single-layer part
+ * S with the 13 columns of the rigid-motion and hook unknowns).
+ * HS_SOLVER_DIRECT: S is factorised at every placing (LU, about 2/3 (3N)^3 flops).
+ * HS_SOLVER_GMRES: the first placing after hs_dynamics_renew_solver (the stepper's, at each
+ * step) factorises S in single precision; every placing is then solved by flexible GMRES
+ * in double for the 13 columns together (one matrix product and one solve with the factors
+ * per iteration for all of them), preconditioned on the right by those factors with the
+ * flagellum's blocks turned to where the flagellum is now (D P^-1 D^T, D turning each
+ * flagellum node by R R_P^T), the first placing from zero, a later one (the same step's
+ * corrected geometry: S changed by Newton's correction of the hook only) from the last
+ * placing's answer.  Converged when every column's true residual |C - S X| is below 1e-12
+ * of |C|; a solve that does not converge in HS_GMRES_MAX iterations is done by LU in
+ * double.  Measured (test_krylov): 3 iterations, the rates as the direct solve's to about
+ * 1e-10.  A factor from an earlier step as the preconditioner of the next needs 9-11
+ * iterations, more than the factorisation costs, so every step factorises once. */
+typedef enum hs_solver { HS_SOLVER_DIRECT = 0, HS_SOLVER_GMRES } hs_solver;
+#define HS_GMRES_MAX 30
+
+typedef struct hs_solver_stats {
+    long solves;         /* held-geometry solves by GMRES */
+    long iterations;     /* their iterations in all */
+    long preconditioners;/* factorisations of S kept as a preconditioner */
+    long fallbacks;      /* solves GMRES did not finish (solved directly) */
+} hs_solver_stats;
+
+void hs_dynamics_set_solver(hs_dynamics *d, hs_solver method);
+hs_solver hs_dynamics_solver(const hs_dynamics *d);
+void hs_dynamics_solver_stats(const hs_dynamics *d, hs_solver_stats *st);
+
 /* Factorisations so far; *refined: solves by refinement. */
 long hs_dynamics_solver_counts(const hs_dynamics *d, long *refined);
 

@@ -35,7 +35,13 @@ typedef struct hs_scene {
         double dt;             /* tau-bar */
         int scheme;            /* hs_scheme */
         int geometry;          /* hs_geometry */
+        int adaptive;          /* 0/1: error-controlled steps */
+        double rtol, atol;     /* their tolerance */
+        double dt_max;         /* their longest step, tau-bar (0: none) */
     } time;
+    struct {
+        int method;            /* hs_solver */
+    } solver;
     struct {
         int hook;              /* hs_initial_hook */
         double force[3];       /* n^B in the hook frame, tau^M/abar */

@@ -27,6 +27,23 @@
  * stopped after any step and continued from a saved copy of the state gives the same
  * numbers bit for bit.
  *
+ * Adaptive steps (opts.adaptive).  Variable-step BDF2 for the hook,
+ *     ((2w + 1)/(w + 1)) z_{n+1} - (w + 1) z_n + (w^2/(w + 1)) z_{n-1} = dt f(z_{n+1}),
+ * w = dt_n/dt_{n-1} (backward Euler on the first step), with the same predictor-corrector
+ * for the pose, and the phase predicted by Adams-Bashforth 2 too.  The local error of each
+ * step is estimated by Milne's device for the whole state: the hook from the corrector
+ * against the quadratic through z_{n-1} and z_n with the slope f_n at t_n; x^B, e^B, e^perp
+ * and phi from the trapezoidal corrector against the Adams-Bashforth 2 predictor (the
+ * factors in stepper.c; the stiff modes' share filtered by the Newton matrix).  Every
+ * component is measured in its natural size (x^B in abar, e^B, e^perp and phi as they are,
+ * the hook's loads over the scales of dynamics.h), and a step whose largest error exceeds
+ * rtol + atol is rejected and retried shorter (dt (0.9/err)^(1/3), at least 0.2 dt).  A
+ * step grows (to at most 2 dt and opts.dt_max) only where the error allows 1.5 times
+ * longer: near a wall the motion and the error are periodic in the motor's phase, and
+ * steps that followed the error within a revolution would sample it unevenly (stepper.c).
+ * The controller's state (the next step, the history) is in hs_state, so resumption stays
+ * bit for bit; a run extended past its end starts from its last, shortened, step.
+ *
  * The stepper hands every accepted step to an observer, which may stop the run.
  */
 #ifndef HOOKSWIM_STEPPER_H
@@ -49,6 +66,7 @@ typedef struct hs_stepper_memory {
     double u_prev[3];   /* lab-frame velocity of x^B one step back */
     double W_prev[3];   /* body-frame Omega^B one step back */
     double dt_vprev;    /* the step since then */
+    double omega_prev;  /* omega_M one step back (adaptive steps: the phase's predictor) */
 } hs_stepper_memory;
 
 typedef struct hs_state {
@@ -65,6 +83,8 @@ typedef struct hs_state {
     int cuts;         /* step cuts so far */
     int newton;       /* Newton iterations of the last step */
     int jacobians;    /* Jacobians computed so far */
+    int rejected;     /* adaptive steps: steps rejected by the error test so far */
+    double err;       /* adaptive steps: the last step's error estimate over the tolerance (<= 1) */
     double roll;      /* the flagellum's turn about e^B in the lab frame: the integral of
                        * omega_M + Omega^B . e^B, rad (the period of the motion near a wall) */
     hs_stepper_memory mem;
@@ -123,6 +143,12 @@ typedef struct hs_stepper_opts {
                        * below tol times its scale (dynamics.h's scales); 1e-5 moves psi and
                        * x^B by ~2e-6 from 1e-7 near a wall, with two thirds of the solves */
     int max_newton;   /* iterations per step before the step fails */
+    /* error-controlled steps (adaptive = 1; the scheme must be BDF2): each step's local
+     * error is estimated, the step rejected when it exceeds the tolerance, and the next step
+     * chosen from it (see "Adaptive steps" above); dt is then the first step tried */
+    int adaptive;
+    double rtol, atol; /* a step's largest local error (natural sizes) below rtol + atol */
+    double dt_max;     /* the longest step, tau-bar (0: no bound) */
 } hs_stepper_opts;
 
 hs_stepper_opts hs_stepper_opts_default(void);

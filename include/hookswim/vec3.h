@@ -84,6 +84,15 @@ static inline void hs_m3_mul(double r[9], const double a[9], const double b[9])
             t[3 * i + j] = a[3 * i] * b[j] + a[3 * i + 1] * b[3 + j] + a[3 * i + 2] * b[6 + j];
     for (int k = 0; k < 9; k++) r[k] = t[k];
 }
+/* r = a b^T (r may alias a or b) */
+static inline void hs_m3_mul_t(double r[9], const double a[9], const double b[9])
+{
+    double t[9];
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            t[3 * i + j] = a[3 * i] * b[3 * j] + a[3 * i + 1] * b[3 * j + 1] + a[3 * i + 2] * b[3 * j + 2];
+    for (int k = 0; k < 9; k++) r[k] = t[k];
+}
 static inline void hs_m3_identity(double m[9])
 {
     for (int k = 0; k < 9; k++) m[k] = (k % 4 == 0) ? 1.0 : 0.0;

@@ -315,6 +315,12 @@ int hs_cmd_run(int argc, char **argv)
             if (a.n_sets == HS_MAX_SETS) return hs_cli_bad("run --resume: too many --set options", NULL);
             a.sets[a.n_sets++] = "time.geometry=implicit";
         }
+        /* and one saved before solver.method existed solved directly */
+        char old_method[32];
+        if (!scene_key_value(scene_path, "method", old_method, sizeof old_method)) {
+            if (a.n_sets == HS_MAX_SETS) return hs_cli_bad("run --resume: too many --set options", NULL);
+            a.sets[a.n_sets++] = "solver.method=direct";
+        }
         if (new_geometry && !strcmp(new_geometry, old_geometry)) new_geometry = NULL; /* no change */
     }
     if ((rc = hs_cli_load(&a, &sc))) return rc;

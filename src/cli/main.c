@@ -1,7 +1,9 @@
 /* main.c - the hookswim command line: dispatches to the commands (cmd_*.c). */
 #include "cli.h"
+#include "hookswim/parallel.h"
 
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #ifndef HS_VERSION
@@ -9,7 +11,7 @@
 #endif
 
 static const char usage[] =
-    "usage: hookswim [--dry-run] COMMAND [SCENE] [options]\n"
+    "usage: hookswim [--dry-run] [--threads N] COMMAND [SCENE] [options]\n"
     "\n"
     "Shum, Gaffney & Phan-Thien (2012) monotrichous bacterium in Stokes flow (BEM).\n"
     "\n"
@@ -59,10 +61,15 @@ static const char usage[] =
     "        writes DIR/study.slurm, a job array; DIR/index.csv says what is done\n"
     "  keys  every scene key with its values, unit, default and meaning (Markdown)\n"
     "\n"
+    ;
+static const char usage_options[] =
     "options:\n"
     "  --set SECTION.KEY=VALUE   override a scene key (repeatable)\n"
     "  --dry-run COMMAND ...     (first) check the command's arguments and scene, exit 0;\n"
-    "                            nothing written or computed\n"    "  -h, --help                this text\n"
+    "                            nothing written or computed\n"
+    "  --threads N               (first) compute on N threads (matrix assembly and OpenBLAS;\n"
+    "                            default OMP_NUM_THREADS, else one per core)\n"
+    "  -h, --help                this text\n"
     "  --version                 version and build\n"
     "\n"
     "Without SCENE the built-in default scene (shape A, elastic hook, k^H = 1) is used.\n"
@@ -71,19 +78,35 @@ static const char usage[] =
 
 int main(int argc, char **argv)
 {
-    if (argc >= 2 && !strcmp(argv[1], "--dry-run")) { /* hookswim --dry-run COMMAND ARGS... */
-        hs_cli_dry_run = 1;
-        argv[1] = argv[0];
-        argv++;
-        argc--;
+    for (int k = 0; k < 2; k++) { /* hookswim [--dry-run] [--threads N] COMMAND ARGS..., either order */
+        if (argc >= 2 && !strcmp(argv[1], "--dry-run")) {
+            hs_cli_dry_run = 1;
+            argv[1] = argv[0];
+            argv++;
+            argc--;
+        } else if (argc >= 2 && !strcmp(argv[1], "--threads")) {
+            char *end = NULL;
+            long n = argc >= 3 ? strtol(argv[2], &end, 10) : 0;
+            if (argc < 3 || !end || *end || end == argv[2] || n < 1 || n > HS_PARALLEL_MAX) {
+                fprintf(stderr, "hookswim: --threads '%s': expected a whole number from 1 to %d\n",
+                        argc >= 3 ? argv[2] : "", HS_PARALLEL_MAX);
+                return HS_EXIT_INPUT;
+            }
+            hs_parallel_set_threads((int)n);
+            argv[2] = argv[0];
+            argv += 2;
+            argc -= 2;
+        }
     }
     if (argc < 2) {
         fputs(usage, stderr);
+        fputs(usage_options, stderr);
         return HS_EXIT_INPUT;
     }
     const char *cmd = argv[1];
     if (!strcmp(cmd, "-h") || !strcmp(cmd, "--help") || !strcmp(cmd, "help")) {
         fputs(usage, stdout);
+        fputs(usage_options, stdout);
         return 0;
     }
     if (!strcmp(cmd, "--version")) {

@@ -41,6 +41,17 @@ struct hs_dynamics {
      * the phase it was placed at */
     int held;
     double *W, Kh[12 * 13], phih;
+    /* the Krylov solve of the held geometry (hs_dynamics_set_solver): P the LU factors of the
+     * single-layer part at the step's first placing (pipiv), Rp the flagellum's turn then;
+     * work space for the Krylov bases */
+    hs_solver method;
+    float *P, *pw; /* P in single precision (pw: work space for its solves) */
+    double Rp[9];
+    int *pipiv, have_P;
+    double *kv, *kz;
+    double *kg, Rg[9]; /* the last answer within the step (a start for the next), its turn */
+    int have_guess;
+    hs_solver_stats stats;
     double timing[4];
     double total[4]; /* sums of timing over all calls (the fourth: image part) */
     long calls, img_calls;
@@ -71,6 +82,12 @@ void hs_dynamics_free(hs_dynamics *d)
     free(d->x0);
     free(d->res);
     free(d->W);
+    free(d->P);
+    free(d->pw);
+    free(d->pipiv);
+    free(d->kv);
+    free(d->kz);
+    free(d->kg);
     hs_mesh_clear(&d->lab);
     free(d);
 }
@@ -84,6 +101,7 @@ hs_status hs_dynamics_set_hook(hs_dynamics *d, double length, double stiffness, 
         return hs_error_set(err, HS_EINPUT, "hook: length %g, stiffness %g and gamma %g must be > 0",
                             length, stiffness, gamma);
     d->held = 0; /* the far end moves */
+    d->have_P = 0;
     d->hook_length = length;
     d->hook_stiffness = stiffness;
     d->rod.length = length;
@@ -355,7 +373,11 @@ static hs_status fill_matrix(hs_dynamics *d, const hs_hook_pose *p, double *A, i
     return HS_OK;
 }
 
-void hs_dynamics_renew_solver(hs_dynamics *d) { d->lu_n = 0; }
+void hs_dynamics_renew_solver(hs_dynamics *d)
+{
+    d->lu_n = 0;
+    d->have_P = d->have_guess = 0; /* the next placing factorises */
+}
 
 long hs_dynamics_solver_counts(const hs_dynamics *d, long *refined)
 {
@@ -610,6 +632,198 @@ static void balance_apply(const hs_dynamics *d, const double *q, double out[12])
     }
 }
 
+/* ---- the Krylov solve of the held geometry (dynamics.h, hs_solver) ---------------- */
+
+void hs_dynamics_set_solver(hs_dynamics *d, hs_solver method)
+{
+    d->method = method;
+    d->have_P = 0;
+}
+
+hs_solver hs_dynamics_solver(const hs_dynamics *d) { return d->method; }
+void hs_dynamics_solver_stats(const hs_dynamics *d, hs_solver_stats *st) { *st = d->stats; }
+
+#define KR_NR 13 /* the columns solved together: rigid motion (6), motor, the far end's motions (6) */
+
+/* P <- the LU factors of S (m x m) in single precision, the flagellum placed by p: half
+ * the time of a factorisation in double, and as good a preconditioner (its error, about
+ * 1e-7 times S's condition number, is far below what a placing's change of S does). */
+static hs_status factor_preconditioner(hs_dynamics *d, const double *S, int m, const hs_hook_pose *p, hs_error *err)
+{
+    d->have_P = 0;
+    if (!d->P) {
+        d->P = malloc(sizeof(float) * (size_t)m * m);
+        d->pw = malloc(sizeof(float) * (size_t)m * KR_NR);
+        d->pipiv = malloc(sizeof(int) * m);
+        if (!d->P || !d->pw || !d->pipiv)
+            return hs_error_set(err, HS_ENOMEM, "dynamics: out of memory for the preconditioner");
+    }
+    for (size_t i = 0; i < (size_t)m * m; i++) d->P[i] = (float)S[i];
+    if (LAPACKE_sgetrf(LAPACK_COL_MAJOR, m, m, d->P, m, d->pipiv))
+        return hs_error_set(err, HS_ESING, "dynamics: singular single-layer matrix (%d unknowns)", m);
+    memcpy(d->Rp, p->R, sizeof d->Rp);
+    d->have_P = 1;
+    d->factorisations++;
+    d->stats.preconditioners++;
+    return HS_OK;
+}
+
+/* V (m x nr, nr <= 13) <- D P^-1 D^T V: the flagellum's nodes turned back by Rrel^T to
+ * where P had them, P's solve (in single precision), and turned by Rrel again. */
+static void precondition(const hs_dynamics *d, const double Rrel[9], double *V, int m, int nr)
+{
+    const size_t n = (size_t)m * nr;
+    for (int pass = 0; pass < 2; pass++) {
+        if (pass) {
+            for (size_t i = 0; i < n; i++) d->pw[i] = (float)V[i];
+            LAPACKE_sgetrs_work(LAPACK_COL_MAJOR, 'N', m, nr, d->P, m, d->pipiv, d->pw, m);
+            for (size_t i = 0; i < n; i++) V[i] = d->pw[i];
+        }
+        for (int c = 0; c < nr; c++)
+            for (int i = d->nb; i < d->mesh.n_nodes; i++) {
+                double *v = V + (size_t)c * m + 3 * i, u[3];
+                if (pass) hs_m3_apply(u, Rrel, v);
+                else hs_m3_apply_t(u, Rrel, v);
+                hs_v3_copy(v, u);
+            }
+    }
+}
+
+/* GMRES for S X = C (m x nr, the columns at once: one matrix product and one preconditioner
+ * solve per iteration for all of them), right-preconditioned and flexible, from X0 (or 0),
+ * classical Gram-Schmidt twice.  Returns the iterations, or -1 when a column did not get below
+ * tol in HS_GMRES_MAX or its true residual says otherwise. */
+static int gmres_columns(hs_dynamics *d, const double *S, int m, const double Rrel[9], const double *C,
+                         const double *X0, double *X, double tol)
+{
+    enum { K = HS_GMRES_MAX, NR = KR_NR };
+    const size_t blk = (size_t)m * NR; /* one basis vector of every column */
+    double *V = d->kv, *Zb = d->kv + (size_t)(K + 1) * blk, *Y = d->kz + blk;
+    static _Thread_local double H[NR][(K + 1) * K], cs[NR][K], sn[NR][K], g[NR][K + 1];
+    double beta[NR], cn[NR];
+    int done[NR], kc[NR], todo = 0, it = 0;
+    memcpy(Y, C, sizeof(double) * blk); /* the residual of the start, C - S X0 */
+    if (X0) cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, m, NR, m, -1.0, S, m, X0, m, 1.0, Y, m);
+    for (int c = 0; c < NR; c++) {
+        cn[c] = cblas_dnrm2(m, C + (size_t)c * m, 1);
+        beta[c] = cblas_dnrm2(m, Y + (size_t)c * m, 1);
+        done[c] = !(beta[c] > tol * cn[c]);
+        kc[c] = 0;
+        todo += !done[c];
+        memset(g[c], 0, sizeof g[c]);
+        g[c][0] = beta[c];
+        for (int i = 0; i < m; i++) V[(size_t)c * m + i] = done[c] ? 0 : Y[(size_t)c * m + i] / beta[c];
+    }
+    for (int j = 0; j < K && todo; j++, it++) {
+        double *Vj = V + j * blk, *Vn = V + (j + 1) * blk, *Z = Zb + j * blk;
+        memcpy(Z, Vj, sizeof(double) * blk);
+        precondition(d, Rrel, Z, m, NR); /* kept: the answer is made of them (flexible GMRES) */
+        cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, m, NR, m, 1.0, S, m, Z, m, 0.0, Y, m);
+        for (int c = 0; c < NR; c++) {
+            if (done[c]) continue;
+            double *w = Y + (size_t)c * m, *h = H[c] + (size_t)j * (K + 1), hh[K + 1];
+            const double *B = V + (size_t)c * m; /* column c's basis: stride blk */
+            memset(h, 0, sizeof(double) * (K + 1));
+            for (int pass = 0; pass < 2; pass++) {
+                cblas_dgemv(CblasColMajor, CblasTrans, m, j + 1, 1.0, B, (int)blk, w, 1, 0.0, hh, 1);
+                cblas_dgemv(CblasColMajor, CblasNoTrans, m, j + 1, -1.0, B, (int)blk, hh, 1, 1.0, w, 1);
+                for (int i = 0; i <= j; i++) h[i] += hh[i];
+            }
+            double hn = cblas_dnrm2(m, w, 1);
+            h[j + 1] = hn;
+            for (int i = 0; i < m; i++) Vn[(size_t)c * m + i] = hn > 0 ? w[i] / hn : 0;
+            for (int i = 0; i < j; i++) { /* the earlier rotations, then a new one */
+                double a = h[i], b = h[i + 1];
+                h[i] = cs[c][i] * a + sn[c][i] * b;
+                h[i + 1] = -sn[c][i] * a + cs[c][i] * b;
+            }
+            double r = hypot(h[j], h[j + 1]);
+            cs[c][j] = r > 0 ? h[j] / r : 1;
+            sn[c][j] = r > 0 ? h[j + 1] / r : 0;
+            h[j] = r;
+            h[j + 1] = 0;
+            g[c][j + 1] = -sn[c][j] * g[c][j];
+            g[c][j] = cs[c][j] * g[c][j];
+            if (fabs(g[c][j + 1]) <= tol * cn[c] || !(hn > 0)) {
+                done[c] = 1;
+                kc[c] = j + 1;
+                todo--;
+            }
+        }
+    }
+    if (todo) return -1;
+    /* X = X0 + Z y, y from the triangle H y = g of each column: with the preconditioned
+     * vectors Z kept (flexible GMRES), an inexact preconditioner (single precision) costs
+     * iterations, not accuracy */
+    for (size_t i = 0; i < blk; i++) X[i] = X0 ? X0[i] : 0;
+    for (int c = 0; c < NR; c++) {
+        double y[K];
+        for (int i = kc[c] - 1; i >= 0; i--) {
+            double v = g[c][i];
+            for (int l = i + 1; l < kc[c]; l++) v -= H[c][(size_t)l * (K + 1) + i] * y[l];
+            y[i] = v / H[c][(size_t)i * (K + 1) + i];
+        }
+        if (kc[c]) cblas_dgemv(CblasColMajor, CblasNoTrans, m, kc[c], 1.0, Zb + (size_t)c * m, (int)blk, y, 1, 1.0,
+                               X + (size_t)c * m, 1);
+    }
+    /* the true residual C - S X */
+    memcpy(Y, C, sizeof(double) * blk);
+    cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, m, NR, m, -1.0, S, m, X, m, 1.0, Y, m);
+    for (int c = 0; c < NR; c++)
+        if (!(cblas_dnrm2(m, Y + (size_t)c * m, 1) <= 10 * tol * cn[c])) return -1;
+    return it;
+}
+
+/* W = S^-1 C for the held geometry (S, m x m, in d->LU): the step's first placing
+ * factorises S in single precision, and every placing is solved by GMRES in double,
+ * preconditioned by those factors: the first from zero, a later one (S changed by Newton's
+ * correction) from the last placing's answer.  Where GMRES does not get there, S is
+ * factorised in double (in place) and solved directly. */
+static hs_status held_solve_krylov(hs_dynamics *d, const hs_hook_pose *p, double *S, double *C, int m,
+                                   hs_error *err)
+{
+    const size_t blk = (size_t)m * KR_NR;
+    if (!d->kv) {
+        d->kv = malloc(sizeof(double) * blk * (2 * HS_GMRES_MAX + 1)); /* V and Z */
+        d->kz = malloc(sizeof(double) * blk * 3);
+        d->kg = malloc(sizeof(double) * blk);
+        if (!d->kv || !d->kz || !d->kg) return hs_error_set(err, HS_ENOMEM, "dynamics: out of memory for GMRES");
+    }
+    hs_status st;
+    if (!d->have_P && (st = factor_preconditioner(d, S, m, p, err))) return st;
+    double Rrel[9], *X0 = NULL; /* R Rp^T */
+    hs_m3_mul_t(Rrel, p->R, d->Rp);
+    if (d->have_guess) {
+        double Rg[9]; /* R Rg^T */
+        hs_m3_mul_t(Rg, p->R, d->Rg);
+        for (int c = 0; c < KR_NR; c++) /* the last answer, its flagellum turned to here */
+            for (int i = d->nb; i < d->mesh.n_nodes; i++) {
+                double *v = d->kg + (size_t)c * m + 3 * i, u[3];
+                hs_m3_apply(u, Rg, v);
+                hs_v3_copy(v, u);
+            }
+        X0 = d->kg;
+    }
+    double *X = d->kz + 2 * blk;
+    int it = gmres_columns(d, S, m, Rrel, C, X0, X, 1e-12);
+    if (it >= 0) {
+        memcpy(C, X, sizeof(double) * blk);
+        d->stats.solves++;
+        d->stats.iterations += it;
+    } else {
+        d->stats.fallbacks++;
+        d->factorisations++;
+        if (LAPACKE_dgetrf(LAPACK_COL_MAJOR, m, m, S, m, d->ipiv))
+            return hs_error_set(err, HS_ESING, "dynamics: singular single-layer matrix (%d unknowns)", m);
+        if (LAPACKE_dgetrs_work(LAPACK_COL_MAJOR, 'N', m, KR_NR, S, m, d->ipiv, C, m))
+            return hs_error_set(err, HS_ESING, "dynamics: solve failed (%d unknowns)", m);
+    }
+    memcpy(d->kg, C, sizeof(double) * blk);
+    memcpy(d->Rg, p->R, sizeof d->Rg);
+    d->have_guess = 1;
+    return HS_OK;
+}
+
 /* The held system.  With the single-layer part S and the columns C of the 12 unknowns y
  * the system is S q + C y = 0, B q = g, so (B S^-1 C) y = -g.  The columns of the five
  * hook rates are combinations of six fixed ones (the far end's translations and rotations
@@ -643,11 +857,15 @@ hs_status hs_dynamics_hold_geometry(hs_dynamics *d, const hs_hook_state *h, hs_e
         }
     }
     double t1 = now();
-    if (LAPACKE_dgetrf(LAPACK_COL_MAJOR, m, m, S, m, d->ipiv))
-        return hs_error_set(err, HS_ESING, "dynamics: singular single-layer matrix (%d unknowns)", m);
-    d->factorisations++;
-    if (LAPACKE_dgetrs_work(LAPACK_COL_MAJOR, 'N', m, 13, S, m, d->ipiv, C, m))
-        return hs_error_set(err, HS_ESING, "dynamics: solve failed (%d unknowns)", m);
+    if (d->method == HS_SOLVER_GMRES) {
+        if ((st = held_solve_krylov(d, &p, S, C, m, err))) return st;
+    } else {
+        if (LAPACKE_dgetrf(LAPACK_COL_MAJOR, m, m, S, m, d->ipiv))
+            return hs_error_set(err, HS_ESING, "dynamics: singular single-layer matrix (%d unknowns)", m);
+        d->factorisations++;
+        if (LAPACKE_dgetrs_work(LAPACK_COL_MAJOR, 'N', m, 13, S, m, d->ipiv, C, m))
+            return hs_error_set(err, HS_ESING, "dynamics: solve failed (%d unknowns)", m);
+    }
     for (int c = 0; c < 13; c++) balance_apply(d, C + (size_t)c * m, d->Kh + 12 * c);
     d->phih = h->phi;
     d->held = 1;

@@ -45,7 +45,8 @@ static const field fields[] = {
     D("mem_zprev", mem.zprev, 5), D("mem_dtprev", mem.dtprev, 1), D("mem_h", mem.h, 1),
     I("mem_have_vprev", mem.have_vprev), D("mem_u_prev", mem.u_prev, 3),
     D("mem_W_prev", mem.W_prev, 3), D("mem_dt_vprev", mem.dt_vprev, 1),
-    I_OPT("mem_n_hist", mem.n_hist), D_OPT("mem_zprev2", mem.zprev2, 5), D_OPT("mem_zprev3", mem.zprev3, 5),
+    I_OPT("mem_n_hist", mem.n_hist), D_OPT("mem_omega_prev", mem.omega_prev, 1),
+    I_OPT("rejected", rejected), D_OPT("err", err, 1), D_OPT("mem_zprev2", mem.zprev2, 5), D_OPT("mem_zprev3", mem.zprev3, 5),
 };
 #undef D
 #undef I

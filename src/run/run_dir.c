@@ -393,6 +393,12 @@ static void add_timing(cJSON *root, const hs_dynamics *d, int resumed, int steps
     cJSON_AddNumberToObject(tm, "wall_image_assemblies", (double)img);
     cJSON_AddNumberToObject(tm, "wall_image_seconds", img_s);
     cJSON_AddNumberToObject(tm, "solves_per_step", steps_here > 0 ? (double)calls / steps_here : 0);
+    hs_solver_stats ks;
+    hs_dynamics_solver_stats(d, &ks);
+    cJSON_AddNumberToObject(tm, "gmres_solves", (double)ks.solves);
+    cJSON_AddNumberToObject(tm, "gmres_iterations_per_solve", ks.solves > 0 ? (double)ks.iterations / ks.solves : 0);
+    cJSON_AddNumberToObject(tm, "gmres_preconditioners", (double)ks.preconditioners);
+    cJSON_AddNumberToObject(tm, "gmres_fallbacks", (double)ks.fallbacks);
 }
 
 hs_status hs_run_dir(const hs_scene *sc, const hs_run_opts *o, hs_run_report *rep, hs_error *err)
@@ -460,6 +466,7 @@ hs_status hs_run_dir(const hs_scene *sc, const hs_run_opts *o, hs_run_report *re
         }
     }
     if ((st = hs_swimmer_create(&sc->swimmer, &s, err)) || (st = hs_dynamics_create(s, &bo, &d, err))) goto end;
+    hs_dynamics_set_solver(d, (hs_solver)sc->solver.method);
     c.d = d;
     hs_state state;
     if (o->resume) {
@@ -522,6 +529,10 @@ hs_status hs_run_dir(const hs_scene *sc, const hs_run_opts *o, hs_run_report *re
     so.duration = sc->time.duration;
     so.scheme = (hs_scheme)sc->time.scheme;
     so.geometry = (hs_geometry)sc->time.geometry;
+    so.adaptive = sc->time.adaptive;
+    so.rtol = sc->time.rtol;
+    so.atol = sc->time.atol;
+    so.dt_max = sc->time.dt_max;
     double c0 = (double)clock() / CLOCKS_PER_SEC;
     const double x0[3] = {state.x[0], state.x[1], state.x[2]};
     hs_error run_err = {0};
@@ -570,6 +581,7 @@ hs_status hs_run_dir(const hs_scene *sc, const hs_run_opts *o, hs_run_report *re
     cJSON_AddNumberToObject(root, "t_end", state.t);
     cJSON_AddNumberToObject(root, "steps", state.step);
     cJSON_AddNumberToObject(root, "step_cuts", state.cuts);
+    cJSON_AddNumberToObject(root, "steps_rejected", state.rejected);
     cJSON_AddNumberToObject(root, "jacobians", state.jacobians);
     cJSON_AddNumberToObject(root, "newton_per_step", state.step ? c.newton_total / state.step : 0);
     cJSON_AddNumberToObject(root, "psi_end", state.pose.psi);

@@ -2,6 +2,7 @@
 #include "hookswim/scene.h"
 
 #include "hookswim/ini.h"
+#include "hookswim/stepper.h"
 
 #include <errno.h>
 #include <float.h>
@@ -91,6 +92,23 @@ static const key keys[] = {
      "at about a third of the cost), predicted (the first placing only: faster, several times the "
      "time-stepping error) or implicit (at every Newton iterate: the full system each time; runs "
      "made before this key existed used it, and --resume keeps it for them)"},
+    {"time.adaptive", K_BOOL, offsetof(hs_scene, time.adaptive), 0, 1, 0, NULL, "-",
+     "1: error-controlled steps (time.scheme = bdf2): each step's local error (the hook, x^B, "
+     "e^B, e^perp and the motor phase) is estimated, the step rejected when it exceeds "
+     "time.rtol + time.atol, and the next step chosen from it; time.dt is the first step tried.  "
+     "0: fixed steps of time.dt"},
+    {"time.rtol", K_DOUBLE, offsetof(hs_scene, time.rtol), 0, 1, 0, NULL, "-",
+     "adaptive steps: local error per step relative to each component's size: 1 abar for x^B, "
+     "1 for the unit vectors e^B, e^perp and the phase (rad), the hook's scale for its loads"},
+    {"time.atol", K_DOUBLE, offsetof(hs_scene, time.atol), 0, 1, 0, NULL, "-",
+     "adaptive steps: an absolute floor added to time.rtol, in the same units"},
+    {"time.dt_max", K_DOUBLE, offsetof(hs_scene, time.dt_max), 0, 10, 0, NULL, "tau",
+     "adaptive steps: the longest step (0: no bound but the error's)"},
+    {"solver.method", K_ENUM, offsetof(hs_scene, solver.method), 0, 0, 0, "direct|gmres", "-",
+     "the linear solve of each placing of the elastic hook's geometry: direct (an LU "
+     "factorisation of the single-layer matrix every time) or gmres (a step's first placing "
+     "factorised, its later ones by GMRES preconditioned with those factors: the same rates to "
+     "about 1e-11, 1.2 times faster near the wall)"},
     {"initial.hook", K_ENUM, offsetof(hs_scene, initial.hook), 0, 0, 0, "straight|steady|given", "-",
      "the hook at t = 0: straight and at rest (n = 0, m = -tau^M d3, and a bend m_1 = 1e-3 tau^M: "
      "the exactly straight inextensible rod leaves its axial force undetermined), at its steady "
@@ -183,6 +201,10 @@ void hs_scene_default(hs_scene *sc)
     sc->quad = hs_layer_opts_default();
     sc->time.duration = 2.0;
     sc->time.dt = 0.01;
+    sc->time.rtol = 1e-4;
+    sc->time.atol = 0;
+    sc->time.dt_max = 0.05;
+    sc->solver.method = 1; /* gmres (hs_solver) */
     sc->initial.hook = HS_INITIAL_STRAIGHT;
     sc->initial.height = 2.0;
     sc->initial.angle = 0;
@@ -431,6 +453,10 @@ hs_status hs_scene_load(hs_scene *sc, const char *path, const char *const *sets,
         if (!strcmp(r.e[i].name, "swimmer.shape")) continue;
         if ((st = parse_value(find_key(r.e[i].name), &r.e[i], sc, err))) goto end;
     }
+    if (sc->time.adaptive && sc->time.scheme != HS_SCHEME_BDF2)
+        st = hs_error_set(err, HS_EINPUT, "%s: time.adaptive = 1 needs time.scheme = bdf2", sc->source);
+    else if (sc->time.adaptive && !(sc->time.rtol + sc->time.atol > 0))
+        st = hs_error_set(err, HS_EINPUT, "%s: time.adaptive = 1 needs time.rtol or time.atol > 0", sc->source);
 end:
     free(r.e);
     return st;
