@@ -4,7 +4,8 @@
 # uninterrupted run's trajectory byte for byte; after kill -9 the files still parse, at
 # most one checkpoint interval is lost and the resumed run is again identical; a run
 # pointed at the wall ends collided, one pointed away ends escaped; bad --resume input
-# exits 2; a continuation may change time.geometry, and its scene says so.  Both hook
+# exits 2; a continuation may change time.geometry, and its scene says so; a run from
+# before time.geometry and solver.method goes on implicit and direct.  Both hook
 # models, and the elastic one with adaptive steps and the GMRES solver (time.adaptive,
 # solver.method).  Usage: run_resume.sh HOOKSWIM
 set -u
@@ -25,6 +26,13 @@ for model in rigid kirchhoff adaptive; do
     "$exe" run "${base[@]}" --out rr_full_$model 2>/dev/null
     [ "$(field rr_full_$model/summary.json status)" = completed ] && ok "$model: uninterrupted run completed" ||
         bad "$model: uninterrupted run: $(field rr_full_$model/summary.json status)"
+    if [ $model = adaptive ]; then # the steps are the controller's, not time.dt's
+        nd=$(python3 -c "import csv,sys; print(len({r['dt'] for r in csv.DictReader(open(sys.argv[1]))}))" \
+             rr_full_$model/trajectory.csv 2>/dev/null)
+        rj=$(field rr_full_$model/summary.json steps_rejected)
+        [ -n "$nd" ] && [ "$nd" -gt 5 ] && [ -n "$rj" ] && ok "$model: $nd different steps, $rj rejected" ||
+            bad "$model: adaptive steps not taken (different steps '$nd', rejected '$rj')"
+    fi
 
     # SIGTERM part-way
     "$exe" run "${base[@]}" --out rr_term_$model 2>/dev/null &
@@ -141,10 +149,12 @@ out=$("$exe" run --resume rr_full_rigid --set hook.model=kirchhoff 2>&1)
     bad "--resume --set hook.model: $out"
 # a run saved before time.geometry existed (no such line in its scene) goes on implicit
 "$exe" run --set mesh.nodes=200 --set time.duration=0.02 --out rr_old > /dev/null 2>&1
-sed -i '/^geometry/d' rr_old/scene.ini
+sed -i '/^geometry/d; /^method/d' rr_old/scene.ini
+sed -i '/^scene solver.method/d' rr_old/checkpoint # as a checkpoint written before the key
 "$exe" run --resume rr_old --set time.duration=0.04 > /dev/null 2>&1 && grep -q "^geometry = implicit" rr_old/scene.ini &&
-    ok "--resume of a run without time.geometry: continued implicit, and its scene says so" ||
-    bad "--resume of a run without time.geometry: $(grep geometry rr_old/scene.ini)"
+    grep -q "^method = direct" rr_old/scene.ini &&
+    ok "--resume of a run without time.geometry and solver.method: continued implicit and direct, and its scene says so" ||
+    bad "--resume of a run without time.geometry and solver.method: $(grep -E 'geometry|method' rr_old/scene.ini)"
 # a continuation may change the scheme that holds the geometry (not the model): it says so
 # in its scene, later continuations keep the note, and it stays on the straight run's course
 g=(--set mesh.nodes=200 --set initial.hook=steady --set time.geometry=implicit)

@@ -90,8 +90,9 @@ static void check(hs_dynamics *d, const char *where)
     }
     const long its = s1.iterations - s0.iterations, solves = s1.solves - s0.solves;
     double e = rates_diff(&kr, &ref);
-    hs_test(solves == 1 && s1.fallbacks == 0, "%s: solved by GMRES (%ld iterations; direct %.3f s, GMRES %.3f s)",
-            where, its, td, tk);
+    hs_test(solves == 1 && s1.fallbacks == 0 && its <= 5 && s0.iterations <= 5,
+            "%s: solved by GMRES in at most 5 iterations (%ld at the first placing, %ld at the second; direct %.3f s, "
+            "GMRES %.3f s)", where, s0.iterations, its, td, tk);
     hs_test(e < 1e-8, "%s: GMRES rates = direct rates to %.2e (<= 1e-8)", where, e);
     hs_dynamics_release_geometry(d);
 }
@@ -130,7 +131,10 @@ static void resume(const hs_swimmer *s, const hs_bem_opts *o)
     if (!ok) {
         hs_test(0, "resume: %s", err.msg);
     } else {
-        hs_test(!memcmp(sa.x, sb.x, sizeof sa.x) && !memcmp(sa.Q, sb.Q, sizeof sa.Q) &&
+        hs_solver_stats ka, kb;
+        hs_dynamics_solver_stats(a, &ka);
+        hs_dynamics_solver_stats(b, &kb);
+        hs_test(ka.solves > 0 && kb.solves > 0 && !memcmp(sa.x, sb.x, sizeof sa.x) && !memcmp(sa.Q, sb.Q, sizeof sa.Q) &&
                     !memcmp(&sa.h, &sb.h, sizeof sa.h),
                 "above the wall, GMRES: resumed with a fresh dynamics = straight through, bit for bit "
                 "(h %.17g and %.17g)", sa.x[2], sb.x[2]);

@@ -156,10 +156,11 @@ int hs_dynamics_geometry_held(const hs_dynamics *d);
  * flagellum's blocks turned to where the flagellum is now (D P^-1 D^T, D turning each
  * flagellum node by R R_P^T), the first placing from zero, a later one (the same step's
  * corrected geometry: S changed by Newton's correction of the hook only) from the last
- * placing's answer.  Converged when every column's true residual |C - S X| is below 1e-12
- * of |C|; a solve that does not converge in HS_GMRES_MAX iterations is done by LU in
- * double.  Measured (test_krylov): 3 iterations, the rates as the direct solve's to about
- * 1e-10.  A factor from an earlier step as the preconditioner of the next needs 9-11
+ * placing's answer.  Converged when GMRES's residual of every column is below 1e-12 of
+ * |C| and the true residual |C - S X| below 1e-11; a solve that does not get there in
+ * HS_GMRES_MAX iterations (or whose factors in single precision are singular) is done by
+ * LU in double.  Measured (test_krylov, 548 nodes): 3 iterations, the rates as the direct
+ * solve's to 2e-11 - 9e-11.  A factor from an earlier step as the preconditioner of the next needs 9-11
  * iterations, more than the factorisation costs, so every step factorises once. */
 typedef enum hs_solver { HS_SOLVER_DIRECT = 0, HS_SOLVER_GMRES } hs_solver;
 #define HS_GMRES_MAX 30

@@ -41,8 +41,11 @@
  * step grows (to at most 2 dt and opts.dt_max) only where the error allows 1.5 times
  * longer: near a wall the motion and the error are periodic in the motor's phase, and
  * steps that followed the error within a revolution would sample it unevenly (stepper.c).
- * The controller's state (the next step, the history) is in hs_state, so resumption stays
- * bit for bit; a run extended past its end starts from its last, shortened, step.
+ * Newton's failure or a predicted pose through the wall cut the step by 4, down to 1e-6
+ * of opts.dt; a step that misses the tolerance there ends the run (HS_EMAXITER).  The
+ * controller's state (the next step, the history) is in hs_state, so resumption stays bit
+ * for bit; a run extended past its end goes on with the step before its last (which was
+ * cut to end at time.duration), not as a run straight through would.
  *
  * The stepper hands every accepted step to an observer, which may stop the run.
  */

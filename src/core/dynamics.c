@@ -101,7 +101,7 @@ hs_status hs_dynamics_set_hook(hs_dynamics *d, double length, double stiffness, 
         return hs_error_set(err, HS_EINPUT, "hook: length %g, stiffness %g and gamma %g must be > 0",
                             length, stiffness, gamma);
     d->held = 0; /* the far end moves */
-    d->have_P = 0;
+    d->have_P = d->have_guess = 0;
     d->hook_length = length;
     d->hook_stiffness = stiffness;
     d->rod.length = length;
@@ -651,13 +651,10 @@ void hs_dynamics_solver_stats(const hs_dynamics *d, hs_solver_stats *st) { *st =
 static hs_status factor_preconditioner(hs_dynamics *d, const double *S, int m, const hs_hook_pose *p, hs_error *err)
 {
     d->have_P = 0;
-    if (!d->P) {
-        d->P = malloc(sizeof(float) * (size_t)m * m);
-        d->pw = malloc(sizeof(float) * (size_t)m * KR_NR);
-        d->pipiv = malloc(sizeof(int) * m);
-        if (!d->P || !d->pw || !d->pipiv)
-            return hs_error_set(err, HS_ENOMEM, "dynamics: out of memory for the preconditioner");
-    }
+    if (!d->P) d->P = malloc(sizeof(float) * (size_t)m * m);
+    if (!d->pw) d->pw = malloc(sizeof(float) * (size_t)m * KR_NR);
+    if (!d->pipiv) d->pipiv = malloc(sizeof(int) * m);
+    if (!d->P || !d->pw || !d->pipiv) return hs_error_set(err, HS_ENOMEM, "dynamics: out of memory for the preconditioner");
     for (size_t i = 0; i < (size_t)m * m; i++) d->P[i] = (float)S[i];
     if (LAPACKE_sgetrf(LAPACK_COL_MAJOR, m, m, d->P, m, d->pipiv))
         return hs_error_set(err, HS_ESING, "dynamics: singular single-layer matrix (%d unknowns)", m);
@@ -691,7 +688,8 @@ static void precondition(const hs_dynamics *d, const double Rrel[9], double *V, 
 
 /* GMRES for S X = C (m x nr, the columns at once: one matrix product and one preconditioner
  * solve per iteration for all of them), right-preconditioned and flexible, from X0 (or 0),
- * classical Gram-Schmidt twice.  Returns the iterations, or -1 when a column did not get below
+ * classical Gram-Schmidt twice, until GMRES's residual of every column is below tol |C_c|;
+ * the true residual is then checked against 10 tol |C_c|.  Returns the iterations, or -1 when a column did not get below
  * tol in HS_GMRES_MAX or its true residual says otherwise. */
 static int gmres_columns(hs_dynamics *d, const double *S, int m, const double Rrel[9], const double *C,
                          const double *X0, double *X, double tol)
@@ -720,7 +718,10 @@ static int gmres_columns(hs_dynamics *d, const double *S, int m, const double Rr
         precondition(d, Rrel, Z, m, NR); /* kept: the answer is made of them (flexible GMRES) */
         cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, m, NR, m, 1.0, S, m, Z, m, 0.0, Y, m);
         for (int c = 0; c < NR; c++) {
-            if (done[c]) continue;
+            if (done[c]) { /* finished: its next vectors are zero (the products stay finite) */
+                memset(Vn + (size_t)c * m, 0, sizeof(double) * m);
+                continue;
+            }
             double *w = Y + (size_t)c * m, *h = H[c] + (size_t)j * (K + 1), hh[K + 1];
             const double *B = V + (size_t)c * m; /* column c's basis: stride blk */
             memset(h, 0, sizeof(double) * (K + 1));
@@ -783,17 +784,16 @@ static hs_status held_solve_krylov(hs_dynamics *d, const hs_hook_pose *p, double
                                    hs_error *err)
 {
     const size_t blk = (size_t)m * KR_NR;
-    if (!d->kv) {
-        d->kv = malloc(sizeof(double) * blk * (2 * HS_GMRES_MAX + 1)); /* V and Z */
-        d->kz = malloc(sizeof(double) * blk * 3);
-        d->kg = malloc(sizeof(double) * blk);
-        if (!d->kv || !d->kz || !d->kg) return hs_error_set(err, HS_ENOMEM, "dynamics: out of memory for GMRES");
-    }
+    if (!d->kv) d->kv = malloc(sizeof(double) * blk * (2 * HS_GMRES_MAX + 1)); /* V and Z */
+    if (!d->kz) d->kz = malloc(sizeof(double) * blk * 3);
+    if (!d->kg) d->kg = malloc(sizeof(double) * blk);
+    if (!d->kv || !d->kz || !d->kg) return hs_error_set(err, HS_ENOMEM, "dynamics: out of memory for GMRES");
     hs_status st;
-    if (!d->have_P && (st = factor_preconditioner(d, S, m, p, err))) return st;
+    int it = -1;
+    if (!d->have_P && (st = factor_preconditioner(d, S, m, p, err)) && st != HS_ESING) return st;
     double Rrel[9], *X0 = NULL; /* R Rp^T */
     hs_m3_mul_t(Rrel, p->R, d->Rp);
-    if (d->have_guess) {
+    if (d->have_P && d->have_guess) {
         double Rg[9]; /* R Rg^T */
         hs_m3_mul_t(Rg, p->R, d->Rg);
         for (int c = 0; c < KR_NR; c++) /* the last answer, its flagellum turned to here */
@@ -805,7 +805,7 @@ static hs_status held_solve_krylov(hs_dynamics *d, const hs_hook_pose *p, double
         X0 = d->kg;
     }
     double *X = d->kz + 2 * blk;
-    int it = gmres_columns(d, S, m, Rrel, C, X0, X, 1e-12);
+    if (d->have_P) it = gmres_columns(d, S, m, Rrel, C, X0, X, 1e-12); /* else singular in single precision */
     if (it >= 0) {
         memcpy(C, X, sizeof(double) * blk);
         d->stats.solves++;
@@ -936,6 +936,7 @@ hs_status hs_dynamics_set_wall_pose(hs_dynamics *d, const double xB[3], const do
     }
     d->have_img = 0;
     d->held = 0; /* a held geometry had the old image part */
+    d->have_P = d->have_guess = 0; /* and so had the preconditioner */
     d->lu_n = 0; /* the matrix changes: factorise afresh */
     memset(d->Aimg, 0, sizeof(double) * 9 * (size_t)N * N);
     if ((st = hs_bem_assemble_image(&d->lab, &d->o.layer, d->Aimg, 3 * N, err))) return st;

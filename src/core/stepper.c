@@ -535,7 +535,11 @@ static hs_status run_adaptive(hs_dynamics *d, hs_state *s, const hs_stepper_opts
          * below 1 + sqrt 2) */
         double fac = 0.9 * pow(fmax(en, 1e-10), -1.0 / (order + 1));
         fac = fmin(2, fmax(0.2, fac));
-        if (en > 1 && dt > dt_min) { /* rejected */
+        if (en > 1) { /* rejected */
+            if (!(dt > dt_min))
+                return hs_error_set(err, HS_EMAXITER,
+                                    "stepper: at t = %g even a step of %g tau misses the tolerance (error %.3g times "
+                                    "time.rtol + time.atol)", s->t, dt, en);
             M->h = dt * fmin(fac, 0.9);
             s->rejected++;
             retried = 1;

@@ -98,8 +98,10 @@ static const key keys[] = {
      "time.rtol + time.atol, and the next step chosen from it; time.dt is the first step tried.  "
      "0: fixed steps of time.dt"},
     {"time.rtol", K_DOUBLE, offsetof(hs_scene, time.rtol), 0, 1, 0, NULL, "-",
-     "adaptive steps: local error per step relative to each component's size: 1 abar for x^B, "
-     "1 for the unit vectors e^B, e^perp and the phase (rad), the hook's scale for its loads"},
+     "adaptive steps: the largest local error a step may make, each component measured in its "
+     "natural size: x^B in abar, the unit vectors e^B, e^perp and the phase in rad, the hook's "
+     "loads over their scale; near the wall keep it at 1e-4 or below (1e-3 let a 3 tau run drift "
+     "by 2e-2 in h)"},
     {"time.atol", K_DOUBLE, offsetof(hs_scene, time.atol), 0, 1, 0, NULL, "-",
      "adaptive steps: an absolute floor added to time.rtol, in the same units"},
     {"time.dt_max", K_DOUBLE, offsetof(hs_scene, time.dt_max), 0, 10, 0, NULL, "tau",
@@ -108,7 +110,7 @@ static const key keys[] = {
      "the linear solve of each placing of the elastic hook's geometry: direct (an LU "
      "factorisation of the single-layer matrix every time) or gmres (a step's first placing "
      "factorised, its later ones by GMRES preconditioned with those factors: the same rates to "
-     "about 1e-11, 1.2 times faster near the wall)"},
+     "2e-11 to 9e-11, 1.5 times faster near the wall)"},
     {"initial.hook", K_ENUM, offsetof(hs_scene, initial.hook), 0, 0, 0, "straight|steady|given", "-",
      "the hook at t = 0: straight and at rest (n = 0, m = -tau^M d3, and a bend m_1 = 1e-3 tau^M: "
      "the exactly straight inextensible rod leaves its axial force undetermined), at its steady "
