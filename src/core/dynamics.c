@@ -665,25 +665,28 @@ static hs_status factor_preconditioner(hs_dynamics *d, const double *S, int m, c
     return HS_OK;
 }
 
+/* Turns the flagellum's nodes of the nr columns of V (m rows) by R, or by R^T. */
+static void turn_flagellum(const hs_dynamics *d, const double R[9], int transpose, double *V, int m, int nr)
+{
+    for (int c = 0; c < nr; c++)
+        for (int i = d->nb; i < d->mesh.n_nodes; i++) {
+            double *v = V + (size_t)c * m + 3 * i, u[3];
+            if (transpose) hs_m3_apply_t(u, R, v);
+            else hs_m3_apply(u, R, v);
+            hs_v3_copy(v, u);
+        }
+}
+
 /* V (m x nr, nr <= 13) <- D P^-1 D^T V: the flagellum's nodes turned back by Rrel^T to
  * where P had them, P's solve (in single precision), and turned by Rrel again. */
 static void precondition(const hs_dynamics *d, const double Rrel[9], double *V, int m, int nr)
 {
     const size_t n = (size_t)m * nr;
-    for (int pass = 0; pass < 2; pass++) {
-        if (pass) {
-            for (size_t i = 0; i < n; i++) d->pw[i] = (float)V[i];
-            LAPACKE_sgetrs_work(LAPACK_COL_MAJOR, 'N', m, nr, d->P, m, d->pipiv, d->pw, m);
-            for (size_t i = 0; i < n; i++) V[i] = d->pw[i];
-        }
-        for (int c = 0; c < nr; c++)
-            for (int i = d->nb; i < d->mesh.n_nodes; i++) {
-                double *v = V + (size_t)c * m + 3 * i, u[3];
-                if (pass) hs_m3_apply(u, Rrel, v);
-                else hs_m3_apply_t(u, Rrel, v);
-                hs_v3_copy(v, u);
-            }
-    }
+    turn_flagellum(d, Rrel, 1, V, m, nr);
+    for (size_t i = 0; i < n; i++) d->pw[i] = (float)V[i];
+    LAPACKE_sgetrs_work(LAPACK_COL_MAJOR, 'N', m, nr, d->P, m, d->pipiv, d->pw, m);
+    for (size_t i = 0; i < n; i++) V[i] = d->pw[i];
+    turn_flagellum(d, Rrel, 0, V, m, nr);
 }
 
 /* GMRES for S X = C (m x nr, the columns at once: one matrix product and one preconditioner
@@ -796,12 +799,7 @@ static hs_status held_solve_krylov(hs_dynamics *d, const hs_hook_pose *p, double
     if (d->have_P && d->have_guess) {
         double Rg[9]; /* R Rg^T */
         hs_m3_mul_t(Rg, p->R, d->Rg);
-        for (int c = 0; c < KR_NR; c++) /* the last answer, its flagellum turned to here */
-            for (int i = d->nb; i < d->mesh.n_nodes; i++) {
-                double *v = d->kg + (size_t)c * m + 3 * i, u[3];
-                hs_m3_apply(u, Rg, v);
-                hs_v3_copy(v, u);
-            }
+        turn_flagellum(d, Rg, 0, d->kg, m, KR_NR); /* the last answer, its flagellum turned to here */
         X0 = d->kg;
     }
     double *X = d->kz + 2 * blk;

@@ -428,14 +428,14 @@ static hs_status run_fixed(hs_dynamics *d, hs_state *s, const hs_stepper_opts *o
  * (w + 1)/(3w + 2) times their difference, w = dt/dt_{n-1}), the pose's and phase's from
  * the trapezoidal corrector against the Adams-Bashforth 2 predictor (w/(3(w + 1)) times
  * the difference, w = dt/dt_{n-1}).  Without a step before, both are first order: half the
- * difference from Euler's predictor. */
-static double step_error(const hs_dynamics *d, const hs_state *s, const hs_stepper_opts *o, double dt,
-                         const double z[5], const pose_end *e)
+ * difference from Euler's predictor.  q is the step's rule, phip the phase it predicted. */
+static double step_error(const hs_dynamics *d, const hs_state *s, const hs_stepper_opts *o, const step_rule *q,
+                         double phip, const double z[5], const pose_end *e)
 {
     const hs_stepper_memory *M = &s->mem;
     const int nz = hs_dynamics_hook_unknowns(d);
-    double f0[5], z0[5] = {s->h.n[0], s->h.n[1], s->h.n[2], s->h.m[0], s->h.m[1]}, sc[5];
-    rates5(&s->r, f0);
+    const double dt = q->dt, *z0 = q->z0, *f0 = q->f0;
+    double sc[5];
     hs_dynamics_scales(d, z, sc);
     double worst = 0, eh[5];
     const double tol1 = o->atol + o->rtol; /* components of size 1 */
@@ -452,7 +452,7 @@ static double step_error(const hs_dynamics *d, const hs_state *s, const hs_stepp
         /* the stiff modes: the predictor misses their fast decay, which the L-stable corrector
          * damps; filtered by the Newton matrix, (I - b dt J)^-1 e (Hairer and Wanner, IV.8),
          * the estimate keeps the smooth modes' error and drops the stiff ones' */
-        const double b = M->have_prev ? (dt / M->dtprev + 1) / (2 * dt / M->dtprev + 1) : 1;
+        const double b = implicit_weight(0, q->mode, q->w);
         double A[25];
         lapack_int ipiv[5];
         for (int k = 0; k < 5; k++)
@@ -462,14 +462,12 @@ static double step_error(const hs_dynamics *d, const hs_state *s, const hs_stepp
         if (!LAPACKE_dgesv(LAPACK_ROW_MAJOR, 5, 1, A, 5, ipiv, e2, 1)) memcpy(eh, e2, sizeof eh);
         for (int k = 0; k < 5; k++) worst = fmax(worst, fabs(eh[k]) / sc[k] / tol1);
     }
-    double xp[3], Qp[9], F = 0.5, c = 0;
+    double xp[3], Qp[9], F = 0.5;
     predict_pose(s, dt, xp, Qp);
     if (M->have_vprev) {
         const double w = dt / M->dt_vprev;
         F = w / (3 * (w + 1));
-        c = 0.5 * w;
     }
-    const double phip = s->h.phi + dt * (s->r.omega_M + c * (s->r.omega_M - M->omega_prev));
     for (int a = 0; a < 3; a++) {
         worst = fmax(worst, F * fabs(e->x[a] - xp[a]) / tol1);
         for (int b = 0; b < 2; b++) /* e^B and e^perp */
@@ -528,7 +526,7 @@ static hs_status run_adaptive(hs_dynamics *d, hs_state *s, const hs_stepper_opts
                                 "state is out of the model's reach (unstable hook?)", s->t, dt);
         pose_end e;
         correct_pose(s, &r, dt, &e);
-        const double en = step_error(d, s, o, dt, z, &e);
+        const double en = step_error(d, s, o, &q, phi, z, &e);
         const int order = M->have_prev && M->have_vprev ? 2 : 1;
         /* the next step from the error's power law (error ~ dt^(order + 1)), safety 0.9,
          * within 0.2 and 2 times this one (variable-step BDF2 is zero-stable for ratios
