@@ -27,6 +27,8 @@ static int keep(const hs_state *s, void *user)
     return 0;
 }
 
+static int ramp; /* the start's ramp (hs_stepper_opts.ramp) of the runs below */
+
 static hs_status run_geometry(hs_dynamics *d, const hs_hook_state *h, double dt, double T, record *r,
                               hs_scheme scheme, hs_geometry geometry, hs_error *err)
 {
@@ -40,6 +42,7 @@ static hs_status run_geometry(hs_dynamics *d, const hs_hook_state *h, double dt,
     o.duration = T;
     o.scheme = scheme;
     o.geometry = geometry;
+    o.ramp = ramp;
     return hs_run(d, &s, &o, keep, r, err);
 }
 
@@ -47,6 +50,17 @@ static hs_status run(hs_dynamics *d, const hs_hook_state *h, double dt, double T
                      hs_scheme scheme, hs_error *err)
 {
     return run_geometry(d, h, dt, T, r, scheme, HS_GEOMETRY_CORRECTED, err);
+}
+
+/* The largest difference in psi at the times both records hold (to 1e-9). */
+static double max_diff_at_common_times(const record *a, const record *b)
+{
+    double e = 0;
+    for (int i = 0, j = 0; i < a->n; i++) {
+        while (j < b->n && b->t[j] < a->t[i] - 1e-9) j++;
+        if (j < b->n && fabs(b->t[j] - a->t[i]) <= 1e-9) e = fmax(e, fabs(a->psi[i] - b->psi[j]));
+    }
+    return e;
 }
 
 static double max_diff(const record *a, const record *b)
@@ -134,6 +148,31 @@ int main(void)
             hs_test(st == HS_OK && e1 / e2 > lo && e1 / e2 < 3, "%s is first order: %.1fx when dt halves", names[sch],
                     e1 / e2);
         }
+    }
+
+    /* third order: BDF3 for the hook and Adams-Moulton 3 for the pose, after the ramp that
+     * resolves the perturbed hook's start (stepper.h), against BDF2 with the same ramp */
+    {
+        static record b1, b2, b3, c1, c2, c3;
+        ramp = 10;
+        st = run(d, &h, 0.01, 0.2, &b1, HS_SCHEME_BDF3, &err);
+        if (!st) st = run(d, &h, 0.005, 0.2, &b2, HS_SCHEME_BDF3, &err);
+        if (!st) st = run(d, &h, 0.0025, 0.2, &b3, HS_SCHEME_BDF3, &err);
+        if (!st) st = run(d, &h, 0.005, 0.2, &c2, HS_SCHEME_BDF2, &err);
+        if (!st) st = run(d, &h, 0.0025, 0.2, &c3, HS_SCHEME_BDF2, &err);
+        if (!st) st = run(d, &h, 0.01, 0.2, &c1, HS_SCHEME_BDF2, &err);
+        ramp = 0;
+        const double e1 = max_diff_at_common_times(&b1, &b2), e2 = max_diff_at_common_times(&b2, &b3),
+                     f1 = max_diff_at_common_times(&c1, &c2), f2 = max_diff_at_common_times(&c2, &c3);
+        printf("with the ramp: BDF3 max |psi(dt) - psi(dt/2)| = %.2e (dt = 0.01), %.2e (0.005), ratio %.2f; "
+               "BDF2 %.2e, %.2e, ratio %.2f; %d and %d steps at dt = 0.0025\n", e1, e2, e1 / e2, f1, f2, f1 / f2,
+               b3.n - 1, c3.n - 1);
+        /* not 8: the largest difference comes in the coarser run's first step of dt after its
+         * ramp (t = 8 dt), where the perturbed hook's slow mode has not died out yet */
+        hs_test(st == HS_OK && e1 / e2 > 3.5, "BDF3 converges faster than second order would here (BDF2: %.1fx): "
+                "the difference falls %.1fx when dt halves (%s)", f1 / f2, e1 / e2, st ? err.msg : "ok");
+        hs_test(st == HS_OK && e2 < 0.3 * f2, "BDF3 at dt = 0.005 is %.1f times closer to dt/2 than BDF2", f2 / e2);
+        hs_test(b3.worst_m3 == 0, "motor condition holds under BDF3 (largest error %.1e)", b3.worst_m3);
     }
     hs_dynamics_free(d);
     hs_swimmer_free(s);

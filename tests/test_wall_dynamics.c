@@ -240,34 +240,42 @@ int main(void)
     /* 5. the predictor-corrector stepper is second order near the wall: the rigid hook
      * from a tilted start, x^B and e^B at t = 0.3 for dt = 0.02, 0.01, 0.005 against
      * dt = 0.0025 */
-    double ref[6], errs[3];
+    double ref[6], errs[3], errs3[3];
     const double dts[4] = {0.0025, 0.02, 0.01, 0.005};
-    for (int k = 0; k < 4; k++) {
+    for (int k = 0; k < 8; k++) { /* k >= 4: the third-order scheme (Adams-Moulton 3 for the pose) */
         double Q0[9];
         const double x0[3] = {0, 0, 1.3};
         orientation(0.15, 0, Q0);
         hs_state st;
         hs_stepper_opts so = hs_stepper_opts_default();
-        so.dt = dts[k];
+        so.dt = dts[k % 4];
         so.duration = 0.3;
+        if (k >= 4) so.scheme = HS_SCHEME_BDF3;
         if (hs_state_init(wall_d, x0, Q0, &h0, &st, &err) || hs_run(wall_d, &st, &so, NULL, NULL, &err)) {
             printf("error: %s\n", err.msg);
             return 1;
         }
         const double v[6] = {st.x[0], st.x[1], st.x[2], st.Q[0], st.Q[3], st.Q[6]};
-        if (k == 0) {
+        if (k % 4 == 0) {
             memcpy(ref, v, sizeof ref);
             continue;
         }
-        errs[k - 1] = 0;
-        for (int a = 0; a < 6; a++) errs[k - 1] = fmax(errs[k - 1], fabs(v[a] - ref[a]));
-        printf("dt = %g: max error of x^B, e^B at t = 0.3: %.3e\n", dts[k], errs[k - 1]);
+        double *ek = k >= 4 ? &errs3[k - 5] : &errs[k - 1];
+        *ek = 0;
+        for (int a = 0; a < 6; a++) *ek = fmax(*ek, fabs(v[a] - ref[a]));
+        printf("%s dt = %g: max error of x^B, e^B at t = 0.3: %.3e\n", k >= 4 ? "bdf3" : "bdf2", dts[k % 4], *ek);
     }
     /* over a quartering of dt a second-order scheme gains 16 (a first-order one 4); the
      * single halvings scatter about 4 (the phase of the flagellum at the sampled time) */
     double order = log2(errs[0] / errs[2]) / 2;
     hs_test(order > 1.8, "near the wall the stepper is second order: errors %.2e, %.2e, %.2e, observed order %.2f",
             errs[0], errs[1], errs[2], order);
+    /* the third-order scheme against its own dt = 0.0025: a quartering gains 64.  Its error
+     * constant is larger (measured: 30 dt^3 against bdf2's 0.13 dt^2, equal near dt =
+     * 0.0045): it pays only below that */
+    double order3 = log2(errs3[0] / errs3[2]) / 2;
+    hs_test(order3 > 2.7, "near the wall bdf3's pose is third order: errors %.2e, %.2e, %.2e, observed order %.2f "
+            "(bdf2 at dt = 0.005: %.2e)", errs3[0], errs3[1], errs3[2], order3, errs[2]);
 
     /* 6. the elastic hook above the wall, corrected geometry (the default), from its free
      * steady hook at h = 1.2: once four states lie one step apart the first placing is

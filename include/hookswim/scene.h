@@ -38,6 +38,7 @@ typedef struct hs_scene {
         int adaptive;          /* 0/1: error-controlled steps */
         double rtol, atol;     /* their tolerance */
         double dt_max;         /* their longest step, tau-bar (0: none) */
+        int ramp;              /* fixed steps: the first dt as ramp + 1 steps (stepper.h) */
     } time;
     struct {
         int method;            /* hs_solver */

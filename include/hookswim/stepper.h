@@ -47,6 +47,35 @@
  * for bit; a run extended past its end goes on with the step before its last (which was
  * cut to end at time.duration), not as a run straight through would.
  *
+ * The start (fixed steps).  A hook started out of its balance with the flow (a free
+ * steady hook placed at a wall, a straight hook) relaxes on its stiff modes within
+ * ~1e-4 tau-bar and on slower ones within ~1e-2 tau-bar; steps of dt across that
+ * leave an offset that a smaller dt hardly changes (measured near the wall, k^H = 1 at
+ * 300 nodes: psi off by 1.3e-3 at t = 0.01 tau-bar for dt = 0.02, 0.01 and 0.005 alike).
+ * So the steps start at dt/2^ramp (2 HS_STEPPER_RAMP_REPEATS of them) and double after
+ * every HS_STEPPER_RAMP_REPEATS steps, reaching dt at t = HS_STEPPER_RAMP_REPEATS dt
+ * exactly, on the grid of dt; the lengths follow from the step count, so a resumed run
+ * takes the same ones.  A step cut by Newton ends the ramp (the cut's doubling back
+ * takes over).
+ *
+ * Third order (HS_SCHEME_BDF3, fixed steps).  Near the wall BDF2 and the trapezoidal rule
+ * err mostly by following the motion's oscillation with the motor (about 30 steps a
+ * revolution at dt = 0.005): psi's error grows by 4.6e-3 per tau-bar there.  BDF3
+ *     z_{n+1} - (18 z_n - 9 z_{n-1} + 2 z_{n-2})/11 = (6/11) dt f(z_{n+1})
+ * (stiffly stable for the hook's real negative eigenvalues), with x^B, Q, phi and the
+ * roll by Adams-Moulton 3 through the rates at t_{n-1}, t_n, t_{n+1} (for Q with the
+ * Magnus term (dt^2/12) Omega_n x Omega_{n+1}, so that the rotation is third order too),
+ * the phase during Newton predicted by Adams-Bashforth 2 and the hook state for the wall's
+ * image part extrapolated quadratically.  Steps without the history (the first, and
+ * where the length changes) are BDF2 (variable-step where the step doubles) and the
+ * trapezoidal rule.  Measured: the pose's order near the wall is 3.0 (rigid hook,
+ * test_wall_dynamics) but its error constant is larger (30 dt^3 against 0.13 dt^2, equal
+ * near dt = 0.0045); the elastic hook at k^H = 1 from 1 abar (300 nodes, 1 tau-bar) is 5
+ * to 10 times closer to the converged path than bdf2 at dt = 0.005 and 0.0025, at 548
+ * nodes over 3 tau-bar closer in psi (1.2e-2 against 1.8e-2) but not in h (3.6e-3
+ * against 1.8e-3) at dt = 0.005.  Not the default: a check of a result's time error,
+ * and the faster way to converge it by refining dt.
+ *
  * The stepper hands every accepted step to an observer, which may stop the run.
  */
 #ifndef HOOKSWIM_STEPPER_H
@@ -104,8 +133,10 @@ typedef int (*hs_observer)(const hs_state *s, void *user);
  * backward Euler on the first step and after a change of step).  HS_SCHEME_BACKWARD:
  * backward Euler for all five (first order, L-stable; it damps the hook's slow,
  * oscillating mode by about its eigenvalue's |Im|^2 dt / 2 per unit time: a check of how
- * much a result owes to the integrator's damping). */
-typedef enum hs_scheme { HS_SCHEME_BDF2 = 0, HS_SCHEME_EULER, HS_SCHEME_BACKWARD } hs_scheme;
+ * much a result owes to the integrator's damping).  HS_SCHEME_BDF3 (fixed steps only):
+ * third order throughout ("Third order" above): BDF3 for the hook, Adams-Moulton 3 for
+ * the pose and the phase, starting with the steps of BDF2 that the history allows. */
+typedef enum hs_scheme { HS_SCHEME_BDF2 = 0, HS_SCHEME_EULER, HS_SCHEME_BACKWARD, HS_SCHEME_BDF3 } hs_scheme;
 
 /* Where the elastic hook's geometry is taken within a step.  The rates depend on the
  * hook state through the rod (its load and linearised response, which carry the
@@ -152,7 +183,15 @@ typedef struct hs_stepper_opts {
     int adaptive;
     double rtol, atol; /* a step's largest local error (natural sizes) below rtol + atol */
     double dt_max;     /* the longest step, tau-bar (0: no bound) */
+    /* fixed steps: the run's first dt is taken as ramp + 1 steps, dt/2^ramp twice and then
+     * doubling, so that the fast relaxation of a hook started out of its balance (the
+     * free hook placed at a wall, a straight hook) is resolved ("The start" above);
+     * 0: one step of dt (runs made before this option existed) */
+    int ramp;
 } hs_stepper_opts;
+
+#define HS_STEPPER_MAX_RAMP 30
+#define HS_STEPPER_RAMP_REPEATS 8 /* steps of each length in the ramp (twice that of the first) */
 
 hs_stepper_opts hs_stepper_opts_default(void);
 

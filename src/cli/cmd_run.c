@@ -321,6 +321,12 @@ int hs_cmd_run(int argc, char **argv)
             if (a.n_sets == HS_MAX_SETS) return hs_cli_bad("run --resume: too many --set options", NULL);
             a.sets[a.n_sets++] = "solver.method=direct";
         }
+        /* and one saved before time.ramp existed took its first step whole */
+        char old_ramp[32];
+        if (!scene_key_value(scene_path, "ramp", old_ramp, sizeof old_ramp)) {
+            if (a.n_sets == HS_MAX_SETS) return hs_cli_bad("run --resume: too many --set options", NULL);
+            a.sets[a.n_sets++] = "time.ramp=0";
+        }
         if (new_geometry && !strcmp(new_geometry, old_geometry)) new_geometry = NULL; /* no change */
     }
     if ((rc = hs_cli_load(&a, &sc))) return rc;

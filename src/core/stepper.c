@@ -11,7 +11,7 @@
 hs_stepper_opts hs_stepper_opts_default(void)
 {
     return (hs_stepper_opts){.dt = 0.005, .duration = 1.0, .tol = 1e-5, .max_newton = 12,
-                              .scheme = HS_SCHEME_BDF2};
+                              .scheme = HS_SCHEME_BDF2, .ramp = 0};
 }
 
 hs_status hs_state_init(hs_dynamics *d, const double x0[3], const double Q0[9],
@@ -49,7 +49,7 @@ static void rates5(const hs_rates *r, double f[5])
 #define GEOMETRY_MAX_PLACINGS 4
 
 /* How a step treats the five hook unknowns. */
-enum { STEP_PAPER, STEP_EULER, STEP_BDF2 };
+enum { STEP_PAPER, STEP_EULER, STEP_BDF2, STEP_BDF3 };
 
 /* The implicit residual of a step.  STEP_PAPER: backward Euler for n, G = z - z0 -
  * dt f(z), and the trapezoidal rule for m_1, m_2, G = z - z0 - dt (f0 + f(z))/2.
@@ -57,12 +57,13 @@ enum { STEP_PAPER, STEP_EULER, STEP_BDF2 };
  * the step before (zp the state one step back):
  *     G = z - ((w + 1)^2 z0 - w^2 zp)/(2w + 1) - dt (w + 1)/(2w + 1) f(z),
  * for w = 1 the constant-step z - (4 z0 - zp)/3 - (2/3) dt f(z) (the same numbers). */
-static void residual(const double z[5], const double z0[5], const double zp[5], int mode, double w,
-                     const double f0[5], const double f[5], double dt, double G[5])
+static void residual(const double z[5], const double z0[5], const double zp[5], const double zpp[5], int mode,
+                     double w, const double f0[5], const double f[5], double dt, double G[5])
 {
     const double a0 = (w + 1) * (w + 1), ap = w * w, den = 2 * w + 1, b = (w + 1) / (2 * w + 1);
     for (int k = 0; k < 5; k++) {
-        if (mode == STEP_BDF2) G[k] = z[k] - (a0 * z0[k] - ap * zp[k]) / den - b * dt * f[k];
+        if (mode == STEP_BDF3) G[k] = z[k] - (18 * z0[k] - 9 * zp[k] + 2 * zpp[k]) / 11 - 6.0 / 11 * dt * f[k];
+        else if (mode == STEP_BDF2) G[k] = z[k] - (a0 * z0[k] - ap * zp[k]) / den - b * dt * f[k];
         else if (k < 3 || mode == STEP_EULER) G[k] = z[k] - z0[k] - dt * f[k];
         else G[k] = z[k] - z0[k] - 0.5 * dt * (f0[k] + f[k]);
     }
@@ -71,6 +72,7 @@ static void residual(const double z[5], const double z0[5], const double zp[5], 
 /* The factor of dt df/dz in the Newton matrix of component k. */
 static double implicit_weight(int k, int mode, double w)
 {
+    if (mode == STEP_BDF3) return 6.0 / 11;
     if (mode == STEP_BDF2) return (w + 1) / (2 * w + 1);
     return (k < 3 || mode == STEP_EULER) ? 1.0 : 0.5;
 }
@@ -135,6 +137,7 @@ typedef struct step_rule {
     double dt;
     double z0[5];  /* the hook state at the step's start */
     double zp[5];  /* one step back (STEP_BDF2) */
+    double zpp[5]; /* two steps back (STEP_BDF3) */
     double f0[5];  /* the rates at the start */
 } step_rule;
 
@@ -169,7 +172,7 @@ static hs_status solve_hook(hs_dynamics *d, hs_state *s, const hs_stepper_opts *
         for (; !*converged && it < o->max_newton; it++) {
             hs_status st = HS_OK;
             rates5(r, f);
-            residual(z, q->z0, q->zp, q->mode, q->w, q->f0, f, dt, G);
+            residual(z, q->z0, q->zp, q->zpp, q->mode, q->w, q->f0, f, dt, G);
             if (!M->have_jacobian || (it >= 8 && !fresh)) { /* slow convergence: renew J */
                 if ((st = rate_jacobian(d, z, phi, J, err))) return st;
                 M->have_jacobian = 1;
@@ -202,7 +205,7 @@ static hs_status solve_hook(hs_dynamics *d, hs_state *s, const hs_stepper_opts *
                 for (int k = 0; k < 5; k++) zt[k] = z[k] + lam * dz[k];
                 if (eval(d, zt, phi, &rt, &e2)) continue;
                 rates5(&rt, ft);
-                residual(zt, q->z0, q->zp, q->mode, q->w, q->f0, ft, dt, Gt);
+                residual(zt, q->z0, q->zp, q->zpp, q->mode, q->w, q->f0, ft, dt, Gt);
                 double gt = 0;
                 for (int k = 0; k < 5; k++) gt += (Gt[k] / sc[k]) * (Gt[k] / sc[k]);
                 if (gt < gn || small) {
@@ -260,18 +263,40 @@ static hs_status solve_hook(hs_dynamics *d, hs_state *s, const hs_stepper_opts *
 }
 
 /* The corrected pose and phase at the step's end: the trapezoidal rule for x^B in the lab
- * frame, the body-frame rotation for Q, the trapezoidal rule for phi and the roll. */
+ * frame, the body-frame rotation for Q, the trapezoidal rule for phi and the roll; with
+ * `third` (and the rates one step back) Adams-Moulton 3 for all of them (stepper.h). */
 typedef struct pose_end {
     double x[3], Q[9], phi, roll, u0[3];
 } pose_end;
 
-static void correct_pose(const hs_state *s, const hs_rates *r, double dt, pose_end *e)
+static void correct_pose(const hs_state *s, int third, const hs_rates *r, double dt, pose_end *e)
 {
+    const hs_stepper_memory *M = &s->mem;
     double w[3], u1[3];
+    hs_m3_apply(e->u0, s->Q, s->r.U);
+    if (third && M->have_vprev) {
+        /* Adams-Moulton 3 through the rates at t_{n-1}, t_n, t_{n+1} (steps k, h): weights
+         * h(2h + 3k)/(6(h + k)), h(h + 3k)/(6k), -h^3/(6k(h + k)); for the rotation the
+         * Magnus term (h^2/12) Omega_n x Omega_{n+1} too, so that Q is third order as well */
+        const double h = dt, k = M->dt_vprev;
+        const double a1 = h * (2 * h + 3 * k) / (6 * (h + k)), a0 = h * (h + 3 * k) / (6 * k),
+                     am = -h * h * h / (6 * k * (h + k));
+        double cr[3];
+        hs_v3_cross(cr, s->r.Omega, r->Omega);
+        for (int a = 0; a < 3; a++)
+            w[a] = a1 * r->Omega[a] + a0 * s->r.Omega[a] + am * M->W_prev[a] + h * h / 12 * cr[a];
+        memcpy(e->Q, s->Q, sizeof e->Q);
+        rotate_body(e->Q, w);
+        hs_m3_apply(u1, e->Q, r->U);
+        for (int a = 0; a < 3; a++) e->x[a] = s->x[a] + a1 * u1[a] + a0 * e->u0[a] + am * M->u_prev[a];
+        e->phi = s->h.phi + a1 * r->omega_M + a0 * s->r.omega_M + am * M->omega_prev;
+        e->roll = s->roll + a1 * (r->omega_M + r->Omega[0]) + a0 * (s->r.omega_M + s->r.Omega[0]) +
+                  am * (M->omega_prev + M->W_prev[0]);
+        return;
+    }
     for (int a = 0; a < 3; a++) w[a] = 0.5 * dt * (s->r.Omega[a] + r->Omega[a]);
     memcpy(e->Q, s->Q, sizeof e->Q);
     rotate_body(e->Q, w);
-    hs_m3_apply(e->u0, s->Q, s->r.U);
     hs_m3_apply(u1, e->Q, r->U);
     for (int a = 0; a < 3; a++) e->x[a] = s->x[a] + 0.5 * dt * (e->u0[a] + u1[a]);
     e->phi = s->h.phi + 0.5 * dt * (s->r.omega_M + r->omega_M);
@@ -344,16 +369,30 @@ static hs_status place_image(hs_dynamics *d, const hs_state *s, double dt, const
     return st;
 }
 
+/* The ramp's step after n steps (stepper.h, "The start"): dt/2^ramp for the first 2m
+ * steps (m = HS_STEPPER_RAMP_REPEATS), then doubled after every m, dt from step m (ramp + 1)
+ * on, at t = m dt. */
+static double ramp_step(const hs_stepper_opts *o, int n)
+{
+    const int m = HS_STEPPER_RAMP_REPEATS, level = n < 2 * m ? 0 : n / m - 1;
+    return level >= o->ramp ? o->dt : ldexp(o->dt, level - o->ramp);
+}
+
 static hs_status run_fixed(hs_dynamics *d, hs_state *s, const hs_stepper_opts *o, hs_observer obs,
                            void *user, hs_error *err)
 {
     hs_stepper_memory *M = &s->mem;
     const int nz = hs_dynamics_hook_unknowns(d);
-    /* the step: o->dt, cut by 4 where Newton fails, doubled back after */
+    /* the step: o->dt, cut by 4 where Newton fails, doubled back after; shorter in the
+     * ramp at the start (stepper.h) */
+    if (o->ramp < 0 || o->ramp > HS_STEPPER_MAX_RAMP)
+        return hs_error_set(err, HS_EINPUT, "stepper: ramp = %d, not in 0..%d", o->ramp, HS_STEPPER_MAX_RAMP);
+    const int third = o->scheme == HS_SCHEME_BDF3;
     M->h = M->h > 0 ? fmin(M->h, o->dt) : o->dt;
     if (s->step == 0 && obs && obs(s, user)) return HS_OK;
     while (s->t < o->duration - 1e-12 * o->duration) {
         double dt = fmin(M->h, o->duration - s->t);
+        if (o->ramp > 0 && !s->cuts) dt = fmin(dt, ramp_step(o, s->step));
         if (fabs(o->duration - s->t - M->h) <= 1e-9 * M->h)
             dt = M->h; /* the last step, t off by rounding: the same step (BDF2 goes on), so that
                         * a run continued past its old end matches one run straight through */
@@ -371,18 +410,27 @@ static hs_status run_fixed(hs_dynamics *d, hs_state *s, const hs_stepper_opts *o
          * held at its explicit prediction during the iteration: the rates depend on it
          * only through the discretised body's small departure from axial symmetry (and,
          * near a wall, through the flagellum's phase, set with the pose below). */
-        double zl[5]; /* the linear extrapolation: where the wall's image part is placed */
+        double zl[5]; /* the extrapolated hook state: where the wall's image part is placed */
         memcpy(zl, z0, sizeof zl);
-        if (M->have_prev) /* on the slow manifold the hook state is smooth: extrapolate */
+        if (third && same_dt && M->n_hist >= 2) /* three states one step apart: quadratic */
+            for (int k = 0; k < 5; k++) zl[k] = 3 * z0[k] - 3 * M->zprev[k] + M->zprev2[k];
+        else if (M->have_prev) /* on the slow manifold the hook state is smooth: extrapolate */
             for (int k = 0; k < 5; k++) zl[k] = z0[k] + (z0[k] - M->zprev[k]) * dt / M->dtprev;
         memcpy(z, zl, sizeof z);
         if (same_dt && M->n_hist == 3)
             for (int k = 0; k < 5; k++) /* four states one step apart: cubic */
                 z[k] = 4 * z0[k] - 6 * M->zprev[k] + 4 * M->zprev2[k] - M->zprev3[k];
-        const double phi = s->h.phi + dt * s->r.omega_M;
+        double phi = s->h.phi + dt * s->r.omega_M;
+        if (third && M->have_vprev) /* Adams-Bashforth 2 */
+            phi += 0.5 * dt * dt / M->dt_vprev * (s->r.omega_M - M->omega_prev);
+        /* third order: BDF3 with two states before, variable-step BDF2 where the step doubled */
+        const int doubled = third && M->have_prev && fabs(dt - 2 * M->dtprev) <= 1e-12 * dt;
         q.mode = o->scheme == HS_SCHEME_EULER      ? STEP_PAPER
                  : o->scheme == HS_SCHEME_BACKWARD ? STEP_EULER
-                 : same_dt ? STEP_BDF2 : STEP_EULER;
+                 : same_dt ? (third && M->n_hist >= 2 ? STEP_BDF3 : STEP_BDF2)
+                 : doubled ? STEP_BDF2 : STEP_EULER;
+        if (doubled) q.w = 2;
+        memcpy(q.zpp, M->zprev2, sizeof q.zpp);
         hs_dynamics_renew_solver(d); /* each step factorises once, whatever came before */
         int through;
         hs_status st = place_image(d, s, dt, zl, phi, &through, err);
@@ -414,7 +462,7 @@ static hs_status run_fixed(hs_dynamics *d, hs_state *s, const hs_stepper_opts *o
         }
         if (M->h < o->dt) M->h = fmin(2 * M->h, o->dt);
         pose_end e;
-        correct_pose(s, &r, dt, &e);
+        correct_pose(s, third, &r, dt, &e);
         accept_step(s, nz, z0, dt, same_dt, z, &r, &e, it);
         if ((st = hs_dynamics_pose(d, &s->h, &s->pose, NULL, err))) return st;
         if (obs && obs(s, user)) return HS_OK;
@@ -525,7 +573,7 @@ static hs_status run_adaptive(hs_dynamics *d, hs_state *s, const hs_stepper_opts
                                 "stepper: Newton did not converge at t = %g even with dt = %g: the hook "
                                 "state is out of the model's reach (unstable hook?)", s->t, dt);
         pose_end e;
-        correct_pose(s, &r, dt, &e);
+        correct_pose(s, 0, &r, dt, &e);
         const double en = step_error(d, s, o, &q, phi, z, &e);
         const int order = M->have_prev && M->have_vprev ? 2 : 1;
         /* the next step from the error's power law (error ~ dt^(order + 1)), safety 0.9,

@@ -81,10 +81,14 @@ static const key keys[] = {
      "length of a run"},
     {"time.dt", K_DOUBLE, offsetof(hs_scene, time.dt), 0, 10, 1, NULL, "tau",
      "time step (cut where Newton needs it, then grown back)"},
-    {"time.scheme", K_ENUM, offsetof(hs_scene, time.scheme), 0, 0, 0, "bdf2|paper|euler", "-",
-     "how the hook state advances: bdf2 (second order, L-stable), paper (backward Euler for "
-     "n^B, trapezoidal for m^B, as Sec. II F: first order) or euler (backward Euler for all of "
-     "the hook: first order, L-stable, strongly damping; a check of the integrator's share)"},
+    {"time.scheme", K_ENUM, offsetof(hs_scene, time.scheme), 0, 0, 0, "bdf2|paper|euler|bdf3", "-",
+     "how the state advances: bdf2 (second order, L-stable, the trapezoidal rule for the pose), "
+     "bdf3 (fixed steps: third order, BDF3 for the hook and Adams-Moulton 3 for the pose; near the "
+     "wall 5 to 10 times closer to the converged path than bdf2 at 300 nodes over 1 tau, at 548 "
+     "nodes over 3 tau closer in psi but not in h: a check of a result's time error), paper "
+     "(backward Euler for n^B, trapezoidal for m^B, as Sec. II F: first order) or euler (backward "
+     "Euler for all of the hook: first order, L-stable, strongly damping; a check of the "
+     "integrator's share)"},
     {"time.geometry", K_ENUM, offsetof(hs_scene, time.geometry), 0, 0, 0, "corrected|predicted|implicit", "-",
      "where a step of the elastic hook places the flagellum (the rates depend on it): corrected "
      "(at the extrapolated hook state while Newton solves the rod, then again at Newton's answer "
@@ -92,6 +96,12 @@ static const key keys[] = {
      "at about a third of the cost), predicted (the first placing only: faster, several times the "
      "time-stepping error) or implicit (at every Newton iterate: the full system each time; runs "
      "made before this key existed used it, and --resume keeps it for them)"},
+    {"time.ramp", K_INT, offsetof(hs_scene, time.ramp), 0, HS_STEPPER_MAX_RAMP, 0, NULL, "-",
+     "fixed steps: start with steps of time.dt/2^ramp and double them after every 8 (16 of the "
+     "first), reaching time.dt at t = 8 dt, so that the first relaxation of a hook started out of "
+     "its balance (a free hook placed at a wall) is resolved; 10 takes 88 steps for the first 8 dt "
+     "(near the wall, k^H = 1: 13-22 % closer to the converged path over 3 tau); 0: steps of dt "
+     "from the start"},
     {"time.adaptive", K_BOOL, offsetof(hs_scene, time.adaptive), 0, 1, 0, NULL, "-",
      "1: error-controlled steps (time.scheme = bdf2): each step's local error (the hook, x^B, "
      "e^B, e^perp and the motor phase) is estimated, the step rejected when it exceeds "
@@ -206,6 +216,7 @@ void hs_scene_default(hs_scene *sc)
     sc->time.rtol = 1e-4;
     sc->time.atol = 0;
     sc->time.dt_max = 0.05;
+    sc->time.ramp = 0;
     sc->solver.method = 1; /* gmres (hs_solver) */
     sc->initial.hook = HS_INITIAL_STRAIGHT;
     sc->initial.height = 2.0;

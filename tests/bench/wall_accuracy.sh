@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # wall_accuracy.sh - cost against accuracy near the wall: scenes/wall_kh1_a.ini (shape A,
-# k^H = 1, 548 nodes, from 1 abar) run for T tau-bar with fixed steps and with adaptive
-# steps at several tolerances, each compared with a reference run at dt/4 (traj_diff.py:
+# k^H = 1, 548 nodes, from 1 abar) run for T tau-bar with fixed steps (bdf2, the default,
+# with and without the start's ramp, and bdf3) and with adaptive steps, each compared with
+# a reference run (bdf3 at dt = 0.00125, a quarter of the scene's dt; traj_diff.py:
 # the largest difference in h, psi and e^B_z over the run); prints CPU-seconds per tau-bar
 # beside the difference.  Runs are kept in OUT and reused when complete (delete OUT to
 # measure again).  One core each (OPENBLAS_NUM_THREADS=1), JOBS runs at a time.
@@ -17,13 +18,13 @@ mkdir -p "$out"
 export OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1
 # name and settings of each run; the first is the reference
 runs=(
-  "ref_dt0.00125|--set time.dt=0.00125 --set solver.method=direct"
-  "fixed_dt0.005_direct|--set time.dt=0.005 --set solver.method=direct"
-  "fixed_dt0.005_gmres|--set time.dt=0.005 --set solver.method=gmres"
-  "fixed_dt0.0025_gmres|--set time.dt=0.0025 --set solver.method=gmres"
-  "adaptive_rtol1e-3|--set time.adaptive=1 --set time.rtol=1e-3 --set solver.method=gmres"
-  "adaptive_rtol3e-4|--set time.adaptive=1 --set time.rtol=3e-4 --set solver.method=gmres"
-  "adaptive_rtol1e-4|--set time.adaptive=1 --set time.rtol=1e-4 --set solver.method=gmres"
+  "ref_bdf3_dt0.00125|--set time.dt=0.00125 --set time.scheme=bdf3 --set time.ramp=10"
+  "bdf2_dt0.005|--set time.dt=0.005"
+  "bdf2_dt0.005_ramp|--set time.dt=0.005 --set time.ramp=10"
+  "bdf3_dt0.005|--set time.dt=0.005 --set time.scheme=bdf3 --set time.ramp=10"
+  "bdf3_dt0.0075|--set time.dt=0.0075 --set time.scheme=bdf3 --set time.ramp=10"
+  "bdf3_dt0.01|--set time.dt=0.01 --set time.scheme=bdf3 --set time.ramp=10"
+  "adaptive_rtol1e-4|--set time.adaptive=1 --set time.rtol=1e-4"
 )
 one() {
   local name=${1%%|*} sets=${1#*|}
