@@ -116,6 +116,63 @@ else
     echo "SKIP: unwritable --out (root without mount)"
 fi
 
+# issue 18: commands that surprised.  render redraws the saved run's physics: another
+# physics is refused by name, with what to do instead
+tiny=(--set mesh.nodes=100 --set time.duration=0.01)
+"$exe" run "${tiny[@]}" --out "$tmp/r1" 2>/dev/null
+if "$exe" --version | grep -q "renderer: .*yes"; then
+    check "render --set of a physics key" 2 "render --set hook.stiffness: only render.* keys may be set here" \
+        "$exe" render "$tmp/r1" --set render.fps=10 --set hook.stiffness=3
+    check "render --set says what to do instead" 2 "run a new run: hookswim run $tmp/r1/scene.ini --set body.aspect=5" \
+        "$exe" render "$tmp/r1" --frame 0.01 "$tmp/never.png" --set body.aspect=5
+    [ ! -e "$tmp/never.png" ] && [ ! -e "$tmp/r1/movie.mp4" ] && { echo "PASS: refused renders wrote nothing"; pass=$((pass + 1)); } ||
+        { echo "FAIL: a refused render wrote a picture or movie"; fail=$((fail + 1)); }
+fi
+# a new run into a directory that holds a run: refused (nothing written) unless --force
+listing() { (cd "$1" && find . -exec md5sum {} + 2>/dev/null; find . | sort); }
+before=$(listing "$tmp/r1")
+check "run --out into a run" 2 "run --out $tmp/r1: holds a run already (scene.ini, trajectory.csv, checkpoint, summary.json)" \
+    "$exe" run "${tiny[@]}" --out "$tmp/r1"
+check "the refusal says how to proceed" 2 "hookswim run --resume $tmp/r1 continues it, --force replaces it" \
+    "$exe" run "${tiny[@]}" --out "$tmp/r1"
+check "--dry-run refuses it too" 2 "holds a run already" "$exe" --dry-run run "${tiny[@]}" --out "$tmp/r1"
+[ "$(listing "$tmp/r1")" = "$before" ] && { echo "PASS: the refused runs changed nothing in the run"; pass=$((pass + 1)); } ||
+    { echo "FAIL: a refused run changed $tmp/r1"; fail=$((fail + 1)); }
+mkdir -p "$tmp/m1" && echo movie > "$tmp/m1/movie.mp4"
+check "a directory holding only a movie is a run's" 2 "holds a run already (movie.mp4)" "$exe" run "${tiny[@]}" --out "$tmp/m1"
+[ ! -e "$tmp/m1/run.lock" ] && [ "$(ls "$tmp/m1")" = movie.mp4 ] && { echo "PASS: refused before the lock: nothing written"; pass=$((pass + 1)); } ||
+    { echo "FAIL: the refusal wrote into $tmp/m1: $(ls "$tmp/m1")"; fail=$((fail + 1)); }
+check "--resume with --force" 2 "--force (a new run over it) is not taken" "$exe" run --resume "$tmp/r1" --force
+# --force: the old run's outputs go (a movie and stills it never wrote here too), a user's files stay
+mkdir -p "$tmp/r1/frames"
+echo old movie > "$tmp/r1/movie.mp4"
+echo old still > "$tmp/r1/frames/still_00000.png"
+echo old still > "$tmp/r1/frames/still_00007.png"
+echo notes > "$tmp/r1/notes.txt"
+echo plot > "$tmp/r1/plot.png"
+old_traj=$(md5sum < "$tmp/r1/trajectory.csv")
+"$exe" run "${tiny[@]}" --set time.duration=0.005 --out "$tmp/r1" --force 2>"$tmp/force.err"
+rc=$?
+if [ $rc -eq 0 ] && [ ! -e "$tmp/r1/movie.mp4" ] && [ ! -e "$tmp/r1/frames" ] && [ ! -e "$tmp/r1/plot.png" ] &&
+   [ "$(cat "$tmp/r1/notes.txt")" = notes ] && [ "$(md5sum < "$tmp/r1/trajectory.csv")" != "$old_traj" ] &&
+   grep -q '"completed"' "$tmp/r1/summary.json"; then
+    echo "PASS: --force removed the old movie.mp4, frames/ and plot.png, kept notes.txt, ran"; pass=$((pass + 1))
+else
+    echo "FAIL: --force: exit $rc ($(cat "$tmp/force.err")), left: $(cd "$tmp/r1" && find . | sort | tr '\n' ' ')"; fail=$((fail + 1))
+fi
+mkdir -p "$tmp/r1/frames" && echo old still > "$tmp/r1/frames/still_00003.png" && echo mine > "$tmp/r1/frames/mine.txt"
+"$exe" run "${tiny[@]}" --out "$tmp/r1" --force 2>"$tmp/force.err"
+rc=$?
+[ $rc -eq 0 ] && [ "$(ls "$tmp/r1/frames")" = mine.txt ] && grep -qF "frames kept: it holds files other than" "$tmp/force.err" &&
+    { echo "PASS: --force removed the stills only, a user's file in frames/ kept and said"; pass=$((pass + 1)); } ||
+    { echo "FAIL: --force with a user's file in frames/: exit $rc, frames/: $(ls "$tmp/r1/frames" 2>&1 | tr '\n' ' ')"; fail=$((fail + 1)); }
+# what is not a run's runs as before: a folder of other files, a folder holding only the scene given
+mkdir -p "$tmp/u1" "$tmp/s1" && echo notes > "$tmp/u1/notes.txt" && cp "$tmp/r1/scene.ini" "$tmp/s1/scene.ini"
+"$exe" run "${tiny[@]}" --out "$tmp/u1" 2>/dev/null && [ "$(cat "$tmp/u1/notes.txt")" = notes ] &&
+    "$exe" run "$tmp/s1/scene.ini" --out "$tmp/s1" 2>/dev/null && [ -s "$tmp/s1/trajectory.csv" ] &&
+    { echo "PASS: runs into a folder of other files and beside their own scene.ini"; pass=$((pass + 1)); } ||
+    { echo "FAIL: a run into a folder without a run was refused"; fail=$((fail + 1)); }
+
 # and good input works
 if "$exe" steady --set mesh.nodes=300 | grep -q '"U_star"'; then
     echo "PASS: steady prints U_star"; pass=$((pass + 1))

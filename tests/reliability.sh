@@ -80,7 +80,7 @@ wait $pid
 for _ in 1 2 3; do # a kill right after the start may leave no checkpoint yet to resume
     [ "$(field soak/summary.json status)" = completed ] && break
     [ -f soak/checkpoint ] && "$exe" run --resume soak 2>/dev/null ||
-        "$exe" run "${small[@]}" --set run.checkpoint_every=0.2 --set time.duration=1 --out soak 2>/dev/null
+        "$exe" run "${small[@]}" --set run.checkpoint_every=0.2 --set time.duration=1 --out soak --force 2>/dev/null
 done
 cmp -s ref/trajectory.csv soak/trajectory.csv && ok "kill -9 soak: $kills kills, each resumed, byte-identical" ||
     bad "kill -9 soak: $kills kills, the trajectory differs ($(rows soak/trajectory.csv) rows)"
@@ -89,17 +89,20 @@ cmp -s ref/trajectory.csv soak/trajectory.csv && ok "kill -9 soak: $kills kills,
 "$exe" run "${small[@]}" --set time.duration=20 --out two 2>/dev/null &
 pid=$!
 wait_rows $pid two/trajectory.csv 2 120
-"$exe" run "${small[@]}" --set time.duration=0.05 --out two 2> two.err
+"$exe" run "${small[@]}" --set time.duration=0.05 --out two --force 2> two.err
 rc=$?
 "$exe" run --resume two 2> two_resume.err
 rc2=$?
+"$exe" run "${small[@]}" --set time.duration=0.05 --out two 2> two_plain.err
+rc3=$?
 kill -TERM $pid
 wait $pid
 if [ $rc = 2 ] && grep -q "in use by another process (pid $pid)" two.err && [ $rc2 = 2 ] &&
-   grep -q "pid $pid" two_resume.err && [ -n "$(rows_ok two/trajectory.csv)" ]; then
-    ok "two writers: the second run and a --resume exit 2 naming pid $pid, the trajectory whole"
+   grep -q "pid $pid" two_resume.err && [ $rc3 = 2 ] && grep -q "holds a run already" two_plain.err &&
+   [ -n "$(rows_ok two/trajectory.csv)" ]; then
+    ok "two writers: a second run --force and a --resume exit 2 naming pid $pid, one without --force is refused, the trajectory whole"
 else
-    bad "two writers: exit $rc and $rc2: $(cat two.err two_resume.err)"
+    bad "two writers: exit $rc, $rc2 and $rc3: $(cat two.err two_resume.err two_plain.err)"
 fi
 "$exe" run "${small[@]}" --set time.duration=20 --out two_r 2>/dev/null &
 pid=$!
@@ -186,10 +189,10 @@ rc=$?
     bad "a run with standard input closed: exit $rc, $(cat stdin_closed.err)"
 
 # a signal during the set-up (the BEM of 2000 nodes, the steady hook) ends the process at
-# once, the directory's earlier run untouched
+# once, the directory's earlier run untouched, even by --force (it clears when the run starts)
 "$exe" run "${small[@]}" --set time.duration=0.02 --out setup 2>/dev/null
 sums=$(md5sum setup/summary.json setup/scene.ini setup/trajectory.csv)
-"$exe" run --set mesh.nodes=2000 --set initial.hook=steady --out setup 2>/dev/null &
+"$exe" run --set mesh.nodes=2000 --set initial.hook=steady --out setup --force 2>/dev/null &
 pid=$!
 sleep 1
 kill -TERM $pid

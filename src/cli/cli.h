@@ -27,6 +27,7 @@ typedef struct hs_args {
     double height;                    /* --height H */
     int progress;                     /* --progress: progress line even when not a tty */
     const char *resume;               /* --resume DIR */
+    int force;                        /* --force: a new run replaces the one in --out DIR */
 } hs_args;
 
 /* hookswim --dry-run COMMAND ...: set by main.c before the command runs.  Each command
@@ -37,7 +38,8 @@ typedef struct hs_args {
 extern int hs_cli_dry_run;
 
 /* Which options a command takes. */
-enum { HS_OPT_HEIGHT = 1, HS_OPT_OUT = 2, HS_OPT_SWEEP = 4, HS_OPT_PROGRESS = 8, HS_OPT_RESUME = 16 };
+enum { HS_OPT_HEIGHT = 1, HS_OPT_OUT = 2, HS_OPT_SWEEP = 4, HS_OPT_PROGRESS = 8, HS_OPT_RESUME = 16,
+       HS_OPT_FORCE = 32 };
 
 /* hs_csv_read, its error printed: 0, or HS_EXIT_INPUT / HS_EXIT_COMPUTE. */
 int hs_cli_read_csv(const char *path, const char *const *names, int n, int flags, hs_csv *out);
@@ -66,6 +68,22 @@ int hs_cli_write_file(const char *dir, const char *name, const char *text);
 
 /* Creates DIR if missing; returns 0 or an exit status (message printed). */
 int hs_cli_make_dir(const char *dir);
+
+/* What a run left in dir: the files run_dir.h lists but run.lock (scene.ini,
+ * trajectory.csv, checkpoint, summary.json and their temporary files), the movie and the
+ * stills' folder of cmd_run.c and render (movie.mp4, movie.mp4.part, frames/) and plot's
+ * picture (plot.png, plot.svg).  The scene file a run is given (scene, may be NULL) is
+ * not counted when it is dir/scene.ini itself.  Returns how many there are, their names
+ * comma-separated in names (n bytes). */
+int hs_cli_run_outputs(const char *dir, const char *scene, char *names, size_t n);
+
+/* Removes what hs_cli_run_outputs counts (with their temporary files), and nothing else:
+ * in frames/ only the stills (still_NNNNN.png), the folder itself when that leaves it
+ * empty.  keep: HS_KEEP_MOVIE, HS_KEEP_FRAMES when a new run has opened its
+ * movie.mp4.part or created frames/ already: they stay.  Each failure is said on stderr;
+ * returns how many there were. */
+enum { HS_KEEP_MOVIE = 1, HS_KEEP_FRAMES = 2 };
+int hs_cli_clear_run(const char *dir, const char *scene, int keep);
 
 /* The commands. */
 int hs_cmd_resistance(int argc, char **argv);

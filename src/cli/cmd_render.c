@@ -2,7 +2,7 @@
  *
  * The swimmer comes from DIR/scene.ini (with --set overrides of render.* keys only, e.g.
  * another camera, size or frame rate: any other key would draw another physics than the
- * run's), the states from DIR/trajectory.csv (the columns cmd_run.c writes; this
+ * run's, and is refused with exit 2, naming it and the run that would compute it), the states from DIR/trajectory.csv (the columns cmd_run.c writes; this
  * reads them by name: t, x, y, z, eB_*, eP_*, n1..n3, m1..m3, phi_H).  The hook's shape
  * follows from (n, m, phi) by hs_dynamics_pose, so the trajectory holds all a frame needs.
  * Output: DIR/movie.mp4 (through DIR/movie.mp4.part, renamed when complete or
@@ -106,9 +106,11 @@ int hs_cmd_render(int argc, char **argv)
         const char *eq = strchr(a.sets[i], '=');
         size_t len = eq ? (size_t)(eq - a.sets[i]) : strlen(a.sets[i]);
         if (strncmp(a.sets[i], "render.", 7) || len <= 7) {
-            fprintf(stderr, "hookswim: render --set %.*s: only render.* keys may be set here (the rest is the "
-                            "saved run's: body, flagellum, hook, ... as in %s/scene.ini)\n",
-                    (int)(len > 200 ? 200 : len), a.sets[i], dir);
+            fprintf(stderr, "hookswim: render --set %.*s: only render.* keys may be set here: render redraws the "
+                            "saved run (%s/scene.ini, %s/trajectory.csv) and changes only how it is drawn; for "
+                            "another %.*s run a new run: hookswim run %s/scene.ini --set %.200s --out NEW_DIR\n",
+                    (int)(len > 200 ? 200 : len), a.sets[i], dir, dir, (int)(len > 200 ? 200 : len), a.sets[i], dir,
+                    a.sets[i]);
             return HS_EXIT_INPUT;
         }
     }

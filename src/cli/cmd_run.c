@@ -40,6 +40,9 @@ typedef struct run_cli {
     const hs_run_report *rep; /* the driver's, for what it removed */
     int resume;
     const char *dir;
+    int force;                /* --force: the earlier run's outputs go when this one starts */
+    const char *scene_file;   /* the scene file given (kept when it is DIR/scene.ini) */
+    int movie_open;           /* HS_KEEP_MOVIE, HS_KEEP_FRAMES: this run's movie.mp4.part, frames/ made */
     int progress_shown;       /* a progress line is on the terminal */
     struct sigaction old_int, old_term;
     int handlers;             /* SIGINT and SIGTERM are ours (started) */
@@ -173,10 +176,14 @@ static void show_progress(const hs_run_progress *p, void *user)
 }
 
 /* The driver's start of the run: from here on SIGINT and SIGTERM stop it with a
- * checkpoint (before, during the set-up, they end the process at once, nothing changed). */
+ * checkpoint (before, during the set-up, they end the process at once, nothing changed,
+ * not even with --force). */
 static void catch_signals(void *user)
 {
     run_cli *rc = user;
+    /* --force: the set-up held, the earlier run's outputs go before anything of this one
+     * is written (a failure is said and the run goes on: the driver replaces the rest) */
+    if (rc->force) hs_cli_clear_run(rc->dir, rc->scene_file, rc->movie_open);
     struct sigaction sa = {0};
     sa.sa_handler = on_signal;
     sa.sa_flags = SA_RESETHAND; /* a second signal stops at once, like kill -9 */
@@ -209,6 +216,35 @@ static int lock_run_dir(const char *dir, int *fd)
                         "another --out)\n", err.msg);
     else fprintf(stderr, "hookswim: run: cannot write in %s: %s\n", dir, err.msg);
     return HS_EXIT_INPUT;
+}
+
+/* A new run's directory: refused (exit 2, nothing written) when it holds an earlier run
+ * (hs_cli_run_outputs); 0 when the run may go on. */
+static int refuse_old_run(const char *dir, const char *scene)
+{
+    char names[160];
+    if (!hs_cli_run_outputs(dir, scene, names, sizeof names)) return 0;
+    fprintf(stderr, "hookswim: run --out %s: holds a run already (%s): hookswim run --resume %s continues it, "
+                    "--force replaces it (removing those files of hookswim's, nothing else), or choose another --out\n",
+            dir, names, dir);
+    return HS_EXIT_INPUT;
+}
+
+/* The new run's directory created (hs_cli_make_dir) and locked, an earlier run in it
+ * refused unless force (then its outputs go when the run starts: catch_signals).  The
+ * refusal comes before the lock, which writes its holder's pid, so that nothing is
+ * written; and again after it (a run that ended in between).  0 with *fd, or an exit
+ * status. */
+static int new_run_dir(const char *dir, const char *scene, int force, int *fd)
+{
+    int rc = hs_cli_make_dir(dir);
+    if (!rc && !force) rc = refuse_old_run(dir, scene);
+    if (rc || (rc = lock_run_dir(dir, fd))) return rc;
+    if (!force && (rc = refuse_old_run(dir, scene))) {
+        hs_lock_release(*fd);
+        *fd = -1;
+    }
+    return rc;
 }
 
 /* The value of the first line setting key (any section) of the scene file at path into val
@@ -282,13 +318,14 @@ int hs_cmd_run(int argc, char **argv)
 {
     hs_args a;
     hs_scene sc;
-    int rc = hs_cli_parse(argc, argv, HS_OPT_OUT | HS_OPT_PROGRESS | HS_OPT_RESUME, &a);
+    int rc = hs_cli_parse(argc, argv, HS_OPT_OUT | HS_OPT_PROGRESS | HS_OPT_RESUME | HS_OPT_FORCE, &a);
     if (rc) return rc;
     char scene_path[4096], old_geometry[32] = "implicit";
     const char *new_geometry = NULL;
     if (a.resume) {
         if (a.scene) return hs_cli_bad("run --resume DIR continues DIR/scene.ini; no scene file is taken, got", a.scene);
         if (a.out) return hs_cli_bad("run --resume DIR writes into DIR; --out is not taken", NULL);
+        if (a.force) return hs_cli_bad("run --resume DIR continues the run in DIR; --force (a new run over it) is not taken", NULL);
         /* a continuation changes only the keys hs_run_resume_may_change names (the
          * detector's options come from the checkpoint); the driver holds an edited
          * scene.ini to the same rule */
@@ -329,14 +366,19 @@ int hs_cmd_run(int argc, char **argv)
         return hs_cli_bad("run: render.movie and render.png_every need the renderer (built with -DHS_RENDER=OFF)",
                           NULL);
 #endif
-    if (hs_cli_dry_run) return 0; /* the arguments and the scene hold; nothing is made */
     const char *dir = a.out ? a.out : "hookswim-run";
+    struct stat ds;
+    if (hs_cli_dry_run) /* the arguments and the scene hold; nothing is made */
+        return !a.resume && !a.force && !stat(dir, &ds) ? refuse_old_run(dir, a.scene) : 0;
     /* one writer: the lock first, before anything of dir is read or written */
     int lock_fd = -1;
-    if ((!a.resume && (rc = hs_cli_make_dir(dir))) || (rc = lock_run_dir(dir, &lock_fd))) return rc;
+    if ((!a.resume && (rc = new_run_dir(dir, a.scene, a.force, &lock_fd))) ||
+        (a.resume && (rc = lock_run_dir(dir, &lock_fd))))
+        return rc;
     hs_error err;
     hs_run_report rep = {0};
-    run_cli cli = {.sc = &sc, .rep = &rep, .resume = a.resume != NULL, .dir = dir};
+    run_cli cli = {.sc = &sc, .rep = &rep, .resume = a.resume != NULL, .dir = dir, .force = a.force,
+                   .scene_file = a.scene};
     hs_run_opts ro = {.dir = dir, .resume = a.resume != NULL, .have_lock = 1, .lock_fd = lock_fd,
                       .stop = &stop_requested, .geometry_before = new_geometry ? old_geometry : NULL,
                       .started = catch_signals, .started_user = &cli, .finish = finish_movie, .finish_user = &cli,
@@ -355,6 +397,7 @@ int hs_cmd_run(int argc, char **argv)
             rc = hs_cli_fail(&sc, &err);
             goto end;
         }
+        cli.movie_open = (sc.render.movie ? HS_KEEP_MOVIE : 0) | (sc.render.png_every > 0 ? HS_KEEP_FRAMES : 0);
         ro.observer = feed_movie;
         ro.observer_user = &cli;
     }

@@ -68,8 +68,9 @@ static char **point_environ(int jobs)
     return env;
 }
 
-/* Starts point i: `run POINT.ini --out POINTDIR`, or `run --resume POINTDIR` when it has a
- * checkpoint; its stdout and stderr go to DIR/points/NNN.log.  The point's lock (lock_fd,
+/* Starts point i: `run POINT.ini --out POINTDIR --force` (the point's folder is the
+ * study's: what an attempt killed before its first checkpoint left there goes), or
+ * `run --resume POINTDIR` when it has a checkpoint; its stdout and stderr go to DIR/points/NNN.log.  The point's lock (lock_fd,
  * taken by the caller) passes to the run, which adopts it (lock.h).  Returns the pid or -1. */
 static pid_t start_point(char *exe, const hs_study *s, int i, int resume, char **env, int lock_fd)
 {
@@ -88,7 +89,7 @@ static pid_t start_point(char *exe, const hs_study *s, int i, int resume, char *
     memcpy(child_env, env, sizeof(char *) * n_env);
     child_env[n_env] = lock_var;
     child_env[n_env + 1] = NULL;
-    char ini[1200], dir[1100], log[1200], run[] = "run", out[] = "--out", res[] = "--resume";
+    char ini[1200], dir[1100], log[1200], run[] = "run", out[] = "--out", res[] = "--resume", force[] = "--force";
     hs_study_point_ini(s, i, ini, sizeof ini);
     hs_study_point_dir(s, i, dir, sizeof dir);
     snprintf(log, sizeof log, "%s/points/%03d.log", s->dir, i);
@@ -96,7 +97,7 @@ static pid_t start_point(char *exe, const hs_study *s, int i, int resume, char *
     posix_spawn_file_actions_init(&fa);
     posix_spawn_file_actions_addopen(&fa, 1, log, O_WRONLY | O_CREAT | O_APPEND, 0666);
     posix_spawn_file_actions_adddup2(&fa, 1, 2);
-    char *argv_run[] = {exe, run, ini, out, dir, NULL};
+    char *argv_run[] = {exe, run, ini, out, dir, force, NULL}; /* what a point to do holds is an attempt's */
     char *argv_resume[] = {exe, run, res, dir, NULL};
     pid_t pid;
     int rc = posix_spawn(&pid, exe, &fa, NULL, resume ? argv_resume : argv_run, child_env);

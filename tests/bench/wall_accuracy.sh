@@ -30,7 +30,7 @@ one() {
   local dir=$out/$name
   if [ -f "$dir/summary.json" ] && grep -q '"status": "completed"' "$dir/summary.json"; then return 0; fi
   # shellcheck disable=SC2086
-  /usr/bin/time -f "%U %S" -o "$dir.cpu" "$hookswim" run "$root/scenes/wall_kh1_a.ini" --out "$dir" \
+  /usr/bin/time -f "%U %S" -o "$dir.cpu" "$hookswim" run "$root/scenes/wall_kh1_a.ini" --out "$dir" --force \
     --set time.duration="$T" --set run.checkpoint_every=0 $sets > "$dir.log" 2>&1 || true
 }
 export -f one
