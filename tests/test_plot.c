@@ -15,6 +15,98 @@
 
 enum { N = 200 };
 
+/* Whether box b (world coordinates, grown by pad of the axes' spans) covers a point of
+ * the series as drawn: its markers, or its line sampled finely.  An independent check of
+ * the plot module's own crossing count. */
+static int covers(const hs_plot_box *b, const hs_plot_series *s, const hs_plot_layout *l, double pad)
+{
+    double px = pad * (l->xmax - l->xmin), py = pad * (l->ymax - l->ymin);
+    for (int i = 0; i < s->n; i++) {
+        int last = i + 1 >= s->n || s->style == HS_PLOT_POINTS;
+        for (int k = 0; k <= (last ? 0 : 400); k++) {
+            double f = k / 400.0, x = last ? s->x[i] : s->x[i] + f * (s->x[i + 1] - s->x[i]),
+                   y = last ? s->y[i] : s->y[i] + f * (s->y[i + 1] - s->y[i]);
+            if (!isfinite(x) || !isfinite(y) || (s->style == HS_PLOT_LINE && last)) continue;
+            if (x >= b->x0 - px && x <= b->x1 + px && y >= b->y0 - py && y <= b->y1 + py) return 1;
+        }
+    }
+    return 0;
+}
+
+/* Every legend and label box of panel p (drawn as l says) clear of every series, and the
+ * labels inside the frame; returns how many boxes fail. */
+static int layout_bad(const char *name, const hs_plot_panel *p, const hs_plot_layout *l)
+{
+    int bad = 0;
+    for (int j = -1; j < l->n_labels; j++) {
+        const hs_plot_box *b = j < 0 ? &l->legend_box : &l->label_box[j];
+        if (j < 0 && l->legend == HS_LEGEND_NONE) continue;
+        for (int i = 0; i < p->n_series; i++)
+            if (covers(b, &p->series[i], l, 0.0)) {
+                printf("  %s: the %s box [%g, %g] x [%g, %g] lies over series %d\n", name,
+                       j < 0 ? "legend's" : p->refs[l->label_ref[j]].label, b->x0, b->x1, b->y0, b->y1, i + 1);
+                bad++;
+            }
+        if (j >= 0 && !(b->x0 >= l->xmin && b->x1 <= l->xmax && b->y0 >= l->ymin && b->y1 <= l->ymax)) {
+            printf("  %s: label '%s' [%g, %g] x [%g, %g] leaves the frame [%g, %g] x [%g, %g]\n", name,
+                   p->refs[l->label_ref[j]].label, b->x0, b->x1, b->y0, b->y1, l->xmin, l->xmax, l->ymin, l->ymax);
+            bad++;
+        }
+    }
+    return bad;
+}
+
+/* Panels whose asked corner and a label's first place lie over the data (fig. 5's
+ * defects): the layout moves them; and a panel full of data: the legend goes outside. */
+static void layout_checks(void)
+{
+    static double k[5] = {0.4, 0.7, 1.0, 1.3, 1.6}, a[5] = {0.06, 0.09, 0.133, 0.187, 0.264},
+                  b[5] = {0.036, 0.067, 0.099, 0.134, 0.177}, la[5] = {1, -1.7, -3.9, -6.3, -9.4},
+                  lb[5] = {2.2, -1.8, -5.1, -8.5, -12.5}, ua[5] = {0.885, 0.854, 0.803, 0.726, 0.607},
+                  ub[5] = {0.853, 0.822, 0.786, 0.738, 0.671};
+    enum { M = 400 };
+    static double t[M], w1[M], w2[M];
+    for (int i = 0; i < M; i++) { /* two curves over the whole panel */
+        t[i] = i / (M - 1.0);
+        w1[i] = 0.5 + 0.48 * sin(40 * t[i]);
+        w2[i] = 0.5 + 0.48 * cos(37 * t[i]);
+    }
+    hs_plot_series sa[2] = {{k, a, 5, "shape A", HS_PLOT_LINE_POINTS, 0, 0}, {k, b, 5, "shape B", HS_PLOT_LINE_POINTS, 1, 1}};
+    hs_plot_series sb[2] = {{k, la, 5, "shape A", HS_PLOT_LINE_POINTS, 0, 0}, {k, lb, 5, "shape B", HS_PLOT_LINE_POINTS, 1, 1}};
+    hs_plot_series sc[2] = {{k, ua, 5, "shape A", HS_PLOT_LINE_POINTS, 0, 0}, {k, ub, 5, "shape B", HS_PLOT_LINE_POINTS, 1, 1}};
+    hs_plot_series sf[2] = {{t, w1, M, "sin", HS_PLOT_LINE, 0, 0}, {t, w2, M, "cos", HS_PLOT_LINE, 1, 1}};
+    hs_plot_ref ra[1] = {{0.13, 0, "0.13 (paper)"}}, rb[3] = {{0, 0, ""}, {0.5, 1, "0.5"}, {2.0, 1, "2"}},
+                rc[1] = {{1.0, 0, "U#dR#u"}};
+    hs_plot_panel p[4] = {
+        {"k#uH#d", "ψ* (rad)", "(a)", sa, 2, ra, 1, NAN, NAN, NAN, NAN, HS_LEGEND_TOP_RIGHT},
+        {"k#uH#d", "Λ (1/τ̄)", "(b)", sb, 2, rb, 3, NAN, NAN, NAN, NAN, HS_LEGEND_BOTTOM_RIGHT},
+        {"k#uH#d", "U*/U#dR#u", "(c)", sc, 2, rc, 1, NAN, NAN, NAN, NAN, HS_LEGEND_BOTTOM_RIGHT},
+        {"t", "", "(d)", sf, 2, NULL, 0, 0, 1, 0, 1, HS_LEGEND_TOP_LEFT}};
+    hs_plot_layout l[4];
+    hs_plot_opts o = {.width = 1600, .height = 520, .cols = 4, .layout = l};
+    hs_error err = {0};
+    hs_status st = hs_plot_write("plot_layout.png", p, 4, &o, &err);
+    hs_test(st == HS_OK, "four panels laid out%s%s", st ? ": " : "", st ? err.msg : "");
+    if (st) return;
+    for (int i = 0; i < 4; i++) {
+        int bad = layout_bad(p[i].title, &p[i], &l[i]);
+        hs_test(!bad && l[i].crossings == 0 && l[i].legend != HS_LEGEND_NONE,
+                "%s: legend (at %d, asked %d) and %d labels over no curve or marker, labels inside the frame (%d "
+                "boxes over data; %d crossings counted)",
+                p[i].title, l[i].legend, p[i].legend, l[i].n_labels, bad, l[i].crossings);
+    }
+    hs_test(l[1].xmax == 1.6 && l[1].n_labels == 1, "(b): the x-axis ends with the data (%g), the line at 2 not drawn",
+            l[1].xmax);
+    for (int i = 0; i < 3; i++)
+        hs_test(l[i].legend != p[i].legend, "%s: the corner asked (%d), on the data, was not taken", p[i].title,
+                p[i].legend);
+    hs_test(l[0].n_labels == 1 && l[0].label_box[0].x1 < 1.3, "(a): '0.13 (paper)' moved off the curves' crossing "
+            "at its right end (x up to %g)", l[0].label_box[0].x1);
+    hs_test(l[3].legend == HS_LEGEND_OUTSIDE && l[3].legend_box.x0 > l[3].xmax,
+            "(d): data everywhere: the legend outside the frame, right of it (x from %g, the axis ends at %g)",
+            l[3].legend_box.x0, l[3].xmax);
+}
+
 int main(int argc, char **argv)
 {
     const char *refdir = argc > 1 ? argv[1] : "../../tests/regress";
@@ -70,6 +162,9 @@ int main(int argc, char **argv)
                 st ? 0 : r.differing, st ? 0 : r.changed, st ? ": " : "", st ? err.msg : "");
         if (!st && r.changed == 0) remove("plot_fixed.diff.png");
     }
+
+    /* the layout: legends and labels over no data, from the plot's own geometry */
+    layout_checks();
 
     /* refusals */
     remove("plot_never.png");

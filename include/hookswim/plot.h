@@ -30,16 +30,22 @@ typedef struct hs_plot_series {
 } hs_plot_series;
 
 /* A reference value from the paper: a thin dashed grey line y = value (or x = value when
- * vertical), its label at the line's right (top) end; a vertical line's at its foot, on
- * its right, or near the right edge upwards on its left (so that it names its own line). */
+ * vertical; one outside the x-axis, which the data set, is not drawn), its label beside
+ * it inside the frame where it crosses no curve: a horizontal line's at its right end,
+ * above or below, else at its left end or middle; a vertical line's at its foot or top,
+ * right or left of it. */
 typedef struct hs_plot_ref {
     double value;
     int vertical;
     const char *label;
 } hs_plot_ref;
 
+/* Where the legend goes: the place asked when its box lies over no curve, marker or
+ * reference label, else the first such corner, then the middle of the top, bottom, right
+ * and left edges, else outside the frame on its right (the axes narrowed to make room). */
 typedef enum hs_plot_legend {
-    HS_LEGEND_NONE = 0, HS_LEGEND_TOP_RIGHT, HS_LEGEND_TOP_LEFT, HS_LEGEND_BOTTOM_RIGHT, HS_LEGEND_BOTTOM_LEFT
+    HS_LEGEND_NONE = 0, HS_LEGEND_TOP_RIGHT, HS_LEGEND_TOP_LEFT, HS_LEGEND_BOTTOM_RIGHT, HS_LEGEND_BOTTOM_LEFT,
+    HS_LEGEND_TOP, HS_LEGEND_BOTTOM, HS_LEGEND_OUTSIDE, HS_LEGEND_RIGHT, HS_LEGEND_LEFT
 } hs_plot_legend;
 
 typedef struct hs_plot_panel {
@@ -52,10 +58,31 @@ typedef struct hs_plot_panel {
     hs_plot_legend legend;
 } hs_plot_panel;
 
+/* A rectangle in a panel's axis (world) coordinates. */
+typedef struct hs_plot_box {
+    double x0, x1, y0, y1;
+} hs_plot_box;
+
+enum { HS_PLOT_MAX_LABELS = 32 };
+
+/* What hs_plot_write decided for a panel, from the sizes PLplot gives the legend and the
+ * labels (for tests and callers that place more on the figure). */
+typedef struct hs_plot_layout {
+    double xmin, xmax, ymin, ymax; /* the axes */
+    hs_plot_legend legend;         /* where it went (NONE: no legend drawn) */
+    hs_plot_box legend_box;        /* its box as pllegend drew it (outside: x beyond xmax) */
+    int n_labels;                  /* reference labels drawn (the first HS_PLOT_MAX_LABELS) */
+    hs_plot_box label_box[HS_PLOT_MAX_LABELS];
+    int label_ref[HS_PLOT_MAX_LABELS]; /* the index of each one's reference line */
+    int crossings;                 /* curve segments and markers under the legend and labels
+                                    * where no free place was found (0 when every one was) */
+} hs_plot_layout;
+
 typedef struct hs_plot_opts {
     int width, height;    /* pixels of the PNG; 0: 1000 x 700 */
     int cols;             /* panels side by side (rows follow); 0: 1 */
     const char *svg_path; /* also an SVG of the same figure; NULL: none */
+    hs_plot_layout *layout; /* NULL, or one per panel: filled with what was drawn */
 } hs_plot_opts;
 
 /* Draws the panels into png_path (written under a temporary name in its directory and

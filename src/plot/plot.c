@@ -57,7 +57,8 @@ static hs_status check(const hs_plot_panel *p, int n, hs_error *err)
     return HS_OK;
 }
 
-/* Data limits of panel p (the refs included); a margin of 5 % in y. */
+/* Data limits of panel p (the horizontal refs included: the paper's values stay in
+ * view; a vertical one does not widen the x-axis); a margin of 5 % in y. */
 static void limits(const hs_plot_panel *p, double *x0, double *x1, double *y0, double *y1)
 {
     double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
@@ -67,11 +68,9 @@ static void limits(const hs_plot_panel *p, double *x0, double *x1, double *y0, d
             if (!isfinite(v[0]) || !isfinite(v[1])) continue;
             for (int k = 0; k < 2; k++) lo[k] = fmin(lo[k], v[k]), hi[k] = fmax(hi[k], v[k]);
         }
-    for (int i = 0; i < p->n_refs; i++) {
-        int k = p->refs[i].vertical ? 0 : 1;
-        if (isfinite(p->refs[i].value) && (k == 1 || isnan(p->xmin)))
-            lo[k] = fmin(lo[k], p->refs[i].value), hi[k] = fmax(hi[k], p->refs[i].value);
-    }
+    for (int i = 0; i < p->n_refs; i++)
+        if (isfinite(p->refs[i].value) && !p->refs[i].vertical)
+            lo[1] = fmin(lo[1], p->refs[i].value), hi[1] = fmax(hi[1], p->refs[i].value);
     for (int k = 0; k < 2; k++)
         if (!(hi[k] > lo[k])) {
             double c = isfinite(lo[k]) ? lo[k] : 0, d = fmax(1e-3, 0.05 * fabs(c));
@@ -114,13 +113,265 @@ static int any_finite(const hs_plot_series *s)
     return 0;
 }
 
-static void panel(const hs_plot_panel *p, double text_scale)
+/* ---- layout: boxes in the panel's normalised viewport coordinates (0..1 over the frame) */
+
+typedef struct nbox {
+    double u0, u1, v0, v1;
+} nbox;
+
+/* The sizes PLplot gives a panel's legend and reference labels (normalised viewport
+ * units of the frame plvsta makes), measured in a first pass. */
+typedef struct sizes {
+    double lw, lh;
+    double rw[HS_PLOT_MAX_LABELS], rh[HS_PLOT_MAX_LABELS];
+} sizes;
+
+/* Whether the segment a-b meets box b (Liang-Barsky). */
+static int segment_meets(double ax, double ay, double bx, double by, nbox b)
 {
-    double x0, x1, y0, y1;
-    limits(p, &x0, &x1, &y0, &y1);
+    double t0 = 0, t1 = 1, d[2] = {bx - ax, by - ay};
+    const double lo[2] = {b.u0 - ax, b.v0 - ay}, hi[2] = {b.u1 - ax, b.v1 - ay};
+    for (int k = 0; k < 2; k++) {
+        if (d[k] == 0) {
+            if (lo[k] > 0 || hi[k] < 0) return 0;
+            continue;
+        }
+        double ta = lo[k] / d[k], tb = hi[k] / d[k];
+        if (ta > tb) {
+            double t = ta;
+            ta = tb, tb = t;
+        }
+        t0 = fmax(t0, ta), t1 = fmin(t1, tb);
+        if (t0 > t1) return 0;
+    }
+    return 1;
+}
+
+/* How many of the panel's drawn segments and markers meet box b (lim: the axes). */
+static int crossings(const hs_plot_panel *p, const double lim[4], nbox b)
+{
+    const double pl = 0.006, pm = 0.014; /* half a line's width, a marker's radius */
+    nbox bl = {b.u0 - pl, b.u1 + pl, b.v0 - pl, b.v1 + pl}, bm = {b.u0 - pm, b.u1 + pm, b.v0 - pm, b.v1 + pm};
+    int n = 0;
+    for (int i = 0; i < p->n_series; i++) {
+        const hs_plot_series *s = &p->series[i];
+        double pu = NAN, pv = NAN;
+        for (int j = 0; j < s->n; j++) {
+            double u = (s->x[j] - lim[0]) / (lim[1] - lim[0]), v = (s->y[j] - lim[2]) / (lim[3] - lim[2]);
+            if (!isfinite(u) || !isfinite(v)) {
+                pu = pv = NAN;
+                continue;
+            }
+            if (s->style != HS_PLOT_LINE && u >= bm.u0 && u <= bm.u1 && v >= bm.v0 && v <= bm.v1) n++;
+            if (s->style != HS_PLOT_POINTS && isfinite(pu) && segment_meets(pu, pv, u, v, bl)) n++;
+            pu = u, pv = v;
+        }
+    }
+    return n;
+}
+
+static int overlaps(nbox a, nbox b) { return a.u0 < b.u1 && b.u0 < a.u1 && a.v0 < b.v1 && b.v0 < a.v1; }
+
+static int inside_frame(nbox b) { return b.u0 >= 0.004 && b.u1 <= 0.996 && b.v0 >= 0.004 && b.v1 <= 0.996; }
+
+/* The first of the candidates c[0..n) inside the frame, meeting none of the boxes taken[]
+ * and the fewest of the data (none if any can); *hit: how many it meets.  -1: none inside. */
+static int choose(const hs_plot_panel *p, const double lim[4], const nbox *c, int n, const nbox *taken, int n_taken,
+                  int *hit)
+{
+    int best = -1, best_hits = 0;
+    for (int i = 0; i < n; i++) {
+        if (!inside_frame(c[i])) continue;
+        int bad = 0;
+        for (int j = 0; j < n_taken && !bad; j++) bad = overlaps(c[i], taken[j]);
+        int h = bad ? 1 << 20 : crossings(p, lim, c[i]);
+        if (best < 0 || h < best_hits) best = i, best_hits = h;
+        if (!h) break;
+    }
+    *hit = best_hits;
+    return best;
+}
+
+/* The candidate boxes of reference r's label (w x h) beside its line. */
+static int label_candidates(const hs_plot_ref *r, const double lim[4], double w, double h, nbox *c)
+{
+    const double g = 0.012, m = 0.015;
+    if (r->vertical) {
+        double u = (r->value - lim[0]) / (lim[1] - lim[0]);
+        c[0] = (nbox){u + g, u + g + w, m, m + h};
+        c[1] = (nbox){u - g - w, u - g, m, m + h};
+        c[2] = (nbox){u + g, u + g + w, 1 - m - h, 1 - m};
+        c[3] = (nbox){u - g - w, u - g, 1 - m - h, 1 - m};
+        return 4;
+    }
+    double v = (r->value - lim[2]) / (lim[3] - lim[2]);
+    const double us[3][2] = {{1 - m - w, 1 - m}, {m, m + w}, {0.5 - 0.5 * w, 0.5 + 0.5 * w}};
+    for (int k = 0; k < 3; k++) {
+        c[2 * k] = (nbox){us[k][0], us[k][1], v + g, v + g + h};
+        c[2 * k + 1] = (nbox){us[k][0], us[k][1], v - g - h, v - g};
+    }
+    return 6;
+}
+
+/* The legend's candidate boxes (w x h) in the order of the positions tried: the corner
+ * asked first.  pos[] receives the hs_plot_legend of each. */
+static int legend_candidates(hs_plot_legend asked, double w, double h, nbox *c, hs_plot_legend *pos)
+{
+    const double o = 0.02;
+    hs_plot_legend order[8] = {HS_LEGEND_TOP_RIGHT, HS_LEGEND_TOP_LEFT, HS_LEGEND_BOTTOM_RIGHT,
+                               HS_LEGEND_BOTTOM_LEFT, HS_LEGEND_TOP, HS_LEGEND_BOTTOM, HS_LEGEND_RIGHT, HS_LEGEND_LEFT};
+    int n = 0;
+    if (asked >= HS_LEGEND_TOP_RIGHT && asked <= HS_LEGEND_LEFT && asked != HS_LEGEND_OUTSIDE) pos[n++] = asked;
+    for (int i = 0; i < 8; i++)
+        if (order[i] != asked) pos[n++] = order[i];
+    for (int i = 0; i < n; i++) {
+        int top = pos[i] == HS_LEGEND_TOP_RIGHT || pos[i] == HS_LEGEND_TOP_LEFT || pos[i] == HS_LEGEND_TOP;
+        int side = pos[i] == HS_LEGEND_RIGHT || pos[i] == HS_LEGEND_LEFT;
+        double v0 = side ? 0.5 - 0.5 * h : top ? 1 - o - h : o, u0 = 0.5 - 0.5 * w;
+        if (pos[i] == HS_LEGEND_TOP_RIGHT || pos[i] == HS_LEGEND_BOTTOM_RIGHT || pos[i] == HS_LEGEND_RIGHT)
+            u0 = 1 - o - w;
+        if (pos[i] == HS_LEGEND_TOP_LEFT || pos[i] == HS_LEGEND_BOTTOM_LEFT || pos[i] == HS_LEGEND_LEFT) u0 = o;
+        c[i] = (nbox){u0, u0 + w, v0, v0 + h};
+    }
+    return n;
+}
+
+static hs_plot_box to_world(nbox b, const double lim[4])
+{
+    double sx = lim[1] - lim[0], sy = lim[3] - lim[2];
+    return (hs_plot_box){lim[0] + b.u0 * sx, lim[0] + b.u1 * sx, lim[2] + b.v0 * sy, lim[2] + b.v1 * sy};
+}
+
+/* The legend's entries: returns how many. */
+typedef struct legend_entries {
+    PLINT opt[64], tcol[64], lcol[64], lsty[64], scol[64], snum[64];
+    PLFLT lwid[64], sscl[64];
+    const char *text[64], *sym[64];
+} legend_entries;
+
+static int entries(const hs_plot_panel *p, legend_entries *e)
+{
+    int nl = 0;
+    for (int i = 0; i < p->n_series && nl < 64; i++) {
+        const hs_plot_series *s = &p->series[i];
+        if (!(s->label && *s->label && any_finite(s))) continue;
+        int c = COL_FIRST + (s->colour >= 0 ? s->colour : i % 8);
+        e->opt[nl] = (s->style != HS_PLOT_POINTS ? PL_LEGEND_LINE : 0) | (s->style != HS_PLOT_LINE ? PL_LEGEND_SYMBOL : 0);
+        e->tcol[nl] = COL_FG, e->lcol[nl] = c, e->scol[nl] = c;
+        e->lsty[nl] = s->dashed ? 2 : 1;
+        e->lwid[nl] = 2.0, e->sscl[nl] = 0.6, e->snum[nl] = 1;
+        e->text[nl] = s->label, e->sym[nl] = "●";
+        nl++;
+    }
+    return nl;
+}
+
+/* Draws the legend at pos (an hs_plot_legend); its size into *w, *h. */
+static void legend_at(const legend_entries *e, int nl, hs_plot_legend pos, double text_scale, PLFLT *w, PLFLT *h)
+{
+    PLINT where = pos == HS_LEGEND_OUTSIDE ? PL_POSITION_OUTSIDE | PL_POSITION_RIGHT : PL_POSITION_INSIDE;
+    if (pos == HS_LEGEND_TOP_RIGHT || pos == HS_LEGEND_TOP_LEFT || pos == HS_LEGEND_TOP) where |= PL_POSITION_TOP;
+    if (pos == HS_LEGEND_BOTTOM_RIGHT || pos == HS_LEGEND_BOTTOM_LEFT || pos == HS_LEGEND_BOTTOM)
+        where |= PL_POSITION_BOTTOM;
+    if (pos == HS_LEGEND_TOP_RIGHT || pos == HS_LEGEND_BOTTOM_RIGHT || pos == HS_LEGEND_RIGHT) where |= PL_POSITION_RIGHT;
+    if (pos == HS_LEGEND_TOP_LEFT || pos == HS_LEGEND_BOTTOM_LEFT || pos == HS_LEGEND_LEFT) where |= PL_POSITION_LEFT;
+    double x = pos == HS_LEGEND_TOP || pos == HS_LEGEND_BOTTOM ? 0 : 0.02,
+           y = pos == HS_LEGEND_OUTSIDE || pos == HS_LEGEND_LEFT || pos == HS_LEGEND_RIGHT ? 0 : 0.02;
+    plschr(0, 0.85 * text_scale);
+    plwidth(1.0);
+    pllegend(w, h, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, where, x, y, 0.08, COL_BG, COL_FG, 1, 0, 0, nl,
+             e->opt, 1.0, 0.8, 1.8, 0.0, e->tcol, e->text, NULL, NULL, NULL, NULL, e->lcol, e->lsty, e->lwid, e->scol,
+             e->sscl, e->snum, e->sym);
+    plschr(0, text_scale);
+}
+
+/* The frame of a panel (its subpage, the standard viewport) and its text scale. */
+static void frame(double text_scale)
+{
     pladv(0);
     plschr(0, text_scale);
     plvsta();
+}
+
+/* The first pass: the sizes of p's legend and reference labels, as PLplot draws them. */
+static void measure(const hs_plot_panel *p, double text_scale, sizes *sz)
+{
+    frame(text_scale);
+    plwind(0, 1, 0, 1);
+    legend_entries e;
+    int nl = entries(p, &e);
+    PLFLT w = 0, h = 0;
+    if (nl && p->legend != HS_LEGEND_NONE) legend_at(&e, nl, HS_LEGEND_TOP_RIGHT, text_scale, &w, &h);
+    sz->lw = w, sz->lh = h;
+    for (int i = 0; i < p->n_refs && i < HS_PLOT_MAX_LABELS; i++) {
+        const char *t = p->refs[i].label;
+        sz->rw[i] = sz->rh[i] = 0;
+        if (!t || !*t) continue;
+        PLINT opt = PL_LEGEND_NONE, col = COL_FG;
+        plschr(0, 0.75 * text_scale); /* the label's size, as pllegend's text_scale sets it too */
+        pllegend(&w, &h, 0, PL_POSITION_INSIDE | PL_POSITION_TOP | PL_POSITION_LEFT, 0, 0, 0, COL_BG, COL_FG, 1, 0,
+                 0, 1, &opt, 0, 0.75 * text_scale, 1.0, 0.0, &col, &t, NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL,
+                 NULL, NULL, NULL);
+        sz->rw[i] = w, sz->rh[i] = h;
+        plschr(0, text_scale);
+    }
+}
+
+static void panel(const hs_plot_panel *p, int index, int cols, int rows, double text_scale, const sizes *sz,
+                  hs_plot_layout *L)
+{
+    double x0, x1, y0, y1;
+    limits(p, &x0, &x1, &y0, &y1);
+    const double lim[4] = {x0, x1, y0, y1};
+    frame(text_scale);
+    legend_entries e;
+    int nl = p->legend != HS_LEGEND_NONE ? entries(p, &e) : 0;
+    memset(L, 0, sizeof *L);
+    L->xmin = x0, L->xmax = x1, L->ymin = y0, L->ymax = y1;
+    /* the labels first (each beside its line), then the legend clear of data and labels;
+     * with no free place inside, the legend goes right of a narrower frame, and the
+     * labels are placed again in it */
+    nbox taken[HS_PLOT_MAX_LABELS + 1];
+    double stretch = 1;
+    hs_plot_legend where = HS_LEGEND_NONE;
+    nbox lbox = {0, 0, 0, 0};
+    for (int pass = 0; pass < 2; pass++) {
+        L->n_labels = 0;
+        L->crossings = 0;
+        for (int i = 0; i < p->n_refs && L->n_labels < HS_PLOT_MAX_LABELS; i++) {
+            const hs_plot_ref *r = &p->refs[i];
+            if (!isfinite(r->value) || !r->label || !*r->label || i >= HS_PLOT_MAX_LABELS) continue;
+            if (r->vertical ? !(r->value >= fmin(x0, x1) && r->value <= fmax(x0, x1))
+                            : !(r->value >= fmin(y0, y1) && r->value <= fmax(y0, y1)))
+                continue;
+            nbox c[6];
+            int nc = label_candidates(r, lim, sz->rw[i] * stretch, sz->rh[i], c), hit;
+            int k = choose(p, lim, c, nc, taken, L->n_labels, &hit);
+            if (k < 0) continue; /* no room inside the frame: no label */
+            L->crossings += hit;
+            L->label_ref[L->n_labels] = i;
+            taken[L->n_labels++] = c[k];
+        }
+        if (!nl || where == HS_LEGEND_OUTSIDE) break;
+        nbox c[8];
+        hs_plot_legend pos[8];
+        int nc = legend_candidates(p->legend, sz->lw * stretch, sz->lh, c, pos), hit;
+        int k = choose(p, lim, c, nc, taken, L->n_labels, &hit);
+        if (k >= 0 && !hit) {
+            where = pos[k], lbox = c[k];
+            break;
+        }
+        /* outside, on the right: the frame loses the legend's width and a margin (plvpor
+         * takes the subpage's normalised coordinates, plgvpd gives the page's) */
+        PLFLT a, b, cc, d;
+        plgvpd(&a, &b, &cc, &d);
+        double sx0 = (double)(index % cols) / cols, sy0 = 1 - (double)(index / cols + 1) / rows;
+        a = (a - sx0) * cols, b = (b - sx0) * cols, cc = (cc - sy0) * rows, d = (d - sy0) * rows;
+        double nb = b - (sz->lw + 0.05) * (b - a);
+        plvpor(a, nb, cc, d);
+        stretch = (b - a) / (nb - a);
+        where = HS_LEGEND_OUTSIDE;
+    }
     plwind(x0, x1, y0, y1);
     plcol0(COL_FG);
     pllsty(1);
@@ -128,11 +379,12 @@ static void panel(const hs_plot_panel *p, double text_scale)
     plbox("bcnst", 0, 0, "bcnstv", 0, 0);
     pllab(p->xlabel ? p->xlabel : "", p->ylabel ? p->ylabel : "", "");
     if (p->title && *p->title) plmtex("t", 1.0, 0.0, 0.0, p->title);
-    /* the paper's values: thin dashed grey, labelled at the end */
+    /* the paper's values: thin dashed grey, labelled where the layout put them */
     PLINT mark = 300, space = 300;
     for (int i = 0; i < p->n_refs; i++) {
         const hs_plot_ref *r = &p->refs[i];
-        if (!isfinite(r->value)) continue;
+        if (!isfinite(r->value) || (r->vertical && !(r->value >= fmin(x0, x1) && r->value <= fmax(x0, x1))))
+            continue;
         double xs[2], ys[2];
         if (r->vertical) xs[0] = xs[1] = r->value, ys[0] = y0, ys[1] = y1;
         else xs[0] = x0, xs[1] = x1, ys[0] = ys[1] = r->value;
@@ -141,20 +393,16 @@ static void panel(const hs_plot_panel *p, double text_scale)
         plstyl(1, &mark, &space);
         plline(2, xs, ys);
         plstyl(0, NULL, NULL);
-        if (r->label && *r->label) {
-            plschr(0, 0.75 * text_scale);
-            if (r->vertical && r->value > x0 + 0.85 * (x1 - x0)) /* near the right edge: upwards, on its left */
-                plptex(r->value - 0.012 * (x1 - x0), y0 + 0.03 * (y1 - y0), 0, 1, 0.0, r->label);
-            else if (r->vertical) /* right of the line */
-                plptex(r->value + 0.01 * (x1 - x0), y0 + 0.04 * (y1 - y0), 1, 0, 0.0, r->label);
-            else plptex(x1 - 0.01 * (x1 - x0), r->value + 0.02 * (y1 - y0), 1, 0, 1.0, r->label);
-            plschr(0, text_scale);
-        }
     }
-    PLINT opt[64], tcol[64], lcol[64], lsty[64], scol[64], snum[64];
-    PLFLT lwid[64], sscl[64];
-    const char *text[64], *sym[64];
-    int nl = 0;
+    plschr(0, 0.75 * text_scale);
+    plcol0(COL_GREY);
+    for (int j = 0; j < L->n_labels; j++) {
+        L->label_box[j] = to_world(taken[j], lim);
+        const hs_plot_box *b = &L->label_box[j];
+        /* the reference point: the left end of the text, half its height up */
+        plptex(b->x0 + 0.02 * (b->x1 - b->x0), 0.5 * (b->y0 + b->y1), 1, 0, 0.0, p->refs[L->label_ref[j]].label);
+    }
+    plschr(0, text_scale);
     for (int i = 0; i < p->n_series; i++) {
         const hs_plot_series *s = &p->series[i];
         int c = COL_FIRST + (s->colour >= 0 ? s->colour : i % 8);
@@ -164,34 +412,28 @@ static void panel(const hs_plot_panel *p, double text_scale)
         if (s->style != HS_PLOT_POINTS) line_runs(s);
         pllsty(1);
         if (s->style != HS_PLOT_LINE) points(s, text_scale);
-        if (s->label && *s->label && nl < 64 && any_finite(s)) {
-            opt[nl] = (s->style != HS_PLOT_POINTS ? PL_LEGEND_LINE : 0) | (s->style != HS_PLOT_LINE ? PL_LEGEND_SYMBOL : 0);
-            tcol[nl] = COL_FG, lcol[nl] = c, scol[nl] = c;
-            lsty[nl] = s->dashed ? 2 : 1;
-            lwid[nl] = 2.0, sscl[nl] = 0.6, snum[nl] = 1;
-            text[nl] = s->label, sym[nl] = "●";
-            nl++;
-        }
     }
-    if (nl && p->legend != HS_LEGEND_NONE) {
-        PLINT pos = PL_POSITION_INSIDE | (p->legend == HS_LEGEND_TOP_RIGHT || p->legend == HS_LEGEND_TOP_LEFT
-                                              ? PL_POSITION_TOP
-                                              : PL_POSITION_BOTTOM) |
-                    (p->legend == HS_LEGEND_TOP_RIGHT || p->legend == HS_LEGEND_BOTTOM_RIGHT ? PL_POSITION_RIGHT
-                                                                                            : PL_POSITION_LEFT);
+    if (nl) {
         PLFLT w, h;
-        plschr(0, 0.85 * text_scale);
-        plwidth(1.0);
-        pllegend(&w, &h, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, pos, 0.02, 0.02, 0.08, COL_BG, COL_FG, 1,
-                 0, 0, nl, opt, 1.0, 0.8, 1.8, 0.0, tcol, text, NULL, NULL, NULL, NULL, lcol, lsty, lwid, scol, sscl,
-                 snum, sym);
-        plschr(0, text_scale);
+        legend_at(&e, nl, where, text_scale, &w, &h);
+        L->legend = where;
+        /* the box pllegend drew, from its own size */
+        if (where == HS_LEGEND_OUTSIDE) lbox = (nbox){1.02, 1.02 + w, 0.5 - 0.5 * h, 0.5 + 0.5 * h};
+        else {
+            hs_plot_legend pos[8];
+            nbox c[8];
+            int nc = legend_candidates(where, w, h, c, pos);
+            (void)nc;
+            lbox = c[0];
+        }
+        L->legend_box = to_world(lbox, lim);
     }
 }
 
-/* Draws all panels with device dev into file. */
+/* Draws all panels with device dev into file: a first pass measures what each panel's
+ * legend and labels take (sz), the second lays them out and draws (layout). */
 static hs_status draw(const char *dev, const char *file, const hs_plot_panel *p, int n, int w, int h, int cols,
-                      hs_error *err)
+                      sizes *sz, int measuring, hs_plot_layout *layout, hs_error *err)
 {
     volatile int started = 0;
     if (setjmp(pl_jump)) {
@@ -212,8 +454,10 @@ static hs_status draw(const char *dev, const char *file, const hs_plot_panel *p,
     for (int i = 0; i < 8; i++) plscol0(COL_FIRST + i, PALETTE[i][0], PALETTE[i][1], PALETTE[i][2]);
     plfont(1);
     /* text grows with the page, shrinks with the panels (PLplot scales by subpage too) */
-    double scale = 1.0 * w / (800.0 * cols) * (cols > 1 ? 1.3 : 1.0);
-    for (int k = 0; k < n; k++) panel(&p[k], fmax(0.6, fmin(2.5, scale)));
+    double scale = fmax(0.6, fmin(2.5, 1.0 * w / (800.0 * cols) * (cols > 1 ? 1.3 : 1.0)));
+    for (int k = 0; k < n; k++)
+        if (measuring) measure(&p[k], scale, &sz[k]);
+        else panel(&p[k], k, cols, rows, scale, &sz[k], &layout[k]);
     plend();
     plsexit(NULL);
     return HS_OK;
@@ -221,7 +465,7 @@ static hs_status draw(const char *dev, const char *file, const hs_plot_panel *p,
 
 /* Draws into a temporary file beside path, then renames it onto path. */
 static hs_status draw_file(const char *dev, const char *path, const hs_plot_panel *p, int n, int w, int h, int cols,
-                           hs_error *err)
+                           sizes *sz, hs_plot_layout *layout, hs_error *err)
 {
     size_t len = strlen(path);
     char *tmp = malloc(len + 16);
@@ -234,7 +478,8 @@ static hs_status draw_file(const char *dev, const char *path, const hs_plot_pane
         return st;
     }
     close(fd);
-    hs_status st = draw(dev, tmp, p, n, w, h, cols, err);
+    hs_status st = draw(dev, tmp, p, n, w, h, cols, sz, 1, layout, err);
+    if (!st) st = draw(dev, tmp, p, n, w, h, cols, sz, 0, layout, err);
     struct stat sb;
     if (!st && (stat(tmp, &sb) || sb.st_size == 0))
         st = hs_error_set(err, HS_EIO, "plot %s: PLplot wrote nothing (is plplot-driver-cairo installed?)", path);
@@ -257,7 +502,14 @@ hs_status hs_plot_write(const char *png_path, const hs_plot_panel *panels, int n
     if (o.height <= 0) o.height = 700;
     if (o.cols <= 0) o.cols = 1;
     hs_status st = check(panels, n_panels, err);
-    if (!st) st = draw_file("pngcairo", png_path, panels, n_panels, o.width, o.height, o.cols, err);
-    if (!st && o.svg_path) st = draw_file("svgcairo", o.svg_path, panels, n_panels, o.width, o.height, o.cols, err);
+    if (st) return st;
+    sizes *sz = calloc((size_t)n_panels, sizeof *sz);
+    hs_plot_layout *lay = o.layout ? o.layout : calloc((size_t)n_panels, sizeof *lay);
+    if (!sz || !lay) st = hs_error_set(err, HS_ENOMEM, "plot: out of memory");
+    if (!st) st = draw_file("pngcairo", png_path, panels, n_panels, o.width, o.height, o.cols, sz, lay, err);
+    if (!st && o.svg_path)
+        st = draw_file("svgcairo", o.svg_path, panels, n_panels, o.width, o.height, o.cols, sz, lay, err);
+    free(sz);
+    if (lay != o.layout) free(lay);
     return st;
 }
