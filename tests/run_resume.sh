@@ -6,22 +6,26 @@
 # pointed at the wall ends collided, one pointed away ends escaped; bad --resume input
 # exits 2; a continuation may change time.geometry, and its scene says so; a run from
 # before time.geometry and solver.method goes on implicit and direct.  Both hook
-# models, and the elastic one with adaptive steps and the GMRES solver (time.adaptive,
-# solver.method).  Usage: run_resume.sh HOOKSWIM
+# models, the elastic one with adaptive steps and the GMRES solver (time.adaptive,
+# solver.method), and with the third-order scheme and the start's ramp (time.scheme =
+# bdf3, time.ramp), stopped within the ramp.  Usage: run_resume.sh HOOKSWIM
 set -u
 exe=$1
 export OPENBLAS_NUM_THREADS=1
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 wall=(--set wall.enabled=1 --set mesh.nodes=300 --set initial.height=1.6 --set initial.angle=5)
 
-for model in rigid kirchhoff adaptive; do
+for model in rigid kirchhoff adaptive bdf3; do
     # stopped after about a fifth of the run: by rows written, not by seconds (a loaded
-    # machine may take its time to start)
+    # machine may take its time to start); bdf3 with the ramp, stopped within the ramp's
+    # 88 steps
     if [ $model = rigid ]; then dur=1.2; kill_rows=25; else dur=0.6; kill_rows=12; fi
-    hm=$model; [ $model = adaptive ] && hm=kirchhoff
+    [ $model = bdf3 ] && kill_rows=40
+    hm=$model; [ $model = adaptive ] || [ $model = bdf3 ] && hm=kirchhoff
     base=(--set hook.model=$hm --set time.duration=$dur "${wall[@]}")
     [ $hm = kirchhoff ] && base+=(--set initial.hook=steady)
     [ $model = adaptive ] && base+=(--set time.adaptive=1 --set time.rtol=1e-3 --set solver.method=gmres)
+    [ $model = bdf3 ] && base+=(--set time.scheme=bdf3 --set time.ramp=10)
     rm -rf rr_full_$model rr_term_$model rr_kill_$model
     "$exe" run "${base[@]}" --out rr_full_$model 2>/dev/null
     [ "$(field rr_full_$model/summary.json status)" = completed ] && ok "$model: uninterrupted run completed" ||
