@@ -1,6 +1,7 @@
 #version 330 core
 in vec3 v_world;
 in vec3 v_normal;
+in float v_alpha;
 uniform vec3 u_colour;    // sRGB
 uniform vec3 u_eye;       // world
 uniform vec3 u_key;       // towards the key light, unit
@@ -31,5 +32,5 @@ void main()
     float spec = key > 0.0 ? 0.45 * pow(max(dot(n, h), 0.0), u_shininess) : 0.0;
     float rim = 0.12 * pow(1.0 - max(dot(n, v), 0.0), 3.0);
     vec3 c = base * (amb + 0.95 * key + fill) + vec3(spec + rim);
-    o_colour = vec4(to_srgb(c), 1.0);
+    o_colour = vec4(to_srgb(c), v_alpha);
 }

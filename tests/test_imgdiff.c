@@ -49,6 +49,7 @@ int main(void)
     static test_scene s;
     test_scene_make(&s, 1.6, 0.3, 0.0);
     hs_render_opts o = hs_render_opts_default(W, H);
+    o.inset = 0; /* the close-up follows the hook: a moved body leaves it, and this test, unchanged */
     hs_error err = {0};
     if (hs_render_create(&o, &r, &err)) {
         hs_test(0, "renderer: %s", err.msg);

@@ -176,6 +176,7 @@ static int is_axis_t(const uint8_t *p) { return p[1] > p[0] + 70 && abs(p[1] - p
 static void axes(const test_scene *s)
 {
     hs_render_opts o = hs_render_opts_default(W, H);
+    o.inset = 0; /* the close-up's hook against the flagellum blends to purple at their edge */
     hs_render *r = NULL;
     hs_error err = {0};
     if (hs_render_create(&o, &r, &err)) {
@@ -218,6 +219,58 @@ static void axes(const test_scene *s)
     hs_render_free(r);
 }
 
+/* The close-up, the scale bar and the body's stripes: with the inset on, its frame (the
+ * text colour) runs along the top-right box's edges, and the pixels there differ from the
+ * frame drawn without it; the scale bar's ink lies in the bottom-left corner; the body
+ * shows its stripe colour. */
+static int is_ink(const uint8_t *p) { return p[0] < 40 && p[1] < 40 && p[2] < 50; }
+/* the stripes' hue (green over red 0.52; the body's 0.62, which its shading keeps) */
+static int is_mark(const uint8_t *p) { return p[0] > 60 && p[1] < 0.56 * p[0] && p[1] > 0.45 * p[0] && p[2] < 0.3 * p[0]; }
+
+static void features(const test_scene *s)
+{
+    uint8_t *on = malloc(4 * W * H), *off = malloc(4 * W * H), *plain = malloc(4 * W * H);
+    hs_error err = {0};
+    int ok = 1;
+    for (int k = 0; k < 3 && ok; k++) { /* k = 2: the stripes in the body's own colour */
+        hs_render_opts o = hs_render_opts_default(W, H);
+        o.inset = o.scale_bar = k == 0;
+        if (k == 2) memcpy(o.style.body_mark, o.style.body, sizeof o.style.body);
+        hs_render *r = NULL;
+        ok = !hs_render_create(&o, &r, &err) &&
+             !hs_render_draw(r, &s->frame, NULL, k == 0 ? on : k == 1 ? off : plain, &err);
+        hs_render_free(r);
+    }
+    hs_test(ok, "features: draws (%s)", ok ? "ok" : err.msg);
+    if (ok) {
+        /* the inset's box as render.c places it: 0.3 W wide, 0.75 of that high, H/40 + 2 from the
+         * top-right corner, framed by 2 px */
+        const int w = (int)lround(0.3 * W), h = (int)lround(0.75 * w), m = H / 40 + 2, x0 = W - w - m, y0 = m;
+        int edge = 0, edge_off = 0, n = 0;
+        for (int x = x0; x < x0 + w; x++, n++) {
+            edge += is_ink(on + 4 * ((y0 - 1) * W + x));
+            edge_off += is_ink(off + 4 * ((y0 - 1) * W + x));
+        }
+        hs_test(edge > 0.95 * n && edge_off < 0.05 * n, "the close-up's frame: %d of %d pixels on its top edge with "
+                "the inset, %d without", edge, n, edge_off);
+        long diff = 0;
+        for (int y = y0; y < y0 + h; y++)
+            for (int x = x0; x < x0 + w; x++) diff += memcmp(on + 4 * (y * W + x), off + 4 * (y * W + x), 3) != 0;
+        hs_test(diff > 0.5 * w * h, "the close-up shows a scene of its own: %ld of %d pixels differ", diff, w * h);
+        int bar = 0, bar_off = 0, mark = 0, mark0 = 0;
+        for (int y = H - H / 8; y < H; y++)
+            for (int x = 0; x < W / 4; x++) bar += is_ink(on + 4 * (y * W + x)), bar_off += is_ink(off + 4 * (y * W + x));
+        hs_test(bar > 30 && bar_off == 0, "the scale bar: %d ink pixels in the bottom-left corner (%d without)", bar,
+                bar_off);
+        for (int i = 0; i < W * H; i++) mark += is_mark(off + 4 * i), mark0 += is_mark(plain + 4 * i);
+        hs_test(mark > 2 * mark0 + 20, "the body's stripes: %d pixels of their colour (%d with stripes of the "
+                "body's colour)", mark, mark0);
+    }
+    free(on);
+    free(off);
+    free(plain);
+}
+
 int main(void)
 {
     /* llvmpipe raises FP exceptions internally: the renderer must mask them */
@@ -245,6 +298,7 @@ int main(void)
     broken_shader();
     cameras(&s);
     axes(&s);
+    features(&s);
     free(a);
     free(b);
     return hs_test_summary();

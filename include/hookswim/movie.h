@@ -73,6 +73,9 @@ typedef struct hs_movie_opts {
     int overlay;             /* the line of text: t, k^H, psi */
     int wall;                /* the run is above the wall z = 0: draw it, its shadow and h */
     int axes;                /* arrows along e^B and e^T from x^B */
+    int no_trail, no_inset, no_scale_bar; /* 1: an opaque path, no close-up, no scale bar
+                              * (render.h: on by default) */
+    double abar_um;          /* micrometres per abar for the scale bar; 0: abar only */
     double drop_every;       /* > 0 (with wall): vertical drop-lines from the path to the
                               * wall at t = 0, drop_every, 2 drop_every, ... (tau-bar) */
     const hs_render_style *style; /* colours; NULL: the renderer's (hs_render_opts_default) */

@@ -7,7 +7,10 @@
  * plane with an analytically anti-aliased grid (no moiré at grazing angles), the
  * swimmer's shadow on the wall (planar projection from the key light), vertical
  * drop-lines from given points to the wall, arrows along e^B and e^T, Blinn-Phong
- * lighting with a key and a fill light, and an overlay line of text (FreeType).
+ * lighting with a key and a fill light, and an overlay line of text (FreeType) with its
+ * units.  The body carries two stripes along it, so that its turn shows; a close-up of
+ * the junction (opts.inset), a scale bar (opts.scale_bar) and a fading path (opts.trail)
+ * are on by default.
  * OpenGL 3.3 core into a 4x multisampled framebuffer object resolved with
  * glBlitFramebuffer.  World units are abar; the wall is the plane z = 0, fluid z > 0.
  *
@@ -50,6 +53,7 @@ typedef struct hs_render_frame {
     double hook_stiffness; /* k^H */
     double psi;            /* rad: the angle psi of the paper */
     double height;         /* h, abar: height above the wall */
+    double abar_um;        /* micrometres per abar, for the scale bar; 0: abar only */
 } hs_render_frame;
 
 typedef enum hs_camera_mode {
@@ -72,6 +76,7 @@ typedef struct hs_camera {
 /* Colours are sRGB, components 0..1. */
 typedef struct hs_render_style {
     float background[3], body[3], flagellum[3], hook[3], path[3], drop[3], wall[3], grid[3], text[3];
+    float body_mark[3];   /* the two stripes along the body that show it turning about its axis */
     float axis_body[3], axis_tail[3]; /* the arrows e^B and e^T */
     double grid_spacing;  /* abar between minor grid lines (major: every 5th); 0: 1 */
     double path_radius;   /* abar; 0: 0.04 (drop-lines: half of it) */
@@ -86,12 +91,19 @@ typedef struct hs_render_opts {
     const char *font;       /* TrueType file; NULL: DejaVuSans; "": no overlay */
     int font_px;            /* text height in pixels; 0: height / 28 */
     int tube_sides;         /* facets round the flagellum and hook (half round the path); 0: 16 */
+    int inset;              /* 1: a close-up of the body-hook junction in the top-right corner, framed
+                             * and labelled with its magnification (the hook is ~1 % of the frame) */
+    int scale_bar;          /* 1: a scale bar at the bottom left (in the close-up too), its length in
+                             * abar (and um with frame.abar_um) at the camera's target, and the grid's
+                             * spacing above a wall */
+    int trail;              /* 1: the path fades from x^B back (opacity 0.75 to 0.15 by length),
+                             * translucent, so that it does not read as part of the swimmer; 0: opaque */
     hs_render_style style;
     hs_camera camera;
 } hs_render_opts;
 
 /* Defaults: 4x MSAA, auto back end, follow camera from azimuth -65, elevation 22
- * degrees, the house colours. */
+ * degrees, the house colours, the close-up, the scale bar and the fading path. */
 hs_render_opts hs_render_opts_default(int width, int height);
 
 typedef struct hs_render hs_render;

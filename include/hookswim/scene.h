@@ -76,6 +76,8 @@ typedef struct hs_scene {
         int path;              /* 0/1: draw the path of x^B */
         int overlay;           /* 0/1: the line of text (t, k^H, psi) */
         int axes;              /* 0/1: arrows along e^B and e^T */
+        int trail, inset, scale_bar; /* 0/1: the fading path, the close-up, the scale bar */
+        double abar_um;        /* micrometres per abar (scale bar); 0: unknown */
         double drop_every;     /* tau-bar between drop-lines to the wall; 0: none */
         /* sRGB colours, components 0..1; the defaults are the renderer's */
         double color_background[3], color_body[3], color_flagellum[3], color_hook[3];

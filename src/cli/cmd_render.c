@@ -51,6 +51,10 @@ void hs_cli_movie_opts(const hs_scene *sc, hs_movie_opts *mo, hs_render_style *s
     mo->gl = (hs_gl_backend)sc->render.gl;
     mo->path = sc->render.path;
     mo->overlay = sc->render.overlay;
+    mo->no_trail = !sc->render.trail;
+    mo->no_inset = !sc->render.inset;
+    mo->no_scale_bar = !sc->render.scale_bar;
+    mo->abar_um = sc->render.abar_um;
     mo->wall = sc->wall.enabled;
 }
 

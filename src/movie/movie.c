@@ -295,6 +295,9 @@ hs_status hs_movie_create(const hs_movie_opts *o, const hs_dynamics *d, hs_movie
     if (o->samples > 0) ro.samples = o->samples;
     ro.gl = o->gl;
     if (!o->overlay) ro.font = ""; /* no overlay */
+    ro.trail = !o->no_trail;
+    ro.inset = !o->no_inset;
+    ro.scale_bar = !o->no_scale_bar;
     ro.camera.mode = o->camera == HS_CAMERA_FIXED ? HS_CAMERA_FOLLOW : o->camera;
     if (o->camera == HS_CAMERA_ORBIT && m->o.time_per_second > 0)
         ro.camera.orbit_rate = ORBIT_DEG_PER_SECOND / m->o.time_per_second;
@@ -471,6 +474,7 @@ static hs_status draw(hs_movie *m, const hs_movie_sample *s, hs_error *err)
     f.hook_stiffness = m->s->p.hook_model == HS_HOOK_RIGID ? NAN : hs_dynamics_hook_stiffness(m->d);
     f.psi = pose.psi;
     f.height = m->o.wall ? s->x[2] : NAN; /* NAN: unbounded fluid */
+    f.abar_um = m->o.abar_um;
     if (!m->cam_fixed) {
         /* the first frame sets the distance (no zoom pumping as the flagellum turns), and
          * for the fixed camera the whole view */

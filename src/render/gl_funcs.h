@@ -9,6 +9,8 @@
     X(PFNGLGETERRORPROC, GetError)                                                        \
     X(PFNGLGETINTEGERVPROC, GetIntegerv)                                                  \
     X(PFNGLVIEWPORTPROC, Viewport)                                                        \
+    X(PFNGLSCISSORPROC, Scissor)                                                          \
+    X(PFNGLCOLORMASKPROC, ColorMask)                                                      \
     X(PFNGLCLEARCOLORPROC, ClearColor)                                                    \
     X(PFNGLCLEARSTENCILPROC, ClearStencil)                                                \
     X(PFNGLCLEARPROC, Clear)                                                              \

@@ -14,6 +14,8 @@
 #include <string.h>
 #include <time.h>
 
+enum { VERT_FLOATS = 7 };
+
 typedef struct range {
     size_t first, count; /* indices */
 } range;
@@ -32,7 +34,7 @@ struct hs_render {
         GLint view_proj, wall, grid, background, centre, fade, spacing, key;
     } uw;
     GLuint vao, vbo, ibo, wall_vao, wall_vbo;
-    float *vert; /* 6 floats a vertex: position, normal (world) */
+    float *vert; /* VERT_FLOATS a vertex: position, normal (world), opacity */
     size_t n_vert, cap_vert;
     GLuint *idx;
     size_t n_idx, cap_idx;
@@ -61,9 +63,13 @@ hs_render_opts hs_render_opts_default(int width, int height)
     o.samples = 4;
     o.gl = HS_GL_AUTO;
     o.tube_sides = 16;
+    o.inset = 1;
+    o.scale_bar = 1;
+    o.trail = 1;
     hs_render_style s = {
         .background = {0.72f, 0.78f, 0.85f},
         .body = {0.90f, 0.56f, 0.26f},
+        .body_mark = {0.58f, 0.30f, 0.12f},
         .flagellum = {0.16f, 0.42f, 0.82f},
         .hook = {0.82f, 0.18f, 0.30f},
         .path = {0.20f, 0.58f, 0.32f},
@@ -146,8 +152,7 @@ void hs_render_camera_resolve(const hs_camera *c, const hs_render_frame *f, doub
 }
 
 /* Column-major view-projection matrix (GL convention) and the eye. */
-static void view_proj(const hs_render *r, const hs_render_frame *f, const hs_camera *c, double m[16],
-                      double eye[3])
+static void view_proj_aspect(const hs_render_frame *f, const hs_camera *c, double asp, double m[16], double eye[3])
 {
     double target[3], up[3];
     hs_render_camera_resolve(c, f, eye, target, up);
@@ -160,7 +165,7 @@ static void view_proj(const hs_render *r, const hs_render_frame *f, const hs_cam
     double V[16] = {s[0], u[0], -fw[0], 0, s[1], u[1], -fw[1], 0, s[2], u[2], -fw[2], 0,
                     -hs_v3_dot(s, eye), -hs_v3_dot(u, eye), hs_v3_dot(fw, eye), 1};
     double n = fmax(0.01 * d, 1e-3), fa = 60 * d + 100;
-    double t = 1 / tan(0.5 * fov_of(c) * M_PI / 180), asp = (double)r->o.width / r->o.height;
+    double t = 1 / tan(0.5 * fov_of(c) * M_PI / 180);
     double P[16] = {t / asp, 0, 0, 0, 0, t, 0, 0, 0, 0, (fa + n) / (n - fa), -1, 0, 0,
                     2 * fa * n / (n - fa), 0};
     for (int i = 0; i < 4; i++)
@@ -169,6 +174,12 @@ static void view_proj(const hs_render *r, const hs_render_frame *f, const hs_cam
             for (int k = 0; k < 4; k++) acc += P[4 * k + i] * V[4 * j + k];
             m[4 * j + i] = acc;
         }
+}
+
+static void view_proj(const hs_render *r, const hs_render_frame *f, const hs_camera *c, double m[16],
+                      double eye[3])
+{
+    view_proj_aspect(f, c, (double)r->o.width / r->o.height, m, eye);
 }
 
 int hs_render_project(const hs_render *r, const hs_render_frame *f, const hs_camera *cam,
@@ -189,7 +200,7 @@ static int reserve(hs_render *r, size_t nv, size_t ni)
 {
     if (r->n_vert + nv > r->cap_vert) {
         size_t cap = 2 * (r->n_vert + nv);
-        float *v = realloc(r->vert, cap * 6 * sizeof *v);
+        float *v = realloc(r->vert, cap * VERT_FLOATS * sizeof *v);
         if (!v) return -1;
         r->vert = v;
         r->cap_vert = cap;
@@ -204,13 +215,14 @@ static int reserve(hs_render *r, size_t nv, size_t ni)
     return 0;
 }
 
-static void vertex(hs_render *r, const double p[3], const double n[3])
+static void vertex(hs_render *r, const double p[3], const double n[3], float alpha)
 {
-    float *v = r->vert + 6 * r->n_vert++;
+    float *v = r->vert + VERT_FLOATS * r->n_vert++;
     for (int k = 0; k < 3; k++) {
         v[k] = (float)p[k];
         v[3 + k] = (float)n[k];
     }
+    v[6] = alpha;
 }
 
 /* Joins the ring of `sides` vertices starting at a to the one starting at b. */
@@ -228,7 +240,7 @@ static void join(hs_render *r, size_t a, size_t b, int sides)
 /* Ring about centre c in the plane (n, b): points c + rho u, u = cos(phi) n + sin(phi) b,
  * normals nr u + nt t. */
 static void ring(hs_render *r, const double c[3], const double t[3], const double n[3],
-                 const double b[3], double rho, double nr, double nt, int sides)
+                 const double b[3], double rho, double nr, double nt, int sides, float alpha)
 {
     for (int k = 0; k < sides; k++) {
         double ph = 2 * M_PI * k / sides, u[3], p[3], nn[3];
@@ -237,13 +249,15 @@ static void ring(hs_render *r, const double c[3], const double t[3], const doubl
             p[j] = c[j] + rho * u[j];
             nn[j] = nr * u[j] + nt * t[j];
         }
-        vertex(r, p, nn);
+        vertex(r, p, nn, alpha);
     }
 }
 
 /* A tube of `radius` along the polyline pts[n] with hemispherical end caps; frames
- * transported along it (projection of the previous normal), so it does not twist. */
-static int add_tube(hs_render *r, const double *pts, int n, double radius, int sides, range *out)
+ * transported along it (projection of the previous normal), so it does not twist.
+ * alpha[n]: the opacity at each point (NULL: opaque). */
+static int add_tube_faded(hs_render *r, const double *pts, const float *alpha, int n, double radius, int sides,
+                          range *out)
 {
     out->first = r->n_idx;
     out->count = 0;
@@ -254,8 +268,10 @@ static int add_tube(hs_render *r, const double *pts, int n, double radius, int s
     size_t prev = 0;
     int have_prev = 0, kept = 0;
     const double *last = NULL;
+    float a = alpha ? alpha[0] : 1.0f;
     for (int i = 0; i < n; i++) {
         const double *p = pts + 3 * i;
+        a = alpha ? alpha[i] : 1.0f;
         if (last && hs_v3_dist(p, last) < 1e-9 * radius) continue; /* repeated point */
         /* tangent: the mean of the neighbouring segments' directions */
         double d1[3] = {0, 0, 0}, d2[3] = {0, 0, 0};
@@ -286,13 +302,13 @@ static int add_tube(hs_render *r, const double *pts, int n, double radius, int s
                 hs_v3_copy(c, p);
                 hs_v3_axpy(c, radius * sin(th), t);
                 size_t here = r->n_vert;
-                ring(r, c, t, nv, bv, radius * cos(th), cos(th), sin(th), sides);
+                ring(r, c, t, nv, bv, radius * cos(th), cos(th), sin(th), sides, a);
                 if (k > 0) join(r, prev, here, sides);
                 prev = here;
             }
         }
         size_t here = r->n_vert;
-        ring(r, p, t, nv, bv, radius, 1, 0, sides);
+        ring(r, p, t, nv, bv, radius, 1, 0, sides, a);
         join(r, prev, here, sides);
         prev = here;
         have_prev = 1;
@@ -308,12 +324,17 @@ static int add_tube(hs_render *r, const double *pts, int n, double radius, int s
         hs_v3_copy(c, last);
         hs_v3_axpy(c, radius * sin(th), t);
         size_t here = r->n_vert;
-        ring(r, c, t, nv, bv, radius * cos(th), cos(th), sin(th), sides);
+        ring(r, c, t, nv, bv, radius * cos(th), cos(th), sin(th), sides, a);
         join(r, prev, here, sides);
         prev = here;
     }
     out->count = r->n_idx - out->first;
     return 0;
+}
+
+static int add_tube(hs_render *r, const double *pts, int n, double radius, int sides, range *out)
+{
+    return add_tube_faded(r, pts, NULL, n, radius, sides, out);
 }
 
 /* The spheroid: rings of latitude about its axis (column 0 of R). */
@@ -340,29 +361,34 @@ static int add_arrow(hs_render *r, const double p[3], const double e[3], double 
     hs_v3_cross(bv, t, nv);
     double s = sqrt(head * head + R * R);
     size_t a = r->n_vert;
-    ring(r, base, t, nv, bv, 0, 0, -1, sides); /* the base disc, facing back */
+    ring(r, base, t, nv, bv, 0, 0, -1, sides, 1); /* the base disc, facing back */
     size_t b = r->n_vert;
-    ring(r, base, t, nv, bv, R, 0, -1, sides);
+    ring(r, base, t, nv, bv, R, 0, -1, sides, 1);
     join(r, a, b, sides);
     a = r->n_vert;
-    ring(r, base, t, nv, bv, R, head / s, R / s, sides); /* the cone's side */
+    ring(r, base, t, nv, bv, R, head / s, R / s, sides, 1); /* the cone's side */
     b = r->n_vert;
-    ring(r, tip, t, nv, bv, 0, head / s, R / s, sides);
+    ring(r, tip, t, nv, bv, 0, head / s, R / s, sides, 1);
     join(r, a, b, sides);
     out->count = r->n_idx - out->first;
     return 0;
 }
 
-static int add_body(hs_render *r, const hs_render_frame *f, range *out)
+/* Whether the body's meridian segment j (of M) is in one of its two stripes: 6 and 2
+ * segments wide on opposite sides, so that the body's turn about its axis shows, and
+ * which way. */
+static int body_stripe(int j, int M) { return j < M / 8 || (j >= M / 2 && j < M / 2 + M / 24); }
+
+/* The spheroid: rings of latitude about its axis (column 0 of R); the triangles of the
+ * two stripes along it in *mark, the rest in *out. */
+static int add_body(hs_render *r, const hs_render_frame *f, range *out, range *mark)
 {
     const int S = 32, M = 48;
-    out->first = r->n_idx;
     if (reserve(r, (size_t)(S + 1) * M, (size_t)S * M * 6)) return -1;
     double a = f->body_a, b = f->body_b;
-    size_t prev = 0;
+    const size_t v0 = r->n_vert;
     for (int k = 0; k <= S; k++) {
         double th = M_PI * k / S;
-        size_t here = r->n_vert;
         for (int j = 0; j < M; j++) {
             double ph = 2 * M_PI * j / M;
             double pl[3] = {a * cos(th), b * sin(th) * cos(ph), b * sin(th) * sin(ph)};
@@ -372,12 +398,23 @@ static int add_body(hs_render *r, const hs_render_frame *f, range *out)
             hs_v3_add(p, p, f->body_centre);
             hs_m3_apply(n, f->body_R, nl);
             hs_v3_normalize(n);
-            vertex(r, p, n);
+            vertex(r, p, n, 1);
         }
-        if (k > 0) join(r, prev, here, M);
-        prev = here;
     }
-    out->count = r->n_idx - out->first;
+    range *ranges[2] = {out, mark};
+    for (int m = 0; m < 2; m++) {
+        ranges[m]->first = r->n_idx;
+        for (int k = 1; k <= S; k++)
+            for (int j = 0; j < M; j++) {
+                if (body_stripe(j, M) != m) continue;
+                GLuint a0 = (GLuint)(v0 + (size_t)(k - 1) * M + j), a1 = (GLuint)(v0 + (size_t)(k - 1) * M + (j + 1) % M);
+                GLuint b0 = (GLuint)(v0 + (size_t)k * M + j), b1 = (GLuint)(v0 + (size_t)k * M + (j + 1) % M);
+                GLuint *q = r->idx + r->n_idx;
+                q[0] = a0, q[1] = a1, q[2] = b1, q[3] = a0, q[4] = b1, q[5] = b0;
+                r->n_idx += 6;
+            }
+        ranges[m]->count = r->n_idx - ranges[m]->first;
+    }
     return 0;
 }
 
@@ -547,11 +584,13 @@ static hs_status framebuffers(hs_render *r, hs_error *err)
 
 static void attribs(hs_render *r)
 {
-    r->gl.VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), (const void *)0);
+    const GLsizei stride = VERT_FLOATS * sizeof(float);
+    r->gl.VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride, (const void *)0);
     r->gl.EnableVertexAttribArray(0);
-    r->gl.VertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float),
-                              (const void *)(3 * sizeof(float)));
+    r->gl.VertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride, (const void *)(3 * sizeof(float)));
     r->gl.EnableVertexAttribArray(1);
+    r->gl.VertexAttribPointer(2, 1, GL_FLOAT, GL_FALSE, stride, (const void *)(6 * sizeof(float)));
+    r->gl.EnableVertexAttribArray(2);
 }
 
 static hs_status create_gl(hs_render *r, hs_error *err)
@@ -707,15 +746,183 @@ static void overlay(hs_render *r, const hs_render_frame *f, uint8_t *rgba)
     if (isfinite(f->hook_stiffness) && n < sizeof line)
         n += (size_t)snprintf(line + n, sizeof line - n, "k\xe1\xb4\xb4 = %.3g   ", f->hook_stiffness);
     if (isfinite(f->psi) && n < sizeof line)
-        n += (size_t)snprintf(line + n, sizeof line - n, "\xcf\x88 = %.3f   ", f->psi);
+        n += (size_t)snprintf(line + n, sizeof line - n, "\xcf\x88 = %.3f rad   ", f->psi);
     if (isfinite(f->height) && n < sizeof line)
-        n += (size_t)snprintf(line + n, sizeof line - n, "h = %.2f", f->height);
+        n += (size_t)snprintf(line + n, sizeof line - n, "h = %.2f \xc4\x81", f->height);
     if (!line[0]) return;
     const float *c = r->o.style.text;
     uint8_t rgb[3] = {(uint8_t)lroundf(255 * c[0]), (uint8_t)lroundf(255 * c[1]), (uint8_t)lroundf(255 * c[2])};
     int lh = hs_text_line_height(r->text);
     hs_text_draw(r->text, rgba, r->o.width, r->o.height, lh / 2, lh, line, rgb);
 }
+
+/* What one frame draws, built once and drawn in each view. */
+typedef struct parts {
+    range body, mark, flag, hook, path, drops, eb, et;
+} parts;
+
+/* The wall, the swimmer's shadow on it, the swimmer and (with_path) the translucent path,
+ * into the bound framebuffer's viewport as seen from eye (view-projection vp; tgt and d:
+ * where the camera looks and how far away). */
+static void draw_view(hs_render *r, const hs_render_frame *f, const parts *P, const GLfloat vp[16],
+                      const double eye[3], const double tgt[3], double d, const double key[3], const double fill[3],
+                      int with_path)
+{
+    hs_gl *g = &r->gl;
+    const hs_render_style *s = &r->o.style;
+    g->Enable(GL_DEPTH_TEST);
+    g->DepthFunc(GL_LESS);
+    g->DepthMask(GL_TRUE);
+    g->Disable(GL_CULL_FACE);
+    if (f->wall) {
+        double L = fmax(8 * d, 40), cx = tgt[0], cy = tgt[1];
+        float q[4][VERT_FLOATS] = {{(float)(cx - L), (float)(cy - L), 0, 0, 0, 1, 1},
+                                   {(float)(cx + L), (float)(cy - L), 0, 0, 0, 1, 1},
+                                   {(float)(cx - L), (float)(cy + L), 0, 0, 0, 1, 1},
+                                   {(float)(cx + L), (float)(cy + L), 0, 0, 0, 1, 1}};
+        g->UseProgram(r->prog_wall);
+        g->UniformMatrix4fv(r->uw.view_proj, 1, GL_FALSE, vp);
+        set_linear(r, r->uw.wall, s->wall);
+        set_linear(r, r->uw.grid, s->grid);
+        set_linear(r, r->uw.background, s->background);
+        set3(r, r->uw.centre, tgt);
+        g->Uniform2f(r->uw.fade, (GLfloat)(1.5 * d), (GLfloat)(4.5 * d));
+        g->Uniform1f(r->uw.spacing, (GLfloat)s->grid_spacing);
+        set3(r, r->uw.key, key);
+        g->BindVertexArray(r->wall_vao);
+        g->BindBuffer(GL_ARRAY_BUFFER, r->wall_vbo);
+        g->BufferData(GL_ARRAY_BUFFER, sizeof q, q, GL_STREAM_DRAW);
+        g->DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+
+        /* shadow: the swimmer flattened onto the wall along the key light, blended once
+         * per pixel (stencil) so overlapping parts do not darken twice; nothing but the
+         * wall is drawn yet, so it needs no depth test */
+        g->UseProgram(r->prog_scene);
+        g->UniformMatrix4fv(r->us.view_proj, 1, GL_FALSE, vp);
+        set3(r, r->us.key, key);
+        g->Uniform1i(r->us.shadow, 1);
+        g->Uniform1f(r->us.lift, 0.0f);
+        g->Uniform1f(r->us.shadow_alpha, (GLfloat)s->shadow_alpha);
+        g->Disable(GL_DEPTH_TEST);
+        g->Enable(GL_STENCIL_TEST);
+        g->StencilFunc(GL_EQUAL, 0, 0xFF);
+        g->StencilOp(GL_KEEP, GL_KEEP, GL_INCR);
+        g->Enable(GL_BLEND);
+        g->BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+        g->BindVertexArray(r->vao);
+        draw_range(r, &P->body);
+        draw_range(r, &P->mark);
+        draw_range(r, &P->flag);
+        draw_range(r, &P->hook);
+        g->Disable(GL_BLEND);
+        g->Disable(GL_STENCIL_TEST);
+        g->Enable(GL_DEPTH_TEST);
+    }
+
+    g->UseProgram(r->prog_scene);
+    g->UniformMatrix4fv(r->us.view_proj, 1, GL_FALSE, vp);
+    set3(r, r->us.key, key);
+    set3(r, r->us.fill, fill);
+    set3(r, r->us.eye, eye);
+    g->Uniform1i(r->us.shadow, 0);
+    g->BindVertexArray(r->vao);
+    const struct {
+        const range *q;
+        const float *colour;
+        float shininess;
+    } opaque[7] = {{&P->body, s->body, 24},     {&P->mark, s->body_mark, 24}, {&P->flag, s->flagellum, 64},
+                   {&P->hook, s->hook, 48},     {&P->drops, s->drop, 16},     {&P->eb, s->axis_body, 32},
+                   {&P->et, s->axis_tail, 32}};
+    for (int i = 0; i < 7; i++) {
+        set3f(r, r->us.colour, opaque[i].colour);
+        g->Uniform1f(r->us.shininess, opaque[i].shininess);
+        draw_range(r, opaque[i].q);
+    }
+    /* the path, translucent where it fades (opts.trail): its depth first, then its colour
+     * blended where it is the nearest surface, so that each pixel blends once */
+    set3f(r, r->us.colour, s->path);
+    g->Uniform1f(r->us.shininess, 16);
+    if (with_path && r->o.trail) {
+        g->ColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+        draw_range(r, &P->path);
+        g->ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+        g->DepthFunc(GL_LEQUAL);
+        g->DepthMask(GL_FALSE);
+        g->Enable(GL_BLEND);
+        g->BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+        draw_range(r, &P->path);
+        g->Disable(GL_BLEND);
+        g->DepthMask(GL_TRUE);
+        g->DepthFunc(GL_LESS);
+    } else if (with_path) {
+        draw_range(r, &P->path);
+    }
+    g->BindVertexArray(0);
+}
+
+/* The close-up of the junction (opts.inset): its rectangle (pixels, x right and y up from
+ * the bottom-left corner, as GL's viewport) and its camera, looking the main camera's way
+ * at the middle of the hook from close by; 0 when the frame has no hook nor flagellum. */
+static int inset_view(const hs_render *r, const hs_render_frame *f, const hs_camera *cam, int box[4],
+                      hs_camera *in)
+{
+    const double *c = f->n_hook > 0 ? f->hook + 3 * (f->n_hook / 2) : f->n_flag > 0 ? f->flag : NULL;
+    if (!r->o.inset || !c) return 0;
+    double L = 0;
+    for (int i = 1; i < f->n_hook; i++) L += hs_v3_dist(f->hook + 3 * i, f->hook + 3 * (i - 1));
+    double eye[3], tgt[3], up[3], dir[3];
+    hs_render_camera_resolve(cam, f, eye, tgt, up);
+    hs_v3_sub(dir, eye, tgt);
+    if (hs_v3_normalize(dir) < 1e-12) return 0;
+    const int w = (int)lround(0.3 * r->o.width), h = (int)lround(0.75 * w), m = r->o.height / 40 + 2;
+    if (w < 32 || h + 2 * m > r->o.height) return 0;
+    box[0] = r->o.width - w - m, box[1] = r->o.height - h - m, box[2] = w, box[3] = h;
+    /* the region shown: the hook and as much of the body's pole and the flagellum's start */
+    const double R = fmax(2.5 * L, 0.6 * f->body_b);
+    memset(in, 0, sizeof *in);
+    in->mode = HS_CAMERA_FIXED;
+    in->fov = fov_of(cam);
+    const double d = R / tan(0.5 * fov_of(cam) * M_PI / 180);
+    hs_v3_copy(in->target, c);
+    hs_v3_copy(in->eye, c);
+    hs_v3_axpy(in->eye, d, dir);
+    hs_v3_copy(in->up, up);
+    return 1;
+}
+
+static void fill_rect(uint8_t *rgba, int W, int H, int x, int y, int w, int h, const uint8_t rgb[3])
+{
+    for (int j = y > 0 ? y : 0; j < y + h && j < H; j++)
+        for (int i = x > 0 ? x : 0; i < x + w && i < W; i++) memcpy(rgba + 4 * ((size_t)j * W + i), rgb, 3);
+}
+
+/* A scale bar (opts.scale_bar) with its left end at pixel (x, y) (y down from the top):
+ * the longest of 0.1, 0.2, 0.5, 1, 2, 5, ... abar that fits in max_px at ppa pixels per
+ * abar, labelled with its length (and in um when abar_um > 0) and `extra`. */
+static void scale_bar(hs_render *r, uint8_t *rgba, int x, int y, double ppa, int max_px, double abar_um,
+                      const char *extra, const uint8_t rgb[3])
+{
+    if (!r->text || !(ppa > 0)) return;
+    double L = 0;
+    for (double dec = 0.1; dec <= 1000; dec *= 10)
+        for (int k = 0; k < 3; k++) {
+            const double v = dec * (k == 0 ? 1 : k == 1 ? 2 : 5);
+            if (v * ppa <= max_px) L = v;
+        }
+    if (!(L > 0)) return;
+    const int len = (int)lround(L * ppa), th = r->o.height >= 360 ? 3 : 2, tick = 3 * th;
+    fill_rect(rgba, r->o.width, r->o.height, x, y - th, len, th, rgb);
+    fill_rect(rgba, r->o.width, r->o.height, x, y - tick, th, tick, rgb);
+    fill_rect(rgba, r->o.width, r->o.height, x + len - th, y - tick, th, tick, rgb);
+    char label[128];
+    int n = snprintf(label, sizeof label, "%g \xc4\x81", L);
+    if (abar_um > 0 && n < (int)sizeof label) n += snprintf(label + n, sizeof label - n, " = %.3g \xc2\xb5m", L * abar_um);
+    if (extra && n < (int)sizeof label) snprintf(label + n, sizeof label - n, "%s", extra);
+    hs_text_draw(r->text, rgba, r->o.width, r->o.height, x + len + tick, y, label, rgb);
+}
+
+/* Pixels per abar at distance d in a view h pixels high. */
+static double pixels_per_abar(double h, double d, double fov) { return 0.5 * h / (d * tan(0.5 * fov * M_PI / 180)); }
 
 hs_status hs_render_draw(hs_render *r, const hs_render_frame *f, const hs_camera *cam, uint8_t *rgba,
                          hs_error *err)
@@ -747,22 +954,39 @@ hs_status hs_render_draw(hs_render *r, const hs_render_frame *f, const hs_camera
     /* geometry */
     double t0 = now();
     r->n_vert = r->n_idx = 0;
-    range body, flag, hook, path, drops = {r->n_idx, 0}, eb, et;
+    parts P;
+    memset(&P, 0, sizeof P);
     int sides = r->o.tube_sides, thin = sides / 2 > 6 ? sides / 2 : 6;
-    int bad = add_body(r, f, &body) || add_tube(r, f->flag, f->n_flag, f->flag_radius, sides, &flag) ||
-              add_tube(r, f->hook, f->n_hook, f->hook_radius, sides, &hook) ||
-              add_tube(r, f->path, f->n_path, s->path_radius, thin, &path);
-    drops.first = r->n_idx;
+    /* the path's opacity: 0.15 at its start to 0.75 at x^B, by length (opts.trail) */
+    float *alpha = NULL;
+    if (r->o.trail && f->n_path > 1) {
+        if (!(alpha = malloc(sizeof *alpha * (size_t)f->n_path))) {
+            st = hs_error_set(err, HS_ENOMEM, "render: out of memory");
+            goto end;
+        }
+        double total = 0;
+        for (int i = 1; i < f->n_path; i++) total += hs_v3_dist(f->path + 3 * i, f->path + 3 * (i - 1));
+        double run = 0;
+        for (int i = 0; i < f->n_path; i++) {
+            if (i > 0) run += hs_v3_dist(f->path + 3 * i, f->path + 3 * (i - 1));
+            alpha[i] = (float)(0.15 + 0.6 * (total > 0 ? run / total : 1));
+        }
+    }
+    int bad = add_body(r, f, &P.body, &P.mark) || add_tube(r, f->flag, f->n_flag, f->flag_radius, sides, &P.flag) ||
+              add_tube(r, f->hook, f->n_hook, f->hook_radius, sides, &P.hook) ||
+              add_tube_faded(r, f->path, alpha, f->n_path, s->path_radius, thin, &P.path);
+    free(alpha);
+    P.drops.first = r->n_idx;
     for (int i = 0; i < f->n_drops && !bad; i++) {
         const double *p = f->drops + 3 * i;
         double seg[6] = {p[0], p[1], p[2], p[0], p[1], 0}, r2 = 0.5 * s->path_radius;
         range q;
         if (p[2] > 2 * r2) bad = add_tube(r, seg, 2, r2, thin, &q);
     }
-    drops.count = r->n_idx - drops.first;
+    P.drops.count = r->n_idx - P.drops.first;
     double ar = 1.25 * s->path_radius;
-    bad = bad || add_arrow(r, f->axes_origin, f->axis_body, f->axis_length, ar, thin, &eb) ||
-          add_arrow(r, f->axes_origin, f->axis_tail, f->axis_length, ar, thin, &et);
+    bad = bad || add_arrow(r, f->axes_origin, f->axis_body, f->axis_length, ar, thin, &P.eb) ||
+          add_arrow(r, f->axes_origin, f->axis_tail, f->axis_length, ar, thin, &P.et);
     if (bad) {
         st = hs_error_set(err, HS_ENOMEM, "render: out of memory");
         goto end;
@@ -770,7 +994,7 @@ hs_status hs_render_draw(hs_render *r, const hs_render_frame *f, const hs_camera
     double t1 = now();
     g->BindVertexArray(r->vao);
     g->BindBuffer(GL_ARRAY_BUFFER, r->vbo); /* not part of the VAO's state */
-    g->BufferData(GL_ARRAY_BUFFER, (GLsizeiptr)(r->n_vert * 6 * sizeof(float)), r->vert, GL_STREAM_DRAW);
+    g->BufferData(GL_ARRAY_BUFFER, (GLsizeiptr)(r->n_vert * VERT_FLOATS * sizeof(float)), r->vert, GL_STREAM_DRAW);
     g->BufferData(GL_ELEMENT_ARRAY_BUFFER, (GLsizeiptr)(r->n_idx * sizeof(GLuint)), r->idx, GL_STREAM_DRAW);
 
     g->BindFramebuffer(GL_FRAMEBUFFER, r->fbo_ms);
@@ -780,75 +1004,32 @@ hs_status hs_render_draw(hs_render *r, const hs_render_frame *f, const hs_camera
     g->StencilMask(0xFF);
     g->DepthMask(GL_TRUE);
     g->Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
-    g->Enable(GL_DEPTH_TEST);
-    g->DepthFunc(GL_LESS);
-    g->Disable(GL_CULL_FACE);
+    double tgt[3], up[3], e2[3];
+    hs_render_camera_resolve(cam, f, e2, tgt, up);
+    const double d_main = hs_v3_dist(e2, tgt);
+    draw_view(r, f, &P, vp, eye, tgt, d_main, key, fill, 1);
 
-    if (f->wall) {
-        double tgt[3], up[3], e2[3];
-        hs_render_camera_resolve(cam, f, e2, tgt, up);
-        double d = hs_v3_dist(e2, tgt);
-        double L = fmax(8 * d, 40), cx = tgt[0], cy = tgt[1];
-        float q[4][6] = {{(float)(cx - L), (float)(cy - L), 0, 0, 0, 1}, {(float)(cx + L), (float)(cy - L), 0, 0, 0, 1},
-                         {(float)(cx - L), (float)(cy + L), 0, 0, 0, 1}, {(float)(cx + L), (float)(cy + L), 0, 0, 0, 1}};
-        g->UseProgram(r->prog_wall);
-        g->UniformMatrix4fv(r->uw.view_proj, 1, GL_FALSE, vp);
-        set_linear(r, r->uw.wall, s->wall);
-        set_linear(r, r->uw.grid, s->grid);
-        set_linear(r, r->uw.background, s->background);
-        set3(r, r->uw.centre, tgt);
-        g->Uniform2f(r->uw.fade, (GLfloat)(1.5 * d), (GLfloat)(4.5 * d));
-        g->Uniform1f(r->uw.spacing, (GLfloat)s->grid_spacing);
-        set3(r, r->uw.key, key);
-        g->BindVertexArray(r->wall_vao);
-        g->BindBuffer(GL_ARRAY_BUFFER, r->wall_vbo);
-        g->BufferData(GL_ARRAY_BUFFER, sizeof q, q, GL_STREAM_DRAW);
-        g->DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
-
-        /* shadow: the swimmer flattened onto the wall along the key light, blended once
-         * per pixel (stencil) so overlapping parts do not darken twice; nothing but the
-         * wall is drawn yet, so it needs no depth test */
-        g->UseProgram(r->prog_scene);
-        g->UniformMatrix4fv(r->us.view_proj, 1, GL_FALSE, vp);
-        set3(r, r->us.key, key);
-        g->Uniform1i(r->us.shadow, 1);
-        g->Uniform1f(r->us.lift, 0.0f);
-        g->Uniform1f(r->us.shadow_alpha, (GLfloat)s->shadow_alpha);
-        g->Disable(GL_DEPTH_TEST);
-        g->Enable(GL_STENCIL_TEST);
-        g->StencilFunc(GL_EQUAL, 0, 0xFF);
-        g->StencilOp(GL_KEEP, GL_KEEP, GL_INCR);
-        g->Enable(GL_BLEND);
-        g->BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-        g->BindVertexArray(r->vao);
-        draw_range(r, &body);
-        draw_range(r, &flag);
-        draw_range(r, &hook);
-        g->Disable(GL_BLEND);
-        g->Disable(GL_STENCIL_TEST);
-        g->Enable(GL_DEPTH_TEST);
+    /* the close-up, drawn over its corner of the frame */
+    int box[4];
+    hs_camera in;
+    const int have_inset = inset_view(r, f, cam, box, &in);
+    if (have_inset) {
+        double mi[16], eyei[3];
+        view_proj_aspect(f, &in, (double)box[2] / box[3], mi, eyei);
+        GLfloat vpi[16];
+        for (int i = 0; i < 16; i++) vpi[i] = (GLfloat)mi[i];
+        g->Enable(GL_SCISSOR_TEST);
+        g->Scissor(box[0], box[1], box[2], box[3]);
+        g->Viewport(box[0], box[1], box[2], box[3]);
+        const float k = 0.12f; /* a lighter background sets the close-up apart */
+        g->ClearColor(s->background[0] + k * (1 - s->background[0]), s->background[1] + k * (1 - s->background[1]),
+                      s->background[2] + k * (1 - s->background[2]), 1);
+        g->Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+        draw_view(r, f, &P, vpi, eyei, in.target, hs_v3_dist(in.eye, in.target), key, fill, 0); /* no path: it
+                                                                                                  * would hide the hook */
+        g->Disable(GL_SCISSOR_TEST);
+        g->Viewport(0, 0, r->o.width, r->o.height);
     }
-
-    g->UseProgram(r->prog_scene);
-    g->UniformMatrix4fv(r->us.view_proj, 1, GL_FALSE, vp);
-    set3(r, r->us.key, key);
-    set3(r, r->us.fill, fill);
-    set3(r, r->us.eye, eye);
-    g->Uniform1i(r->us.shadow, 0);
-    g->BindVertexArray(r->vao);
-    const struct {
-        const range *q;
-        const float *colour;
-        float shininess;
-    } parts[7] = {{&body, s->body, 24},  {&flag, s->flagellum, 64}, {&hook, s->hook, 48},
-                  {&path, s->path, 16},  {&drops, s->drop, 16},     {&eb, s->axis_body, 32},
-                  {&et, s->axis_tail, 32}};
-    for (int i = 0; i < 7; i++) {
-        set3f(r, r->us.colour, parts[i].colour);
-        g->Uniform1f(r->us.shininess, parts[i].shininess);
-        draw_range(r, parts[i].q);
-    }
-    g->BindVertexArray(0);
 
     g->Finish(); /* only to time drawing apart from the resolve */
     double t2 = now();
@@ -867,6 +1048,31 @@ hs_status hs_render_draw(hs_render *r, const hs_render_frame *f, const hs_camera
     for (int y = 0; y < r->o.height; y++)
         memcpy(rgba + row * y, r->readback + row * (r->o.height - 1 - y), row);
     for (size_t i = 3; i < row * r->o.height; i += 4) rgba[i] = 255;
+    const float *tc = s->text;
+    const uint8_t ink[3] = {(uint8_t)lroundf(255 * tc[0]), (uint8_t)lroundf(255 * tc[1]), (uint8_t)lroundf(255 * tc[2])};
+    const int lh = r->text ? hs_text_line_height(r->text) : 0;
+    if (have_inset) { /* its frame, top-down rows, and its magnification */
+        const int x = box[0], y = r->o.height - box[1] - box[3], w = box[2], h = box[3], b = 2;
+        fill_rect(rgba, r->o.width, r->o.height, x - b, y - b, w + 2 * b, b, ink);
+        fill_rect(rgba, r->o.width, r->o.height, x - b, y + h, w + 2 * b, b, ink);
+        fill_rect(rgba, r->o.width, r->o.height, x - b, y, b, h, ink);
+        fill_rect(rgba, r->o.width, r->o.height, x + w, y, b, h, ink);
+        if (r->text) {
+            char lab[64];
+            snprintf(lab, sizeof lab, "junction \xc3\x97%.0f", d_main / hs_v3_dist(in.eye, in.target));
+            hs_text_draw(r->text, rgba, r->o.width, r->o.height, x + lh / 2, y + lh, lab, ink);
+            if (r->o.scale_bar)
+                scale_bar(r, rgba, x + lh / 2, y + h - lh / 2,
+                          pixels_per_abar(h, hs_v3_dist(in.eye, in.target), fov_of(&in)), w / 3, f->abar_um, NULL,
+                          ink);
+        }
+    }
+    if (r->text && r->o.scale_bar) {
+        char extra[64] = "";
+        if (f->wall) snprintf(extra, sizeof extra, ";  grid %g \xc4\x81", s->grid_spacing);
+        scale_bar(r, rgba, lh / 2, r->o.height - lh / 2, pixels_per_abar(r->o.height, d_main, fov_of(cam)),
+                  r->o.width / 6, f->abar_um, extra, ink);
+    }
     if (r->text) overlay(r, f, rgba);
     r->times = (hs_render_times){t1 - t0, t2 - t1, t3 - t2, now() - t3};
 end:

@@ -177,6 +177,18 @@ static const key keys[] = {
      "time between PNG stills DIR/frames/still_NNNNN.png (at t = N png_every; at most 10^5 of "
      "them); 0: none"},
     {"render.path", K_BOOL, RD(path), 0, 1, 0, NULL, "-", "draw the path of x^B so far"},
+    {"render.trail", K_BOOL, RD(trail), 0, 1, 0, NULL, "-",
+     "1: the path fades from x^B back (opacity 0.75 to 0.15 along its length) and is drawn "
+     "translucent, so that it does not read as part of the swimmer; 0: opaque"},
+    {"render.inset", K_BOOL, RD(inset), 0, 1, 0, NULL, "-",
+     "a close-up of the body-hook junction in the top-right corner, framed and labelled with its "
+     "magnification (at 1280x720 the hook itself is about 10 pixels long)"},
+    {"render.scale_bar", K_BOOL, RD(scale_bar), 0, 1, 0, NULL, "-",
+     "a scale bar at the bottom left (and in the close-up): its length in abar (and in um with "
+     "render.abar_um) at the swimmer's distance, and the wall grid's spacing"},
+    {"render.abar_um", K_DOUBLE, RD(abar_um), 0, 1e3, 0, NULL, "um",
+     "the length of abar in micrometres, for the scale bar (e.g. 1 for a cell of volume 4/3 pi "
+     "um^3); 0: abar only"},
     {"render.overlay", K_BOOL, RD(overlay), 0, 1, 0, NULL, "-",
      "draw the line of text: t, k^H, psi"},
     {"render.axes", K_BOOL, RD(axes), 0, 1, 0, NULL, "-",
@@ -242,6 +254,10 @@ void hs_scene_default(hs_scene *sc)
     sc->render.path = 1;
     sc->render.overlay = 1;
     sc->render.axes = 0;
+    sc->render.trail = 1;
+    sc->render.inset = 1;
+    sc->render.scale_bar = 1;
+    sc->render.abar_um = 0;
     sc->render.drop_every = 0;
     /* the renderer's house colours (hs_render_opts_default; test_movie checks they agree) */
     static const double colors[7][3] = {{0.72, 0.78, 0.85}, {0.90, 0.56, 0.26}, {0.16, 0.42, 0.82},
