@@ -129,7 +129,9 @@ o=$(field rr_away/summary.json outcome)
 [ "$o" = escaped ] && ok "heading away: escaped at t = $(field rr_away/summary.json t_end)" ||
     bad "heading away: outcome '$o'"
 
-# bad input
+# bad input (and the directories of the runs below, from an earlier run of this test:
+# a new run does not go into a run's directory without --force)
+rm -rf rr_in rr_old rr_gfull rr_g
 out=$("$exe" run --set wall.enabled=1 --set initial.height=1.2 --set initial.angle=40 --out rr_in 2>&1)
 [ $? = 2 ] && echo "$out" | grep -q "raise initial.height" && ok "starting through the wall: exit 2 ($out)" ||
     bad "starting through the wall: $out"

@@ -152,7 +152,10 @@ void hs_render_camera_resolve(const hs_camera *c, const hs_render_frame *f, doub
 }
 
 /* Column-major view-projection matrix (GL convention) and the eye. */
-static void view_proj_aspect(const hs_render_frame *f, const hs_camera *c, double asp, double m[16], double eye[3])
+/* shift: the image moved sideways by that much of its half-width (a lens shift: the
+ * perspective stays the camera's) */
+static void view_proj_aspect(const hs_render_frame *f, const hs_camera *c, double asp, double shift, double m[16],
+                             double eye[3])
 {
     double target[3], up[3];
     hs_render_camera_resolve(c, f, eye, target, up);
@@ -166,7 +169,7 @@ static void view_proj_aspect(const hs_render_frame *f, const hs_camera *c, doubl
                     -hs_v3_dot(s, eye), -hs_v3_dot(u, eye), hs_v3_dot(fw, eye), 1};
     double n = fmax(0.01 * d, 1e-3), fa = 60 * d + 100;
     double t = 1 / tan(0.5 * fov_of(c) * M_PI / 180);
-    double P[16] = {t / asp, 0, 0, 0, 0, t, 0, 0, 0, 0, (fa + n) / (n - fa), -1, 0, 0,
+    double P[16] = {t / asp, 0, 0, 0, 0, t, 0, 0, -shift, 0, (fa + n) / (n - fa), -1, 0, 0,
                     2 * fa * n / (n - fa), 0};
     for (int i = 0; i < 4; i++)
         for (int j = 0; j < 4; j++) {
@@ -176,10 +179,18 @@ static void view_proj_aspect(const hs_render_frame *f, const hs_camera *c, doubl
         }
 }
 
+static int inset_view(const hs_render *r, const hs_render_frame *f, const hs_camera *cam, int box[4],
+                      hs_camera *in);
+
+/* The main view; with the close-up, the swimmer moved left into the part of the frame the
+ * close-up leaves free (its centre at 0.35 of the width). */
 static void view_proj(const hs_render *r, const hs_render_frame *f, const hs_camera *c, double m[16],
                       double eye[3])
 {
-    view_proj_aspect(f, c, (double)r->o.width / r->o.height, m, eye);
+    int box[4];
+    hs_camera in;
+    const double shift = inset_view(r, f, c, box, &in) ? -0.3 : 0;
+    view_proj_aspect(f, c, (double)r->o.width / r->o.height, shift, m, eye);
 }
 
 int hs_render_project(const hs_render *r, const hs_render_frame *f, const hs_camera *cam,
@@ -761,8 +772,8 @@ typedef struct parts {
     range body, mark, flag, hook, path, drops, eb, et;
 } parts;
 
-/* The wall, the swimmer's shadow on it, the swimmer and (with_path) the translucent path,
- * into the bound framebuffer's viewport as seen from eye (view-projection vp; tgt and d:
+/* The wall, the swimmer's shadow on it, the swimmer and (with_path) the translucent path
+ * and its drop-lines, into the bound framebuffer's viewport as seen from eye (view-projection vp; tgt and d:
  * where the camera looks and how far away). */
 static void draw_view(hs_render *r, const hs_render_frame *f, const parts *P, const GLfloat vp[16],
                       const double eye[3], const double tgt[3], double d, const double key[3], const double fill[3],
@@ -834,6 +845,7 @@ static void draw_view(hs_render *r, const hs_render_frame *f, const parts *P, co
                    {&P->hook, s->hook, 48},     {&P->drops, s->drop, 16},     {&P->eb, s->axis_body, 32},
                    {&P->et, s->axis_tail, 32}};
     for (int i = 0; i < 7; i++) {
+        if (!with_path && opaque[i].q == &P->drops) continue; /* the path's drop-lines go with it */
         set3f(r, r->us.colour, opaque[i].colour);
         g->Uniform1f(r->us.shininess, opaque[i].shininess);
         draw_range(r, opaque[i].q);
@@ -1015,7 +1027,7 @@ hs_status hs_render_draw(hs_render *r, const hs_render_frame *f, const hs_camera
     const int have_inset = inset_view(r, f, cam, box, &in);
     if (have_inset) {
         double mi[16], eyei[3];
-        view_proj_aspect(f, &in, (double)box[2] / box[3], mi, eyei);
+        view_proj_aspect(f, &in, (double)box[2] / box[3], 0, mi, eyei);
         GLfloat vpi[16];
         for (int i = 0; i < 16; i++) vpi[i] = (GLfloat)mi[i];
         g->Enable(GL_SCISSOR_TEST);

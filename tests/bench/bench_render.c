@@ -1,7 +1,8 @@
 /* bench_render - frames per second of render + MP4 at 1280x720 (4x MSAA, libx264
  * veryfast CRF 23), a plain serial loop, with the time split between geometry, drawing,
  * resolve, readback, colour conversion and encoding; and PNG writes.
- * Usage: bench_render [frames] [width height] [gl] */
+ * Usage: bench_render [frames] [width height] [gl]   (BENCH_SAMPLES=1: no MSAA;
+ * BENCH_INSET=0: without the close-up of the junction) */
 #include "hookswim/png.h"
 #include "hookswim/render.h"
 #include "hookswim/video.h"
@@ -25,6 +26,7 @@ int main(int argc, char **argv)
     hs_error err = {0};
     hs_render_opts o = hs_render_opts_default(w, h);
     if (getenv("BENCH_SAMPLES")) o.samples = atoi(getenv("BENCH_SAMPLES"));
+    if (getenv("BENCH_INSET")) o.inset = atoi(getenv("BENCH_INSET")); /* 0: without the close-up */
     if (argc > 4 && hs_gl_backend_parse(argv[4], &o.gl, &err)) return 2;
     static test_scene s;
     hs_render *r = NULL;
