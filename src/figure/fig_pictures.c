@@ -11,6 +11,7 @@
 #include "hookswim/steady.h"
 #include "hookswim/study.h"
 #include "hookswim/swimmer.h"
+#include "hookswim/text.h"
 #include "hookswim/vec3.h"
 
 #include <math.h>
@@ -88,13 +89,14 @@ static hs_camera orbit_view(const hs_movie_sample *smp, long n, double reach)
     return c;
 }
 
-/* OUT/NAME.png := the panels pngs[n] in a grid of cols columns (all PW x PH). */
+/* OUT/NAME.png := the panels pngs[n] in a grid of cols columns (all PW x PH), each labelled
+ * (a), (b), ... in its bottom-right corner when there are several. */
 static hs_status compose(fig_ctx *c, char pngs[][1200], int n, int cols, hs_error *err)
 {
     int rows = (n + cols - 1) / cols, W = cols * PW, H = rows * PH;
-    uint8_t *img = malloc((size_t)3 * W * H);
+    uint8_t *img = malloc((size_t)4 * W * H); /* RGBA: the labels are drawn into it */
     if (!img) return hs_error_set(err, HS_ENOMEM, "figure: out of memory");
-    memset(img, 255, (size_t)3 * W * H);
+    memset(img, 255, (size_t)4 * W * H);
     hs_status st = HS_OK;
     for (int k = 0; k < n && !st; k++) {
         uint8_t *px = NULL;
@@ -103,10 +105,22 @@ static hs_status compose(fig_ctx *c, char pngs[][1200], int n, int cols, hs_erro
         int x0 = (k % cols) * PW, y0 = (k / cols) * PH;
         for (int y = 0; y < h && y < PH; y++)
             for (int x = 0; x < w && x < PW; x++)
-                memcpy(img + 3 * ((size_t)(y0 + y) * W + x0 + x), px + (size_t)ch * ((size_t)y * w + x), 3);
+                memcpy(img + 4 * ((size_t)(y0 + y) * W + x0 + x), px + (size_t)ch * ((size_t)y * w + x), 3);
         free(px);
         remove(pngs[k]);
     }
+    hs_text *t = NULL;
+    if (!st && n > 1 && !(st = hs_text_create(HS_TEXT_DEFAULT_FONT, PH / 14, &t, err))) {
+        const uint8_t ink[3] = {20, 26, 36};
+        for (int k = 0; k < n; k++) {
+            char label[8];
+            snprintf(label, sizeof label, "(%c)", 'a' + k);
+            int x0 = (k % cols) * PW, y0 = (k / cols) * PH, lh = hs_text_line_height(t);
+            hs_text_draw(t, img, W, H, x0 + PW - 2 * lh, y0 + PH - lh / 2, label, ink);
+        }
+        hs_text_free(t);
+    }
+    for (size_t i = 0; i < (size_t)W * H; i++) memmove(img + 3 * i, img + 4 * i, 3); /* RGB */
     if (!st) st = hs_png_write(c->r->png, img, W, H, 3, 0, 6, err);
     free(img);
     return st;
