@@ -2,7 +2,7 @@
 # The figures in --quick form: each writes a PNG of the expected size, its SVG, the CSV of
 # the numbers drawn and the resolved scenes; a scene reproduces its CSV row; a bad name
 # or output directory exits 2; --partial redraws a study without running it; a damaged
-# cache of the free-space psi* curve is recomputed.  Usage:
+# cache of the free-space psi* curve is recomputed; Fig. 2 matches its reference image.  Usage:
 # figure_quick.sh HOOKSWIM
 set -u
 exe=$1
@@ -31,6 +31,16 @@ for spec in fig1:800x500:1:1 fig2:1600x500:2:2 fig3:1500x480:3:3 fig4:1600x1000:
   [ "$n" -eq "$nscenes" ] && ok "$name: $n resolved scenes" || bad "$name: $n scenes (expected $nscenes)"
   grep -q "computed in" "$dir/$name.txt" && ok "$name: summary and time in $name.txt" || bad "$name: no $name.txt"
 done
+
+# a rendered figure against its reference (tests/regress/fig2_quick.png) through imgdiff's
+# tolerant comparison: the close-ups, arrows, scale bars and panel labels where they were
+# (after an intended change: cp DIR/fig2.png tests/regress/fig2_quick.png)
+ref=$(dirname "${BASH_SOURCE[0]}")/regress/fig2_quick.png
+if out=$("$exe" imgdiff "$ref" "$dir/fig2.png" --diff "$dir/fig2.diff.png" 2>&1); then
+  ok "fig2 matches its reference ($out)"
+else
+  bad "fig2 differs from $ref: $out"
+fi
 
 # fig6's scene is its point at L^H = 0.2: steady on it gives the CSV's psi*
 want=$(awk -F, 'NR > 1 && $1 == 0.2 {print $2}' "$dir/fig6.csv")
