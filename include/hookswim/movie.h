@@ -124,6 +124,11 @@ int hs_movie_cancelled(const hs_movie *m);
  * Frees m in every case; returns the first error of the flush, trailer or rename. */
 hs_status hs_movie_close(hs_movie *m, int keep, hs_error *err);
 
+/* Pixel coordinates (x right, y down) of world point p in the last frame or still drawn,
+ * in its close-up of the junction when `inset`; 0 when nothing was drawn yet, there is
+ * no close-up, or p is behind the camera.  For annotating a still (the figures). */
+int hs_movie_project(const hs_movie *m, const double p[3], int inset, double px[2]);
+
 /* Movie frames written so far; PNG stills written so far (the still_path one included). */
 long hs_movie_frames(const hs_movie *m);
 long hs_movie_stills(const hs_movie *m);

@@ -129,6 +129,11 @@ void hs_render_camera_resolve(const hs_camera *cam, const hs_render_frame *f, do
 int hs_render_project(const hs_render *r, const hs_render_frame *f, const hs_camera *cam,
                       const double p[3], double px[2]);
 
+/* The same in the close-up of the junction (opts.inset) as hs_render_draw draws it;
+ * returns 0 when the frame has no close-up or p is behind its camera. */
+int hs_render_project_inset(const hs_render *r, const hs_render_frame *f, const hs_camera *cam,
+                            const double p[3], double px[2]);
+
 /* Where the last hs_render_draw spent its time, seconds: building the geometry on the
  * CPU, drawing (submission until the GPU, here llvmpipe, has finished, glFinish), the
  * multisample resolve, and glReadPixels with the row flip and the overlay text. */

@@ -21,10 +21,21 @@
 
 enum { PW = 800, PH = 500 };
 
+/* World points whose pixels a still reports, for its labels: p[i] in the main view, or in
+ * the close-up of the junction where inset[i]; seen[i] = 0 where it is not in view. */
+typedef struct still_points {
+    int n;
+    const double (*p)[3];
+    const int *inset;
+    double (*px)[2];
+    int *seen;
+} still_points;
+
 /* Draws the still at time t of the states samples[n] (in time order) of a swimmer of
- * scene sc into png. */
+ * scene sc into png; sp (or NULL): points to project as it is drawn. */
 static hs_status still(const hs_scene *sc, const hs_movie_sample *samples, long n, double t, const char *png,
-                       hs_camera_mode cam, const hs_camera *view, int axes, double drop_every, hs_error *err)
+                       hs_camera_mode cam, const hs_camera *view, int axes, double drop_every, still_points *sp,
+                       hs_error *err)
 {
     hs_swimmer *s = NULL;
     hs_dynamics *d = NULL;
@@ -39,6 +50,7 @@ static hs_status still(const hs_scene *sc, const hs_movie_sample *samples, long 
         st = hs_movie_feed(m, &samples[i], err);
         if (samples[i].t >= t) break;
     }
+    for (int i = 0; sp && m && !st && i < sp->n; i++) sp->seen[i] = hs_movie_project(m, sp->p[i], sp->inset[i], sp->px[i]);
     if (m) {
         hs_status st2 = hs_movie_close(m, 0, st ? NULL : err);
         if (!st) st = st2;
@@ -152,6 +164,101 @@ static hs_status resting(const hs_scene *sc, hs_movie_sample *smp, double *psi, 
 }
 
 /* Figs. 1 and 2: the swimmer at rest; fig2 adds the rigid-hook model beside it. */
+/* A line of width 2 from a to b (pixels) into the RGBA image. */
+static void line2d(uint8_t *rgba, int W, int H, const double a[2], const double b[2], const uint8_t rgb[3])
+{
+    const double L = hypot(b[0] - a[0], b[1] - a[1]);
+    for (int i = 0, n = (int)ceil(2 * L) + 1; i <= n; i++) {
+        const double x = a[0] + (b[0] - a[0]) * i / n, y = a[1] + (b[1] - a[1]) * i / n;
+        for (int dy = 0; dy < 2; dy++)
+            for (int dx = 0; dx < 2; dx++) {
+                const int px = (int)x + dx, py = (int)y + dy;
+                if (px >= 0 && px < W && py >= 0 && py < H) memcpy(rgba + 4 * ((size_t)py * W + px), rgb, 3);
+            }
+    }
+}
+
+/* Fig. 1: the swimmer of scene sc at rest (smp) drawn into png and labelled: x^B, e^B and
+ * e^T at their arrows' tips (the lower label below its arrow, so that neither hides the
+ * other), psi beyond the tips between them (its value is in the overlay line), the body's
+ * semi-axes a and b as lines from its centre, and the hook in the close-up. */
+static hs_status model_picture(const hs_scene *sc, const hs_movie_sample *smp, const char *png, hs_error *err)
+{
+    hs_swimmer *s = NULL;
+    hs_dynamics *d = NULL;
+    hs_hook_pose pose;
+    hs_status st = hs_swimmer_create(&sc->swimmer, &s, err);
+    if (!st) st = hs_dynamics_create_pose_only(s, &d, err);
+    if (!st) st = hs_dynamics_pose(d, &smp->h, &pose, NULL, err);
+    if (st) {
+        hs_dynamics_free(d);
+        hs_swimmer_free(s);
+        return st;
+    }
+    /* the still's frame: x^B at the origin, e^B along x (resting), arrows as long as the helix */
+    const double a = s->a, b = s->b, L = s->helix.z_end;
+    enum { XB, EB, ET, PSI, CENTRE, POLE, TOP, HOOK, NP };
+    double p[NP][3] = {{0, 0, 0}, {L, 0, 0}, {0}, {0}, {-a, 0, 0}, {-2 * a, 0, 0}, {-a, 0, b}, {0}};
+    for (int k = 0; k < 3; k++) {
+        p[ET][k] = L * pose.eT[k];
+        p[HOOK][k] = 0.5 * pose.XT[k];
+    }
+    hs_dynamics_free(d);
+    hs_swimmer_free(s);
+    int inset[NP] = {0, 0, 0, 0, 0, 0, 0, 1}, seen[NP];
+    double px[NP][2];
+    still_points sp = {NP, (const double (*)[3])p, inset, px, seen};
+    if ((st = still(sc, smp, 1, 0, png, HS_CAMERA_FOLLOW, NULL, 1, 0, &sp, err))) return st;
+    uint8_t *img = NULL, *rgba = NULL;
+    int w, h, ch;
+    hs_text *t = NULL;
+    if ((st = hs_png_read(png, &img, &w, &h, &ch, err))) return st;
+    if (!(rgba = malloc((size_t)4 * w * h))) st = hs_error_set(err, HS_ENOMEM, "fig1: out of memory");
+    if (!st) st = hs_text_create(HS_TEXT_DEFAULT_FONT, h / 22, &t, err);
+    if (!st) {
+        for (size_t i = 0; i < (size_t)w * h; i++) {
+            memcpy(rgba + 4 * i, img + (size_t)ch * i, 3);
+            rgba[4 * i + 3] = 255;
+        }
+        const uint8_t ink[3] = {20, 26, 36};
+        const int lh = hs_text_line_height(t);
+        /* the arrows' labels: the lower tip's below it, the upper's above */
+        const int et_low = px[ET][1] > px[EB][1];
+        const struct {
+            int i, dx, dy;
+            const char *text;
+        } labels[] = {
+            {XB, -lh, 3 * lh / 2, "x\xe1\xb4\xae"},
+            {EB, lh / 3, et_low ? -lh / 2 : 3 * lh / 2, "e\xe1\xb4\xae"},
+            {ET, lh / 3, et_low ? 3 * lh / 2 : -lh / 2, "e\xe1\xb5\x80"},
+            {PSI, 0, 0, NULL},
+            {HOOK, -2 * lh, -lh, "hook"},
+        };
+        for (size_t k = 0; k < sizeof labels / sizeof labels[0]; k++) {
+            const int i = labels[k].i;
+            if (!seen[i]) continue;
+            if (labels[k].text) {
+                hs_text_draw(t, rgba, w, h, (int)px[i][0] + labels[k].dx, (int)px[i][1] + labels[k].dy, labels[k].text, ink);
+            } else if (seen[ET]) { /* psi, beyond the tips, between their labels */
+                const double mx = fmax(px[EB][0], px[ET][0]) + 2 * lh, my = 0.5 * (px[EB][1] + px[ET][1]);
+                hs_text_draw(t, rgba, w, h, (int)mx, (int)my + lh / 3, "\xcf\x88", ink);
+            }
+        }
+        /* the semi-axes, from the body's centre */
+        if (seen[CENTRE] && seen[POLE] && seen[TOP]) {
+            line2d(rgba, w, h, px[CENTRE], px[POLE], ink);
+            line2d(rgba, w, h, px[CENTRE], px[TOP], ink);
+            hs_text_draw(t, rgba, w, h, (int)(0.5 * (px[CENTRE][0] + px[POLE][0])), (int)(0.5 * (px[CENTRE][1] + px[POLE][1])) - lh / 3, "a", ink);
+            hs_text_draw(t, rgba, w, h, (int)(0.5 * (px[CENTRE][0] + px[TOP][0])) + lh / 4, (int)(0.5 * (px[CENTRE][1] + px[TOP][1])), "b", ink);
+        }
+        st = hs_png_write(png, rgba, w, h, 4, 0, 6, err);
+    }
+    hs_text_free(t);
+    free(rgba);
+    free(img);
+    return st;
+}
+
 static hs_status geometry(fig_ctx *c, int both, hs_error *err)
 {
     const char *models[2] = {"hook.model=kirchhoff", "hook.model=rigid"};
@@ -168,7 +275,11 @@ static hs_status geometry(fig_ctx *c, int both, hs_error *err)
         char suffix[32];
         snprintf(suffix, sizeof suffix, "_panel%d.png", k);
         fig_path(c, suffix, pngs[k], sizeof pngs[k]);
-        if ((st = still(&sc, &smp, 1, 0, pngs[k], HS_CAMERA_FOLLOW, NULL, 1, 0, err))) break;
+        if (both) {
+            if ((st = still(&sc, &smp, 1, 0, pngs[k], HS_CAMERA_FOLLOW, NULL, 1, 0, NULL, err))) break;
+        } else if ((st = model_picture(&sc, &smp, pngs[k], err))) {
+            break;
+        }
         snprintf(suffix, sizeof suffix, "_%s.ini", sc.swimmer.hook_model == HS_HOOK_RIGID ? "rigid" : "kirchhoff");
         st = fig_write_scene(c, suffix, &sc, "drawn at rest: x^B at the origin, e^B along x", err);
     }
@@ -211,7 +322,7 @@ hs_status hs_fig4(fig_ctx *c, hs_error *err)
             char suffix[32];
             snprintf(suffix, sizeof suffix, "_panel%d.png", 2 * k + j);
             fig_path(c, suffix, pngs[2 * k + j], sizeof pngs[2 * k + j]);
-            st = still(&sc, smp, n, j ? t_end[k] : 0, pngs[2 * k + j], HS_CAMERA_FIXED, NULL, 1, 0, err);
+            st = still(&sc, smp, n, j ? t_end[k] : 0, pngs[2 * k + j], HS_CAMERA_FIXED, NULL, 1, 0, NULL, err);
         }
         if (!st) {
             char suffix[32];
@@ -263,7 +374,7 @@ hs_status hs_fig10(fig_ctx *c, hs_error *err)
             double a, b;
             hs_swimmer_body_axes(sc.swimmer.body_aspect, &a, &b);
             hs_camera view = orbit_view(smp, n, 0.6 * fmax(2 * a, sc.swimmer.hook_length + sc.swimmer.flag_length));
-            st = still(&sc, smp, n, t, pngs[k], HS_CAMERA_FIXED, &view, 0, fmax(t / 40, 0.01), err);
+            st = still(&sc, smp, n, t, pngs[k], HS_CAMERA_FIXED, &view, 0, fmax(t / 40, 0.01), NULL, err);
         }
         if (!st) {
             snprintf(suffix, sizeof suffix, "_kH%g.ini", s.values[points[k]]);

@@ -30,6 +30,8 @@ struct hs_movie {
     hs_render *r;
     hs_video *v;
     hs_camera cam;
+    hs_render_frame last;    /* the last frame drawn (its arrays are the buffers above) */
+    int have_last;
     int cam_fixed;           /* the fixed/follow camera's view has been taken from a frame */
     char movie_path[4096], part_path[4200]; /* copies: the options' strings are borrowed */
     char still_dir[4096], still_path[4096];
@@ -491,6 +493,8 @@ static hs_status draw(hs_movie *m, const hs_movie_sample *s, hs_error *err)
         m->cam_fixed = 1;
     }
     st = hs_render_draw(m->r, &f, &m->cam, m->rgba, err);
+    m->last = f;
+    m->have_last = !st;
     m->times.draw += now() - t0;
     return st;
 }
@@ -578,4 +582,11 @@ hs_status hs_movie_feed(hs_movie *m, const hs_movie_sample *s, hs_error *err)
     m->prev = *s;
     m->have_prev = 1;
     return HS_OK;
+}
+
+int hs_movie_project(const hs_movie *m, const double p[3], int inset, double px[2])
+{
+    if (!m->have_last) return 0;
+    return inset ? hs_render_project_inset(m->r, &m->last, &m->cam, p, px)
+                 : hs_render_project(m->r, &m->last, &m->cam, p, px);
 }

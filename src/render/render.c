@@ -205,6 +205,21 @@ int hs_render_project(const hs_render *r, const hs_render_frame *f, const hs_cam
     return 1;
 }
 
+int hs_render_project_inset(const hs_render *r, const hs_render_frame *f, const hs_camera *cam,
+                            const double p[3], double px[2])
+{
+    int box[4];
+    hs_camera in;
+    if (!inset_view(r, f, cam ? cam : &r->o.camera, box, &in)) return 0;
+    double m[16], eye[3], c[4];
+    view_proj_aspect(f, &in, (double)box[2] / box[3], 0, m, eye);
+    for (int i = 0; i < 4; i++) c[i] = m[i] * p[0] + m[4 + i] * p[1] + m[8 + i] * p[2] + m[12 + i];
+    if (c[3] <= 0) return 0;
+    px[0] = box[0] + (0.5 * c[0] / c[3] + 0.5) * box[2];
+    px[1] = r->o.height - box[1] - (0.5 + 0.5 * c[1] / c[3]) * box[3];
+    return 1;
+}
+
 /* ---------------------------------------------------------------- geometry */
 
 static int reserve(hs_render *r, size_t nv, size_t ni)
@@ -772,8 +787,8 @@ typedef struct parts {
     range body, mark, flag, hook, path, drops, eb, et;
 } parts;
 
-/* The wall, the swimmer's shadow on it, the swimmer and (with_path) the translucent path
- * and its drop-lines, into the bound framebuffer's viewport as seen from eye (view-projection vp; tgt and d:
+/* The wall, the swimmer's shadow on it, the swimmer and (with_path) the translucent path,
+ * its drop-lines and the arrows, into the bound framebuffer's viewport as seen from eye (view-projection vp; tgt and d:
  * where the camera looks and how far away). */
 static void draw_view(hs_render *r, const hs_render_frame *f, const parts *P, const GLfloat vp[16],
                       const double eye[3], const double tgt[3], double d, const double key[3], const double fill[3],
@@ -845,7 +860,8 @@ static void draw_view(hs_render *r, const hs_render_frame *f, const parts *P, co
                    {&P->hook, s->hook, 48},     {&P->drops, s->drop, 16},     {&P->eb, s->axis_body, 32},
                    {&P->et, s->axis_tail, 32}};
     for (int i = 0; i < 7; i++) {
-        if (!with_path && opaque[i].q == &P->drops) continue; /* the path's drop-lines go with it */
+        if (!with_path && (opaque[i].q == &P->drops || opaque[i].q == &P->eb || opaque[i].q == &P->et))
+            continue; /* the path's drop-lines go with it, and the arrows: they would hide the hook */
         set3f(r, r->us.colour, opaque[i].colour);
         g->Uniform1f(r->us.shininess, opaque[i].shininess);
         draw_range(r, opaque[i].q);
@@ -998,7 +1014,8 @@ hs_status hs_render_draw(hs_render *r, const hs_render_frame *f, const hs_camera
     P.drops.count = r->n_idx - P.drops.first;
     double ar = 1.25 * s->path_radius;
     bad = bad || add_arrow(r, f->axes_origin, f->axis_body, f->axis_length, ar, thin, &P.eb) ||
-          add_arrow(r, f->axes_origin, f->axis_tail, f->axis_length, ar, thin, &P.et);
+          add_arrow(r, f->axes_origin, f->axis_tail, f->axis_length, 1.6 * ar, thin, &P.et); /* thicker: it
+                                                   * shows round e^B where they overlap (psi is small) */
     if (bad) {
         st = hs_error_set(err, HS_ENOMEM, "render: out of memory");
         goto end;
