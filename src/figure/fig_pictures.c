@@ -7,6 +7,7 @@
 
 #include "hookswim/csv.h"
 #include "hookswim/movie.h"
+#include "hookswim/plot.h"
 #include "hookswim/png.h"
 #include "hookswim/steady.h"
 #include "hookswim/study.h"
@@ -101,9 +102,10 @@ static hs_camera orbit_view(const hs_movie_sample *smp, long n, double reach)
     return c;
 }
 
-/* OUT/NAME.png := the panels pngs[n] in a grid of cols columns (all PW x PH), each labelled
- * (a), (b), ... in its bottom-right corner when there are several. */
-static hs_status compose(fig_ctx *c, char pngs[][1200], int n, int cols, hs_error *err)
+/* OUT/NAME.png := the panels pngs[n] in a grid of cols columns (all PW x PH), the first
+ * `labelled` of them labelled (a), (b), ... in their bottom-right corners when there are
+ * several (the later ones, plots, carry their letters in their titles). */
+static hs_status compose(fig_ctx *c, char pngs[][1200], int n, int cols, int labelled, hs_error *err)
 {
     int rows = (n + cols - 1) / cols, W = cols * PW, H = rows * PH;
     uint8_t *img = malloc((size_t)4 * W * H); /* RGBA: the labels are drawn into it */
@@ -124,7 +126,7 @@ static hs_status compose(fig_ctx *c, char pngs[][1200], int n, int cols, hs_erro
     hs_text *t = NULL;
     if (!st && n > 1 && !(st = hs_text_create(HS_TEXT_DEFAULT_FONT, PH / 14, &t, err))) {
         const uint8_t ink[3] = {20, 26, 36};
-        for (int k = 0; k < n; k++) {
+        for (int k = 0; k < labelled; k++) {
             char label[8];
             snprintf(label, sizeof label, "(%c)", 'a' + k);
             int x0 = (k % cols) * PW, y0 = (k / cols) * PH, lh = hs_text_line_height(t);
@@ -283,7 +285,7 @@ static hs_status geometry(fig_ctx *c, int both, hs_error *err)
         snprintf(suffix, sizeof suffix, "_%s.ini", sc.swimmer.hook_model == HS_HOOK_RIGID ? "rigid" : "kirchhoff");
         st = fig_write_scene(c, suffix, &sc, "drawn at rest: x^B at the origin, e^B along x", err);
     }
-    if (!st) st = compose(c, pngs, n, n, err);
+    if (!st) st = compose(c, pngs, n, n, n, err);
     if (!st) {
         char csv[256];
         snprintf(csv, sizeof csv, "model,psi\nkirchhoff,%.10g\nrigid,0\n", psi[0]);
@@ -331,7 +333,7 @@ hs_status hs_fig4(fig_ctx *c, hs_error *err)
         }
         free(smp);
     }
-    if (!st) st = compose(c, pngs, 4, 2, err);
+    if (!st) st = compose(c, pngs, 4, 2, 4, err);
     if (!st) st = fig_write_text(c, ".csv", "row,k_H,t_left,t_right\n", err);
     if (!st)
         snprintf(c->r->summary, sizeof c->r->summary,
@@ -342,6 +344,46 @@ hs_status hs_fig4(fig_ctx *c, hs_error *err)
 }
 
 /* Fig. 10: two near-wall orbits of fig8's study (k^H = 0.7 and 2; quick: its one point). */
+/* Fig. 10's lower panels: the path of x^B of point i seen from above (y against x, the
+ * same scale on both axes), its start and end marked, titled with its panel letter, into
+ * png (PW x PH). */
+static hs_status xy_projection(fig_ctx *c, const hs_study *s, int i, const hs_movie_sample *smp, long n, char letter,
+                               char png[1200], hs_error *err)
+{
+    double *x = malloc(sizeof *x * (size_t)(n + 4)), *y = x ? malloc(sizeof *y * (size_t)(n + 4)) : NULL;
+    if (!y) {
+        free(x);
+        return hs_error_set(err, HS_ENOMEM, "fig10: out of memory");
+    }
+    double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
+    for (long k = 0; k < n; k++) {
+        x[k] = smp[k].x[0], y[k] = smp[k].x[1];
+        lo[0] = fmin(lo[0], x[k]), hi[0] = fmax(hi[0], x[k]), lo[1] = fmin(lo[1], y[k]), hi[1] = fmax(hi[1], y[k]);
+    }
+    double *ends_x = x + n, *ends_y = y + n; /* the start and the end */
+    ends_x[0] = x[0], ends_y[0] = y[0], ends_x[1] = x[n - 1], ends_y[1] = y[n - 1];
+    /* equal scales: the axes' spans in the ratio of the plot box (about 1.45 : 1 here) */
+    const double aspect = 1.45, cx = 0.5 * (lo[0] + hi[0]), cy = 0.5 * (lo[1] + hi[1]);
+    double half_y = 0.55 * fmax(hi[1] - lo[1], (hi[0] - lo[0]) / aspect);
+    if (!(half_y > 0)) half_y = 1;
+    char title[96];
+    snprintf(title, sizeof title, "(%c) k\xe1\xb4\xb4 = %g: x\xe1\xb4\xae from above", letter, s->values[i]);
+    hs_plot_series ser[2] = {{.x = x, .y = y, .n = (int)n, .label = "path of x\xe1\xb4\xae", .colour = 0},
+                             {.x = ends_x, .y = ends_y, .n = 2, .label = "start, end", .colour = 1,
+                              .style = HS_PLOT_POINTS}};
+    hs_plot_panel p = {.xlabel = "x / \xc4\x81", .ylabel = "y / \xc4\x81", .title = title, .series = ser, .n_series = 2,
+                       .xmin = cx - aspect * half_y, .xmax = cx + aspect * half_y, .ymin = cy - half_y,
+                       .ymax = cy + half_y, .legend = HS_LEGEND_TOP_RIGHT};
+    char suffix[32];
+    snprintf(suffix, sizeof suffix, "_xy%d.png", i);
+    fig_path(c, suffix, png, 1200);
+    hs_plot_opts o = {.width = PW, .height = PH};
+    hs_status st = hs_plot_write(png, &p, 1, &o, err);
+    free(x);
+    free(y);
+    return st;
+}
+
 hs_status hs_fig10(fig_ctx *c, hs_error *err)
 {
     int quick = c->o->quick;
@@ -352,7 +394,7 @@ hs_status hs_fig10(fig_ctx *c, hs_error *err)
     hs_study s;
     hs_status st = fig_run_study(c, "fig8", ini, points, n_panels, &s, err);
     if (st) return st;
-    char pngs[2][1200], line[512] = "", *csv = NULL;
+    char pngs[4][1200], line[512] = "", *csv = NULL;
     size_t len = 0;
     FILE *f = open_memstream(&csv, &len); /* the paths drawn */
     if (!f) return hs_error_set(err, HS_ENOMEM, "fig10: out of memory");
@@ -374,8 +416,10 @@ hs_status hs_fig10(fig_ctx *c, hs_error *err)
             double a, b;
             hs_swimmer_body_axes(sc.swimmer.body_aspect, &a, &b);
             hs_camera view = orbit_view(smp, n, 0.6 * fmax(2 * a, sc.swimmer.hook_length + sc.swimmer.flag_length));
-            st = still(&sc, smp, n, t, pngs[k], HS_CAMERA_FIXED, &view, 0, fmax(t / 40, 0.01), NULL, err);
+            /* drop-lines about a dozen over the run: a comb of them hides the orbit */
+            st = still(&sc, smp, n, t, pngs[k], HS_CAMERA_FIXED, &view, 0, fmax(t / 12, 0.01), NULL, err);
         }
+        if (!st) st = xy_projection(c, &s, points[k], smp, n, (char)('a' + n_panels + k), pngs[n_panels + k], err);
         if (!st) {
             snprintf(suffix, sizeof suffix, "_kH%g.ini", s.values[points[k]]);
             st = fig_write_scene(c, suffix, &sc, "fig10: a point of fig8's study", err);
@@ -386,7 +430,7 @@ hs_status hs_fig10(fig_ctx *c, hs_error *err)
         free(smp);
     }
     fclose(f);
-    if (!st) st = compose(c, pngs, n_panels, n_panels, err);
+    if (!st) st = compose(c, pngs, 2 * n_panels, n_panels, n_panels, err);
     if (!st) st = fig_write_text(c, ".csv", csv, err);
     free(csv);
     if (!st)
