@@ -5,13 +5,20 @@
  *    element of the swimmer's mesh above the wall and targets at its nodes (every third),
  *    the lowest node 0.2 and 0.02 abar above the wall: equal to 1e-13 relative.
  * 2. Threads (parallel.h): the image part, the body-flagellum blocks and a whole
- *    hs_bem_assemble with the wall, on 1, 2 and 3 threads: the same bytes. */
+ *    hs_bem_assemble with the wall, on 1, 2 and 3 threads: the same bytes.
+ * 3. Covariance: G(Q x, Q y) = Q G(x, y) Q^T, so the free-space matrix of a part assembled
+ *    after a rotation equals the one assembled before it, turned block by block (what
+ *    dynamics.c relies on for the body's and the flagellum's own blocks), to rounding: the
+ *    subdivision of near-singular pieces must not depend on the frame (layer.c breaks the
+ *    ties between equally long sides by their order, not by rounding; before that the
+ *    flagellum's block differed by 5.5e-7 of its largest entry). */
 #include "hookswim/bem.h"
 #include "hookswim/greens.h"
 #include "hookswim/layer.h"
 #include "hookswim/parallel.h"
 #include "hookswim/quadrature.h"
 #include "hookswim/swimmer.h"
+#include "hookswim/vec3.h"
 #include "test_util.h"
 
 #include <math.h>
@@ -84,6 +91,43 @@ static int swimmer_mesh(double h, hs_mesh *m)
     return 0;
 }
 
+/* Largest |R A R^T - A'| over the largest |A| for the free-space matrix A of part `part` of
+ * m (alone) and A' of the same part turned by R. */
+static double covariance_error(const hs_mesh *m, int part, const double R[9])
+{
+    hs_mesh a = {0}, b = {0};
+    hs_error err;
+    double e = INFINITY;
+    if (hs_mesh_append(&a, m, &err) || hs_mesh_append(&b, m, &err)) return e;
+    const double t[3] = {0.3, -0.2, 0.1};
+    hs_mesh_transform(&b, part, R, t);
+    const int N = m->n_nodes, n = 3 * N;
+    double *A = calloc((size_t)n * n, sizeof(double)), *B = calloc((size_t)n * n, sizeof(double));
+    hs_bem_opts o = hs_bem_opts_default();
+    o.no_deflation = 1;
+    if (A && B && !hs_bem_assemble_parts(&a, &o, part, part, A, n, &err) &&
+        !hs_bem_assemble_parts(&b, &o, part, part, B, n, &err)) {
+        double num = 0, den = 0;
+        for (int jb = 0; jb < N; jb++)
+            for (int ib = 0; ib < N; ib++)
+                for (int r = 0; r < 3; r++)
+                    for (int c = 0; c < 3; c++) {
+                        double v = 0; /* (R A_blk R^T)_rc */
+                        for (int k = 0; k < 3; k++)
+                            for (int l = 0; l < 3; l++)
+                                v += R[3 * r + k] * A[(size_t)(3 * jb + l) * n + 3 * ib + k] * R[3 * c + l];
+                        num = fmax(num, fabs(v - B[(size_t)(3 * jb + c) * n + 3 * ib + r]));
+                        den = fmax(den, fabs(v));
+                    }
+        e = num / den;
+    }
+    free(A);
+    free(B);
+    hs_mesh_clear(&a);
+    hs_mesh_clear(&b);
+    return e;
+}
+
 enum { IMAGE, CROSS, WHOLE };
 
 /* One of the three assemblies on `threads` threads into A (n x n, zeroed first). */
@@ -130,6 +174,15 @@ int main(void)
     }
     hs_parallel_set_threads(0);
     free(A1); free(A);
+    static const double axes[2][3] = {{0.3, -0.5, 0.8}, {-1.9, 0.4, 0.2}};
+    for (int part = 0; part < 2; part++)
+        for (int k = 0; k < 2; k++) {
+            double R[9];
+            hs_m3_rotation(R, axes[k]);
+            double e = covariance_error(&m[0], part, R);
+            hs_test(e < 1e-11, "free-space block of the %s assembled turned = turned after assembly: %.2e "
+                    "of its largest entry (< 1e-11)", part ? "flagellum" : "body", e);
+        }
     for (int k = 0; k < 2; k++) hs_mesh_clear(&m[k]);
     return hs_test_summary();
 }

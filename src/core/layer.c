@@ -163,6 +163,12 @@ static void sub_rule(const hs_layer_elem *E, const double P[3][2], const hs_tri_
     }
 }
 
+/* Sides whose lengths agree to TIE (relative) count as equally long, and the first in the
+ * element's order is cut: the mesh's regular elements have exact ties, which rounding
+ * would otherwise break by the frame the element is placed in, so that a part's matrix
+ * assembled after a rotation differed from the rotated one by up to 2e-6 of its largest
+ * entry (the near-singular rule's own error) instead of rounding (test_assembly). */
+#define TIE 1e-9
 static void mid2(double m[2], const double a[2], const double b[2])
 {
     m[0] = 0.5 * (a[0] + b[0]);
@@ -181,7 +187,7 @@ static void near_rec(const hs_layer_elem *E, const double P[3][2], const double 
     int L = 0;
     for (int i = 0; i < 3; i++) {
         e[i] = hs_v3_dist(xv[i], xv[(i + 1) % 3]); /* side i joins corners i and i+1 */
-        if (e[i] > h) { h = e[i]; L = i; }
+        if (e[i] > h * (1 + TIE)) { h = e[i]; L = i; }
     }
     for (int k = 0; k < 3; k++) c[k] = (xv[0][k] + xv[1][k] + xv[2][k]) / 3;
     double rho = hs_v3_dist(c, t);
@@ -259,14 +265,14 @@ static void sing_rec(const hs_layer_elem *E, const double P[3][2], const double 
         return;
     }
     double m[2];
-    if (hi == e12) { /* split the side opposite x0: both halves keep x0 as a corner */
+    if (e12 >= hi * (1 - TIE)) { /* split the side opposite x0: both halves keep x0 as a corner */
         mid2(m, P[1], P[2]);
         const double A[3][2] = {{P[0][0], P[0][1]}, {P[1][0], P[1][1]}, {m[0], m[1]}};
         const double C[3][2] = {{P[0][0], P[0][1]}, {m[0], m[1]}, {P[2][0], P[2][1]}};
         sing_rec(E, A, x0, o, depth + 1, B);
         sing_rec(E, C, x0, o, depth + 1, B);
     } else {
-        int k = (hi == e01) ? 1 : 2; /* the far end of the long side through x0 */
+        int k = (e01 >= hi * (1 - TIE)) ? 1 : 2; /* the far end of the long side through x0 */
         int l = 3 - k;
         mid2(m, P[0], P[k]);
         const double A[3][2] = {{P[0][0], P[0][1]}, {m[0], m[1]}, {P[l][0], P[l][1]}};
