@@ -34,6 +34,7 @@ hs_test(test_held_geometry physics hookswim_core)
 hs_test(test_krylov physics hookswim_core)
 hs_test(test_adaptive physics hookswim_core)
 hs_test(test_wall_dynamics physics hookswim_core)
+hs_test(test_wall_elastic_lab physics hookswim_core)
 # the run driver in-process: stopped through the API, continued, byte for byte
 hs_test(test_run_dir e2e hookswim_run)
 
