@@ -39,6 +39,7 @@ typedef struct hs_scene {
         double rtol, atol;     /* their tolerance */
         double dt_max;         /* their longest step, tau-bar (0: none) */
         int ramp;              /* fixed steps: the first dt as ramp + 1 steps (stepper.h) */
+        int wall_image;        /* hs_wall_image */
     } time;
     struct {
         int method;            /* hs_solver */

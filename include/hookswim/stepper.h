@@ -166,6 +166,20 @@ typedef enum hs_scheme { HS_SCHEME_BDF2 = 0, HS_SCHEME_EULER, HS_SCHEME_BACKWARD
  * fully implicit scheme, which runs made before this choice existed used. */
 typedef enum hs_geometry { HS_GEOMETRY_CORRECTED = 0, HS_GEOMETRY_PREDICTED, HS_GEOMETRY_IMPLICIT } hs_geometry;
 
+/* Where a step above the wall takes the wall's image part (it depends on the pose and on
+ * where the flagellum is).
+ * HS_WALL_IMAGE_STEP (default): once per step, at the pose predicted for the step's end
+ * (Adams-Bashforth 2) and the linearly extrapolated hook state; every placing of the
+ * geometry and every Newton iterate of the step use it.
+ * HS_WALL_IMAGE_PLACING: assembled again at every placing of the held geometry
+ * (HS_GEOMETRY_CORRECTED or PREDICTED), for that placing's own pose: the first at the
+ * predicted pose and the placing's hook state, each later one at the pose corrected
+ * (trapezoidal rule, or Adams-Moulton 3) from the last placing's answer and its hook
+ * state: the image part then follows the step's answer as the flagellum's free-space
+ * part does (one assembly and one factorisation more per placing; a diagnostic of what
+ * the held image part costs in accuracy: src/core/README.md, "Near a no-slip wall"). */
+typedef enum hs_wall_image { HS_WALL_IMAGE_STEP = 0, HS_WALL_IMAGE_PLACING } hs_wall_image;
+
 typedef struct hs_stepper_opts {
     hs_scheme scheme;
     hs_geometry geometry;
@@ -188,6 +202,7 @@ typedef struct hs_stepper_opts {
      * free hook placed at a wall, a straight hook) is resolved ("The start" above);
      * 0: one step of dt (runs made before this option existed) */
     int ramp;
+    hs_wall_image wall_image; /* the image part once a step (default) or per placing */
 } hs_stepper_opts;
 
 #define HS_STEPPER_MAX_RAMP 30

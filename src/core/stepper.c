@@ -141,6 +141,12 @@ typedef struct step_rule {
     double f0[5];  /* the rates at the start */
 } step_rule;
 
+/* The pose and phase at a step's end (correct_pose below). */
+typedef struct pose_end {
+    double x[3], Q[9], phi, roll, u0[3];
+} pose_end;
+static void correct_pose(const hs_state *s, int third, const hs_rates *r, double dt, pose_end *e);
+
 /* Newton's method for the step's hook state, starting from z (overwritten with the answer,
  * and r with its rates), the geometry placed as o->geometry says (stepper.h): a held
  * geometry is placed at the start, then again at Newton's answer until that settles.
@@ -162,8 +168,16 @@ static hs_status solve_hook(hs_dynamics *d, hs_state *s, const hs_stepper_opts *
         if (held) { /* the flagellum placed at the prediction, then at Newton's answer */
             memcpy(zg, z, sizeof zg);
             const hs_hook_state hp = {{z[0], z[1], z[2]}, {z[3], z[4], -tau}, phi};
-            hs_status st = hs_dynamics_hold_geometry(d, &hp, err);
-            if (st) return st;
+            hs_status st;
+            if (o->wall_image == HS_WALL_IMAGE_PLACING && hs_dynamics_wall(d)) {
+                /* the image part for this placing's own pose: the predicted one at the first,
+                 * then the pose corrected from the last answer's rates (stepper.h) */
+                pose_end e;
+                if (pass == 0) predict_pose(s, dt, e.x, e.Q);
+                else correct_pose(s, o->scheme == HS_SCHEME_BDF3, r, dt, &e);
+                if ((st = hs_dynamics_set_wall_pose(d, e.x, e.Q, &hp, err))) return st;
+            }
+            if ((st = hs_dynamics_hold_geometry(d, &hp, err))) return st;
         }
         it = *converged = 0;
         hs_status st0 = eval(d, z, phi, r, err);
@@ -265,10 +279,6 @@ static hs_status solve_hook(hs_dynamics *d, hs_state *s, const hs_stepper_opts *
 /* The corrected pose and phase at the step's end: the trapezoidal rule for x^B in the lab
  * frame, the body-frame rotation for Q, the trapezoidal rule for phi and the roll; with
  * `third` (and the rates one step back) Adams-Moulton 3 for all of them (stepper.h). */
-typedef struct pose_end {
-    double x[3], Q[9], phi, roll, u0[3];
-} pose_end;
-
 static void correct_pose(const hs_state *s, int third, const hs_rates *r, double dt, pose_end *e)
 {
     const hs_stepper_memory *M = &s->mem;

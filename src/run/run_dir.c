@@ -534,6 +534,7 @@ hs_status hs_run_dir(const hs_scene *sc, const hs_run_opts *o, hs_run_report *re
     so.atol = sc->time.atol;
     so.dt_max = sc->time.dt_max;
     so.ramp = sc->time.ramp;
+    so.wall_image = (hs_wall_image)sc->time.wall_image;
     double c0 = (double)clock() / CLOCKS_PER_SEC;
     const double x0[3] = {state.x[0], state.x[1], state.x[2]};
     hs_error run_err = {0};
