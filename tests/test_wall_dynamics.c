@@ -8,6 +8,7 @@
 #include "hookswim/stepper.h"
 #include "hookswim/vec3.h"
 #include "test_util.h"
+#include "wall_lab.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -45,78 +46,6 @@ static double rates_diff(const hs_rates *a, const hs_rates *b)
     num += pow(a->omega_M - b->omega_M, 2);
     den += pow(b->omega_M, 2);
     return sqrt(num / den);
-}
-
-/* The rigid-hook swimmer above the wall solved independently, all in the lab frame: the
- * mesh placed at x^B, Q with the flagellum turned by phi, the whole Blake matrix
- * assembled there, the rigid-motion columns and balance rows written out afresh.  The
- * velocities are returned in the body frame. */
-static int lab_frame_rigid(const hs_swimmer *s, const double xB[3], const double Q[9], double phi,
-                           hs_rates *r)
-{
-    hs_error err;
-    hs_mesh m = {0};
-    if (hs_swimmer_rigid_mesh(s, &m, &err)) return 1;
-    const double t0[3] = {0, 0, 0}, Rx[9] = {1, 0, 0, 0, cos(phi), -sin(phi), 0, sin(phi), cos(phi)};
-    hs_mesh_transform(&m, 1, Rx, t0);
-    hs_mesh_transform(&m, 0, Q, xB);
-    hs_mesh_transform(&m, 1, Q, xB);
-    const int N = m.n_nodes, n = 3 * N + 7, cU = 3 * N, cO = cU + 3, cM = cU + 6;
-    double *A = calloc((size_t)n * n, sizeof(double)), *b = calloc(n, sizeof(double));
-    double *w = malloc(sizeof(double) * N), *mom = malloc(sizeof(double) * 3 * N);
-    hs_bem_opts o = hs_bem_opts_default();
-    o.wall = 1;
-    const double eB[3] = {Q[0], Q[3], Q[6]};
-    if (!A || !b || !w || !mom || hs_bem_assemble(&m, &o, A, n, &err)) return 1;
-    hs_mesh_node_weights(&m, w, mom, NULL);
-#define AT(row, col) A[(size_t)(col) * n + (row)]
-    for (int i = 0; i < N; i++) {
-        double x[3], u[3];
-        hs_v3_sub(x, m.x + 3 * i, xB);
-        for (int a = 0; a < 3; a++) AT(3 * i + a, cU + a) = -1;
-        AT(3 * i + 0, cO + 1) = -x[2]; AT(3 * i + 0, cO + 2) = x[1];
-        AT(3 * i + 1, cO + 0) = x[2];  AT(3 * i + 1, cO + 2) = -x[0];
-        AT(3 * i + 2, cO + 0) = -x[1]; AT(3 * i + 2, cO + 1) = x[0];
-        if (m.node_part[i] == 1) {
-            hs_v3_cross(u, eB, x);
-            for (int a = 0; a < 3; a++) AT(3 * i + a, cM) = -u[a];
-        }
-    }
-    for (int j = 0; j < N; j++) {
-        double mj[3];
-        for (int a = 0; a < 3; a++) mj[a] = mom[3 * j + a] - xB[a] * w[j];
-        for (int a = 0; a < 3; a++) AT(cU + a, 3 * j + a) = w[j];
-        AT(cO + 0, 3 * j + 1) = -mj[2]; AT(cO + 0, 3 * j + 2) = mj[1];
-        AT(cO + 1, 3 * j + 0) = mj[2];  AT(cO + 1, 3 * j + 2) = -mj[0];
-        AT(cO + 2, 3 * j + 0) = -mj[1]; AT(cO + 2, 3 * j + 1) = mj[0];
-        if (m.node_part[j] == 1) /* e^B . (m_j x q_j) */
-            for (int a = 0; a < 3; a++) {
-                double c[3] = {0, 0, 0}, e[3] = {0, 0, 0};
-                e[a] = 1;
-                hs_v3_cross(c, mj, e);
-                AT(cM, 3 * j + a) = hs_v3_dot(eB, c);
-            }
-    }
-#undef AT
-    b[cM] = s->p.motor_torque;
-    int bad = hs_bem_solve(n, 1, A, n, b, n, &err) != HS_OK;
-    if (!bad) {
-        double U[3] = {b[cU], b[cU + 1], b[cU + 2]}, W[3] = {b[cO], b[cO + 1], b[cO + 2]};
-        memset(r, 0, sizeof *r);
-        hs_m3_apply_t(r->U, Q, U);
-        hs_m3_apply_t(r->Omega, Q, W);
-        for (int a = 0; a < 3; a++) {
-            r->U[a] *= HS_TAU_BAR;
-            r->Omega[a] *= HS_TAU_BAR;
-        }
-        r->omega_M = HS_TAU_BAR * b[cM];
-    }
-    free(A);
-    free(b);
-    free(w);
-    free(mom);
-    hs_mesh_clear(&m);
-    return bad;
 }
 
 static hs_status wall_rates(hs_dynamics *d, const double x[3], double angle, double azimuth,
@@ -186,7 +115,7 @@ int main(void)
     }
     double t1 = seconds();
     double inv = rates_diff(&ra, &rb);
-    hs_test(inv < 1e-7, "body-frame rates at another place and azimuth over the wall: %.2e", inv);
+    hs_test(inv < 1e-12, "body-frame rates at another place and azimuth over the wall: %.2e", inv);
     double dw = rates_diff(&ra, &r);
     hs_test(dw > 1e-2, "near the wall (h = 1.2, tilted) the rates differ from free space: %.3f", dw);
     double img_s;
@@ -198,13 +127,16 @@ int main(void)
     {
         double Qt[9];
         orientation(0.2, 2.1, Qt);
-        hs_rates rl;
-        if (lab_frame_rigid(s, x2, Qt, h1.phi, &rl)) {
+        hs_rates rl = {0};
+        lab_result lr;
+        int bad = lab_solve_rigid(s, x2, Qt, h1.phi, LAB_IMAGE_ALL, &lr);
+        lab_as_rates(&lr, &rl);
+        if (bad) {
             printf("error in the lab-frame solve\n");
             return 1;
         }
         double dl = rates_diff(&rb, &rl);
-        hs_test(dl < 1e-7, "rigid hook above the wall = the same swimmer solved in the lab frame: %.2e", dl);
+        hs_test(dl < 1e-12, "rigid hook above the wall = the same swimmer solved in the lab frame: %.2e", dl);
     }
 
     /* 4. the gap: tilted nose-down towards the wall, the body's pole is lowest */

@@ -19,23 +19,6 @@
 #include <stdio.h>
 #include <time.h>
 
-/* Q with e^B_z = ez (pitch; < 0 tail-down), e^B's horizontal part along `azimuth`, and the
- * body rolled by `roll` about e^B (columns e^B, e^perp, e^B x e^perp). */
-static void orientation(double ez, double azimuth, double roll, double Q[9])
-{
-    double c = sqrt(1 - ez * ez);
-    double eB[3] = {c * cos(azimuth), c * sin(azimuth), ez};
-    double p0[3] = {-sin(azimuth), cos(azimuth), 0}, q0[3], eP[3], e3[3];
-    hs_v3_cross(q0, eB, p0);
-    for (int a = 0; a < 3; a++) eP[a] = cos(roll) * p0[a] + sin(roll) * q0[a];
-    hs_v3_cross(e3, eB, eP);
-    for (int a = 0; a < 3; a++) {
-        Q[3 * a] = eB[a];
-        Q[3 * a + 1] = eP[a];
-        Q[3 * a + 2] = e3[a];
-    }
-}
-
 typedef struct errs {
     double U, W, hook, M;
 } errs;
@@ -113,8 +96,8 @@ int main(void)
         lab_result l, l2;
         double Q[9], Q2[9];
         const double x[3] = {0.3, -0.2, 5};
-        orientation(0.3, 0.8, 0.4, Q);
-        orientation(-0.2, 2.5, -1.0, Q2);
+        lab_orientation(0.3, 0.8, 0.4, Q);
+        lab_orientation(-0.2, 2.5, -1.0, Q2);
         if (hs_dynamics_rates(df, &hooks[k], &r, &err) ||
             lab_solve(s, steps, x, Q, hooks[k].n, hooks[k].m, hooks[k].phi, 0, &l) ||
             lab_solve(s, steps, x, Q2, hooks[k].n, hooks[k].m, hooks[k].phi, 0, &l2)) {
@@ -130,6 +113,26 @@ int main(void)
                names[k], f.U, f.W, f.hook, f.M);
         hs_test(worst(e) < 1e-8, "free space, %s, tilted and rolled: U %.1e, Omega %.1e, hook %.1e, omega_M %.1e",
                 names[k], e.U, e.W, e.hook, e.M);
+    }
+
+    /* the steady shape with the flagellum attached rigidly (lab_solve_frozen, which
+     * bench_pitch_origin uses) moves as the coupled swimmer at its steady state */
+    {
+        lab_result l, lf;
+        double Q[9];
+        const double x[3] = {0.3, -0.2, 5};
+        lab_orientation(0.3, 0.8, 0.4, Q);
+        if (lab_solve(s, steps, x, Q, st.h.n, st.h.m, st.h.phi, 0, &l) ||
+            lab_solve_frozen(s, steps, x, Q, st.h.n, st.h.m, st.h.phi, 0, &lf)) {
+            printf("error in the frozen solve\n");
+            return 1;
+        }
+        double dU[3];
+        hs_v3_sub(dU, lf.U, l.U);
+        double e = hs_v3_norm(dU) / hs_v3_norm(l.U);
+        hs_test(e < 1e-6 && fabs(lf.omega_M - l.omega_M) < 1e-6 * fabs(l.omega_M),
+                "free space, steady hook: frozen (flagellum attached rigidly) = coupled: U %.1e, omega_M %.1e", e,
+                fabs(lf.omega_M - l.omega_M) / fabs(l.omega_M));
     }
 
     /* poses: height, e^B_z, azimuth, roll of the body; hook states: the steady one at two
@@ -148,7 +151,7 @@ int main(void)
             const hs_hook_state *h = &hooks[k];
             double Q[9];
             const double x[3] = {0.7 * ip - 1.0, 0.4 * k, poses[ip].h};
-            orientation(poses[ip].ez, poses[ip].az, poses[ip].roll, Q);
+            lab_orientation(poses[ip].ez, poses[ip].az, poses[ip].roll, Q);
             hs_hook_pose pose;
             if (hs_dynamics_pose(d, h, &pose, NULL, &err)) return 1;
             double gap = hs_dynamics_wall_gap(d, x, Q, &pose);
