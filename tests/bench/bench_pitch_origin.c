@@ -18,7 +18,8 @@
  * (free space: zero on the average by symmetry, a check).  At a frozen hook state the
  * hook's force and torque on each part are set by the state (tau^B = m^B), so the torques
  * per part do not say where the pitch comes from; which part's reflected flow tilts the
- * swimmer does.  A pose where any phase puts a node on or below the wall is left out (NaN).
+ * swimmer does.  A hook state that puts a node on or below the wall at one of the phases
+ * (the free steady hook within 0.005 abar of it) has no value at that pose (NaN).
  * Prints a table, writes PREFIX.csv and (with PLplot) PREFIX.png.
  * Usage: bench_pitch_origin [NODES [PHASES [PREFIX]]]   (defaults 548, 6, pitch_origin) */
 #include "hookswim/dynamics.h"
@@ -113,31 +114,29 @@ int main(int argc, char **argv)
                 gap[ih][ie][m] = INFINITY;
                 for (int v = 0; v < NV; v++) rate[ih][ie][m][v] = 0;
             }
-            for (int k = 0; k < P && isfinite(rate[ih][ie][0][0]); k++) {
+            for (int k = 0; k < P; k++) {
                 double Q[9];
                 lab_orientation(ez, 0, 2 * M_PI * k / P, Q); /* e^B = (c, 0, ez), rolled */
                 hs_hook_state hz[NM] = {{{0, 0, 0}, {0, 0, -1}, 0}, st.h, st.h, zq};
                 hz[1].phi = hz[2].phi = 0;
                 hs_hook_pose pose;
-                int through = 0;
-                for (int m = 1; m < NM && !through; m++) /* the elastic hook's gap at the steady state */
-                    through = hs_dynamics_pose(dw, &hz[1], &pose, NULL, &err) ||
-                              !(hs_dynamics_wall_gap(dw, x, Q, &pose) > 0.005);
-                if (!through) {
-                    if (quasi_static(dw, x, Q, &zq, &newton) < 0) {
-                        fprintf(stderr, "h %.2f, e^B_z %.2f, phase %d: no quasi-static hook (%s)\n", x[2], ez, k,
-                                err.msg);
-                        through = 1;
-                    }
-                    hz[3] = zq;
+                int bad[NM] = {0, 0, 0, 0};
+                /* the free steady hook through the wall at this phase: no frozen or steady value */
+                bad[1] = bad[2] = hs_dynamics_pose(dw, &hz[1], &pose, NULL, &err) ||
+                                  !(hs_dynamics_wall_gap(dw, x, Q, &pose) > 0.005);
+                if (quasi_static(dw, x, Q, &zq, &newton) < 0) { /* from the last phase's */
+                    zq = st.h;
+                    bad[3] = quasi_static(dw, x, Q, &zq, &newton) < 0;
+                    if (bad[3]) zq = st.h;
                 }
-                for (int m = 0; m < NM && !through; m++)
-                    for (int v = 0; v < NV && !through; v++) {
+                hz[3] = zq;
+                for (int m = 0; m < NM; m++)
+                    for (int v = 0; v < NV && !bad[m]; v++) {
                         lab_result l;
-                        through = m == 0   ? lab_solve_rigid(sw[0], x, Q, 0, variants[v], &l)
-                                  : m == 1 ? lab_solve_frozen(sw[1], steps, x, Q, hz[m].n, hz[m].m, 0, variants[v], &l)
-                                           : lab_solve(sw[1], steps, x, Q, hz[m].n, hz[m].m, 0, variants[v], &l);
-                        if (through) break;
+                        bad[m] = m == 0   ? lab_solve_rigid(sw[0], x, Q, 0, variants[v], &l)
+                                 : m == 1 ? lab_solve_frozen(sw[1], steps, x, Q, hz[m].n, hz[m].m, 0, variants[v], &l)
+                                          : lab_solve(sw[1], steps, x, Q, hz[m].n, hz[m].m, 0, variants[v], &l);
+                        if (bad[m]) break;
                         rate[ih][ie][m][v] += pitch_rate(&l, Q) / P;
                         gap[ih][ie][m] = fmin(gap[ih][ie][m], l.gap);
                         if (m == 3 && v == 0) {
@@ -145,8 +144,8 @@ int main(int argc, char **argv)
                             if (!hs_dynamics_pose(dw, &hz[3], &pq, NULL, &err)) psiq[ih][ie] += pq.psi / P;
                         }
                     }
-                if (through)
-                    for (int m = 0; m < NM; m++)
+                for (int m = 0; m < NM; m++)
+                    if (bad[m])
                         for (int v = 0; v < NV; v++) rate[ih][ie][m][v] = NAN;
             }
             printf("h %.2f e^B_z %+.2f |", x[2], ez);
@@ -189,19 +188,17 @@ int main(int argc, char **argv)
             for (int j = 0; j < (row ? 6 : 4); j++) {
                 int m = row ? (j < 2 ? 0 : j < 4 ? 1 : 3) : j, v = row ? 1 + j % 2 : 0;
                 for (int ie = 0; ie < NE; ie++) ys[pn][j][ie] = rate[ih][ie][m][v];
-                static const char *top[4] = {"rigid hook", "elastic shape, flagellum attached rigidly",
-                                             "elastic, free steady hook", "elastic, quasi-static hook"};
-                static const char *bot[6] = {"rigid: body's image", "rigid: flagellum's image",
-                                             "attached: body's image", "attached: flagellum's image",
-                                             "quasi-static: body's image", "quasi-static: flagellum's image"};
+                static const char *top[4] = {"rigid", "attached", "free steady", "quasi-static"};
+                static const char *bot[6] = {"rigid, body", "rigid, flagellum", "attached, body", "attached, flagellum",
+                                             "quasi-static, body", "quasi-static, flagellum"};
                 series[pn][ns++] = (hs_plot_series){xs, ys[pn][j], NE, row ? bot[j] : top[j], HS_PLOT_LINE_POINTS,
                                                     m, row && j % 2};
             }
             snprintf(titles[pn], sizeof titles[pn], "(%c) h = %.1f ā", 'a' + pn, heights[ih]);
             panels[pn] = (hs_plot_panel){"e#uB#d#dz#u (tail down < 0)",
-                                         row ? "pitch rate, one part's image (rad/τ̄)" : "d e#uB#d#dz#u/dt (rad/τ̄)",
-                                         titles[pn], series[pn], ns, &zero, 1, NAN, NAN, NAN, NAN,
-                                         ih == 0 ? HS_LEGEND_BOTTOM_LEFT : HS_LEGEND_NONE};
+                                         row ? "with one part's image only (rad/τ̄)" : "d e#uB#d#dz#u/dt (rad/τ̄)",
+                                         titles[pn], series[pn], ns, &zero, 1, -0.125, 0.005, row ? -0.3 : -0.2,
+                                         row ? 0.05 : 0.03, ih == 0 ? HS_LEGEND_BOTTOM_LEFT : HS_LEGEND_NONE};
         }
     snprintf(path, sizeof path, "%s.png", prefix);
     hs_plot_opts po = {1800, 1000, 3, NULL, NULL};
