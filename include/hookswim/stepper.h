@@ -176,8 +176,10 @@ typedef enum hs_geometry { HS_GEOMETRY_CORRECTED = 0, HS_GEOMETRY_PREDICTED, HS_
  * predicted pose and the placing's hook state, each later one at the pose corrected
  * (trapezoidal rule, or Adams-Moulton 3) from the last placing's answer and its hook
  * state: the image part then follows the step's answer as the flagellum's free-space
- * part does (one assembly and one factorisation more per placing; a diagnostic of what
- * the held image part costs in accuracy: src/core/README.md, "Near a no-slip wall"). */
+ * part does (about two assemblies and factorisations more per step, 1.7 times the CPU): a
+ * diagnostic of what the held image part costs in accuracy.  Measured (k^H = 1 from 1 abar,
+ * 548 nodes, dt = 0.005): the means per tau-bar of h and e^B_z within 1.1e-3 and 7e-4 of
+ * the held part's until contact, below the step's own error (tests/bench/README.md). */
 typedef enum hs_wall_image { HS_WALL_IMAGE_STEP = 0, HS_WALL_IMAGE_PLACING } hs_wall_image;
 
 typedef struct hs_stepper_opts {

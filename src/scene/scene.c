@@ -106,7 +106,7 @@ static const key keys[] = {
      "above a wall, where a step of the elastic hook takes Blake's image part: step (once, at the "
      "pose predicted for the step's end, every placing and Newton iterate using it) or placing "
      "(assembled again at every placing of the geometry for that placing's own corrected pose: a "
-     "check of what holding it costs, about 1.4 times the time)"},
+     "check of what holding it costs, about 1.7 times the time)"},
     {"time.adaptive", K_BOOL, offsetof(hs_scene, time.adaptive), 0, 1, 0, NULL, "-",
      "1: error-controlled steps (time.scheme = bdf2): each step's local error (the hook, x^B, "
      "e^B, e^perp and the motor phase) is estimated, the step rejected when it exceeds "
