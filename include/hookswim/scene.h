@@ -52,6 +52,8 @@ typedef struct hs_scene {
         double height;         /* x^B above the wall, abar */
         double angle;          /* e^B above the wall plane, degrees */
         double azimuth;        /* e^B's projection on the wall from the x axis, degrees */
+        double roll;           /* e^perp turned about e^B from level, degrees */
+        double phase;          /* phi^H, the flagellum's turn relative to the body, rad */
     } initial;
     struct {
         int enabled;           /* 0/1: no-slip wall z = 0, fluid above */

@@ -4,7 +4,8 @@
  *   DIR/points/NNN.ini   point NNN's resolved scene (written before it runs)
  *   DIR/points/NNN/      its `hookswim run` directory: trajectory.csv, summary.json,
  *                        checkpoint, scene.ini
- *   DIR/index.csv        one line per point: its value, state, outcome, times
+ *   DIR/index.csv        one line per point: its value, state, outcome, times, and
+ *                        the point it continued from
  *
  * study.ini:
  *   [study]
@@ -12,6 +13,15 @@
  *   vary = hook.stiffness     ; the key that differs between points
  *   values = 0.6, 0.7, 1      ; its values, one point each (at most HS_STUDY_MAX_POINTS)
  *   set = time.duration=40    ; overrides of every point (repeatable)
+ *   continue = nearest        ; none (default): every point from the scene's start;
+ *                             ; previous: point i from point i-1's final state;
+ *                             ; nearest: from the earlier point whose value is nearest
+ *
+ * A continued point starts where its source ended (hs_study_source): the run's pose,
+ * hook state and phase from the source's checkpoint, written into its scene as initial.*
+ * keys, so the point's scene file alone says how it started.  A source that collided,
+ * escaped or failed left no orbit to continue; the point then continues from the
+ * source's own source, and from the scene's start at the head of the chain.
  *
  * A point's state follows from its directory alone (summary.json, checkpoint), so any
  * process (a worker, an MPI rank, a Slurm task) can tell what is left to do and the
@@ -28,6 +38,14 @@
 
 enum { HS_STUDY_MAX_POINTS = 1000, HS_STUDY_MAX_SETS = 32 };
 
+typedef enum hs_study_continue {
+    HS_CONTINUE_NONE = 0, /* every point from the base scene's start */
+    HS_CONTINUE_PREVIOUS, /* point i from the final state of point i - 1 */
+    HS_CONTINUE_NEAREST   /* from that of the earlier point in values whose value is nearest
+                           * (the later one of two as near): a list 1, 0.9, 1.1, 0.8, 1.2
+                           * runs outward from 1 both ways, the two sides side by side */
+} hs_study_continue;
+
 typedef struct hs_study {
     char dir[1024];
     char scene[1200];                 /* the base scene's path, "" for the built-in one */
@@ -36,6 +54,7 @@ typedef struct hs_study {
     int n;                            /* points */
     char sets[HS_STUDY_MAX_SETS][256];
     int n_sets;
+    hs_study_continue cont;
 } hs_study;
 
 /* Reads DIR/study.ini and checks every point's scene loads.  HS_EINPUT names the file,
@@ -49,7 +68,9 @@ hs_status hs_study_point_scene(const hs_study *s, int i, hs_scene *sc, hs_error 
 void hs_study_point_dir(const hs_study *s, int i, char *buf, size_t n);
 void hs_study_point_ini(const hs_study *s, int i, char *buf, size_t n);
 
-/* Writes point i's scene file (whole or not at all) and creates DIR/points. */
+/* Writes point i's scene file (whole or not at all) and creates DIR/points.  A continued
+ * point (s->cont) must have its source known (hs_study_source returned 1): the source's
+ * final state is read from its checkpoint; HS_EIO or HS_EINPUT when that cannot be read. */
 hs_status hs_study_write_point_scene(const hs_study *s, int i, hs_error *err);
 
 typedef enum hs_point_state {
@@ -72,6 +93,16 @@ const char *hs_point_state_name(hs_point_state st);
 
 /* Point i's state from its directory. */
 hs_point_status hs_study_point_status(const hs_study *s, int i);
+
+/* The point that point i continues (s->cont), before it in values: i - 1 or the nearest
+ * earlier value; -1 for the first point and without continuation. */
+int hs_study_parent(const hs_study *s, int i);
+
+/* The point whose final state point i starts from: its parent, or, where the parent
+ * collided, escaped or failed, the parent's source, and so on; -1 for the base scene's
+ * start.  Returns 1 when *from is settled, 0 while the chain waits for point *from (not
+ * done yet). */
+int hs_study_source(const hs_study *s, int i, int *from);
 
 /* Rewrites DIR/index.csv from the points' directories (temporary file and rename);
  * counts[state] receives how many points are in each state (may be NULL). */

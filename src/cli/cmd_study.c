@@ -107,6 +107,39 @@ static pid_t start_point(char *exe, const hs_study *s, int i, int resume, char *
     return rc ? -1 : pid;
 }
 
+/* The first of the points todo not started yet that can start: a stopped one (it resumes)
+ * or one whose source is settled (study.h: hs_study_source); -1 if none can. */
+static int next_ready(const hs_study *s, const int *todo, int n_todo, const unsigned char *started)
+{
+    for (int k = 0; k < n_todo; k++) {
+        if (started[k]) continue;
+        int from;
+        if (hs_study_point_status(s, todo[k]).state != HS_POINT_TODO || hs_study_source(s, todo[k], &from)) return k;
+    }
+    return -1;
+}
+
+/* Whether one of the points left waits for a source another process runs (its lock
+ * taken) or will run (another MPI rank's, of size ranks): then waiting makes sense.
+ * Otherwise *point and *from name one that waits for nobody. */
+static int waiting_elsewhere(const hs_study *s, const int *todo, int n_todo, const unsigned char *started, int rank,
+                             int size, int *point, int *from)
+{
+    for (int k = 0; k < n_todo; k++) {
+        if (started[k] || hs_study_source(s, todo[k], from)) continue;
+        if (*from % size != rank) return 1;
+        char dir[1100];
+        int fd = -1;
+        hs_error e = {0};
+        hs_study_point_dir(s, *from, dir, sizeof dir);
+        hs_status st = hs_lock_dir(dir, &fd, NULL, &e);
+        if (st == HS_EBUSY) return 1;
+        if (!st) hs_lock_release(fd);
+        *point = todo[k];
+    }
+    return 0;
+}
+
 static void progress(const hs_study *s, int done, int failed, int running, int todo, double mean, int jobs, int final)
 {
     double eta = mean > 0 ? mean * ceil((double)(todo + running) / (jobs > 0 ? jobs : 1)) : NAN;
@@ -133,7 +166,8 @@ static int write_slurm(const hs_study *s, const char *exe)
             "# A task whose point is done returns at once; a stopped one resumes from its\n"
             "# checkpoint, so the array can be submitted again after a time limit.\n"
             "#SBATCH --job-name=hookswim-study\n"
-            "#SBATCH --array=0-%d\n"
+            "%s"
+            "#SBATCH --array=0-%d%s\n"
             "#SBATCH --ntasks=1\n"
             "#SBATCH --cpus-per-task=1\n"
             "#SBATCH --time=24:00:00\n"
@@ -141,7 +175,10 @@ static int write_slurm(const hs_study *s, const char *exe)
             "#SBATCH --signal=TERM@120\n"
             "export OPENBLAS_NUM_THREADS=1\n"
             "srun %s study %s --point \"$SLURM_ARRAY_TASK_ID\"\n",
-            path, s->n - 1, s->dir, exe, s->dir);
+            path,
+            s->cont ? "# The points continue from earlier ones (study.ini: continue), so they run one at a\n"
+                      "# time, in order (%1).\n" : "",
+            s->n - 1, s->cont ? "%1" : "", s->dir, exe, s->dir);
     int bad = fclose(f) != 0;
     if (bad) {
         fprintf(stderr, "hookswim: %s: writing failed\n", path);
@@ -212,13 +249,17 @@ int hs_cli_study_run(const char *dir, int jobs, int jobs_given, int show, const 
         else if (wanted[i] && i % size == rank) todo[n_todo++] = i;
     }
     child kids[256];
-    int running = 0, next = 0, rc = 0, finished_here = 0, forwarded = 0, elsewhere = 0;
+    int running = 0, left = n_todo, rc = 0, finished_here = 0, forwarded = 0, elsewhere = 0;
+    unsigned char started[HS_STUDY_MAX_POINTS] = {0}; /* by the index into todo */
     double spent = 0;
     if (jobs > 256) jobs = 256;
     char **env = point_environ(jobs);
-    while ((next < n_todo && !stop_signal) || running) {
-        while (!stop_signal && running < jobs && next < n_todo) {
-            int i = todo[next++], lock_fd = -1;
+    while ((left && !stop_signal) || running) {
+        int ready;
+        while (!stop_signal && running < jobs && (ready = next_ready(&s, todo, n_todo, started)) >= 0) {
+            int i = todo[ready], lock_fd = -1;
+            started[ready] = 1;
+            left--;
             /* one writer a point: a point another process runs (a second study, a rank,
              * a Slurm task) is left to it; the lock passes to this point's run */
             char pdir[1100];
@@ -265,8 +306,20 @@ int hs_cli_study_run(const char *dir, int jobs, int jobs_given, int show, const 
             }
             kids[running++] = (child){pid, i, now()};
         }
-        if (show) progress(&s, done, failed, running, n_todo - next, finished_here ? spent / finished_here : NAN, jobs, 0);
-        if (!running) break;
+        if (show) progress(&s, done, failed, running, left, finished_here ? spent / finished_here : NAN, jobs, 0);
+        if (!running) {
+            if (!left || stop_signal) break;
+            /* the points left continue from points this process does not run */
+            int i = -1, from = -1;
+            if (!waiting_elsewhere(&s, todo, n_todo, started, rank, size, &i, &from)) {
+                fprintf(stderr, "\nhookswim: study: point %d continues from point %d, which is not done and not "
+                        "running (run it first, or the whole study)\n", i, from);
+                rc = HS_EXIT_INPUT;
+                break;
+            }
+            sleep(2); /* another process (a rank, a task, a second study) runs it */
+            continue;
+        }
         if (stop_signal && !forwarded) { /* the running points checkpoint and stop */
             for (int k = 0; k < running; k++) kill(kids[k].pid, SIGTERM);
             forwarded = 1;

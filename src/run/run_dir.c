@@ -152,12 +152,16 @@ static int observe(const hs_state *s, void *user)
     return c->stopped || c->verdict != HS_OUTCOME_RUNNING;
 }
 
-/* The body orientation of initial.angle and initial.azimuth: columns e^B, e^perp (level),
- * e^B x e^perp. */
+/* The body orientation of initial.angle, initial.azimuth and initial.roll: columns e^B,
+ * e^perp (level, then turned about e^B by the roll), e^B x e^perp. */
 static void initial_orientation(const hs_scene *sc, double Q[9])
 {
-    double al = sc->initial.angle * M_PI / 180, az = sc->initial.azimuth * M_PI / 180;
-    double eB[3] = {cos(al) * cos(az), cos(al) * sin(az), sin(al)}, eP[3] = {-sin(az), cos(az), 0}, e3[3];
+    double al = sc->initial.angle * M_PI / 180, az = sc->initial.azimuth * M_PI / 180,
+           ro = sc->initial.roll * M_PI / 180;
+    double eB[3] = {cos(al) * cos(az), cos(al) * sin(az), sin(al)}, eL[3] = {-sin(az), cos(az), 0}, eL3[3];
+    double eP[3], e3[3];
+    hs_v3_cross(eL3, eB, eL);
+    for (int a = 0; a < 3; a++) eP[a] = cos(ro) * eL[a] + sin(ro) * eL3[a];
     hs_v3_cross(e3, eB, eP);
     for (int a = 0; a < 3; a++) {
         Q[3 * a] = eB[a];
@@ -170,7 +174,7 @@ static void initial_orientation(const hs_scene *sc, double Q[9])
 static hs_status initial_hook(const hs_scene *sc, const hs_swimmer *s, const hs_bem_opts *o,
                               hs_hook_state *h, hs_error *err)
 {
-    *h = (hs_hook_state){{0, 0, 0}, {1e-3, 0, -sc->swimmer.motor_torque}, 0};
+    *h = (hs_hook_state){{0, 0, 0}, {1e-3, 0, -sc->swimmer.motor_torque}, sc->initial.phase};
     if (sc->swimmer.hook_model == HS_HOOK_RIGID) {
         h->m[0] = 0;
         return HS_OK;
@@ -193,6 +197,7 @@ static hs_status initial_hook(const hs_scene *sc, const hs_swimmer *s, const hs_
         hs_dynamics_free(fd);
         if (st) return st;
         *h = res.h;
+        h->phi = sc->initial.phase; /* the steady state's is 0 */
     }
     return HS_OK;
 }

@@ -143,6 +143,12 @@ static const key keys[] = {
      "cell swims body first, so a positive angle heads it towards the wall"},
     {"initial.azimuth", K_DOUBLE, offsetof(hs_scene, initial.azimuth), -360, 360, 0, NULL, "degrees",
      "direction of e^B's projection on the wall plane, from the x axis towards y"},
+    {"initial.roll", K_DOUBLE, offsetof(hs_scene, initial.roll), -360, 360, 0, NULL, "degrees",
+     "turn of the body about its axis e^B at t = 0: e^perp from level (parallel to the wall) "
+     "towards e^B x e^perp"},
+    {"initial.phase", K_DOUBLE, offsetof(hs_scene, initial.phase), -1e6, 1e6, 0, NULL, "rad",
+     "phi^H at t = 0: the flagellum's turn about the hook's far end relative to the body (a "
+     "study's continued point starts from its neighbour's)"},
     {"wall.enabled", K_BOOL, offsetof(hs_scene, wall.enabled), 0, 1, 0, NULL, "-",
      "a no-slip plane wall z = 0 below the swimmer (Blake's tensor)"},
     {"run.checkpoint_every", K_DOUBLE, offsetof(hs_scene, run.checkpoint_every), 0, 1e7, 0, NULL, "s",

@@ -1,8 +1,10 @@
 /* study.c - a study's files: study.ini, the points' scenes and states, index.csv. */
 #include "hookswim/study.h"
 
+#include "hookswim/checkpoint.h"
 #include "hookswim/fileio.h"
 #include "hookswim/ini.h"
+#include "hookswim/vec3.h"
 
 #include <cJSON.h>
 
@@ -13,6 +15,8 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
+
+enum { N_START = 9 }; /* the initial.* keys of a continued start */
 
 typedef struct parse_ctx {
     hs_study *s;
@@ -80,9 +84,17 @@ static hs_status on_entry(void *user, const char *section, const char *name, con
                                 "shorter than %zu characters)", path, line, value, HS_STUDY_MAX_SETS,
                                 sizeof s->sets[0]);
         snprintf(s->sets[s->n_sets++], sizeof s->sets[0], "%s", value);
+    } else if (!strcmp(name, "continue")) {
+        static const char *const modes[3] = {"none", "previous", "nearest"};
+        int k = 0;
+        while (k < 3 && strcmp(value, modes[k])) k++;
+        if (k == 3)
+            return hs_error_set(err, HS_EINPUT, "%s:%d: continue = '%s': expected none, previous or nearest", path,
+                                line, value);
+        s->cont = (hs_study_continue)k;
     } else {
-        return hs_error_set(err, HS_EINPUT, "%s:%d: [study] %s: unknown key (scene, vary, values, set)", path, line,
-                            name);
+        return hs_error_set(err, HS_EINPUT, "%s:%d: [study] %s: unknown key (scene, vary, values, set, continue)",
+                            path, line, name);
     }
     return HS_OK;
 }
@@ -108,17 +120,26 @@ hs_status hs_study_load(const char *dir, hs_study *s, hs_error *err)
     return HS_OK;
 }
 
-hs_status hs_study_point_scene(const hs_study *s, int i, hs_scene *sc, hs_error *err)
+/* Point i's scene: the base scene, the study's sets, the varied key, then extra (the
+ * initial.* keys of a continued start). */
+static hs_status point_scene(const hs_study *s, int i, char (*extra)[160], int n_extra, hs_scene *sc,
+                             hs_error *err)
 {
-    const char *sets[HS_STUDY_MAX_SETS + 1];
+    const char *sets[HS_STUDY_MAX_SETS + 1 + N_START];
     for (int k = 0; k < s->n_sets; k++) sets[k] = s->sets[k];
     char v[300];
     snprintf(v, sizeof v, "%s=%.17g", s->key, s->values[i]);
     sets[s->n_sets] = v;
+    for (int k = 0; k < n_extra; k++) sets[s->n_sets + 1 + k] = extra[k];
     hs_error e = {0};
-    hs_status st = hs_scene_load(sc, s->scene[0] ? s->scene : NULL, sets, s->n_sets + 1, &e);
+    hs_status st = hs_scene_load(sc, s->scene[0] ? s->scene : NULL, sets, s->n_sets + 1 + n_extra, &e);
     if (st) return hs_error_set(err, st, "study %s, point %d (%s): %s", s->dir, i, v, e.msg);
     return HS_OK;
+}
+
+hs_status hs_study_point_scene(const hs_study *s, int i, hs_scene *sc, hs_error *err)
+{
+    return point_scene(s, i, NULL, 0, sc, err);
 }
 
 void hs_study_point_dir(const hs_study *s, int i, char *buf, size_t n) { snprintf(buf, n, "%s/points/%03d", s->dir, i); }
@@ -128,19 +149,86 @@ void hs_study_point_ini(const hs_study *s, int i, char *buf, size_t n)
     snprintf(buf, n, "%s/points/%03d.ini", s->dir, i);
 }
 
+int hs_study_parent(const hs_study *s, int i)
+{
+    if (i <= 0 || i >= s->n || s->cont == HS_CONTINUE_NONE) return -1;
+    if (s->cont == HS_CONTINUE_PREVIOUS) return i - 1;
+    int best = 0;
+    for (int j = 1; j < i; j++)
+        if (fabs(s->values[j] - s->values[i]) <= fabs(s->values[best] - s->values[i])) best = j;
+    return best;
+}
+
+int hs_study_source(const hs_study *s, int i, int *from)
+{
+    for (int j = hs_study_parent(s, i); j >= 0; j = hs_study_parent(s, j)) {
+        hs_point_status ps = hs_study_point_status(s, j);
+        if (ps.state == HS_POINT_TODO || ps.state == HS_POINT_PARTIAL) {
+            *from = j;
+            return 0;
+        }
+        if (ps.state == HS_POINT_DONE && strcmp(ps.outcome, "collided") && strcmp(ps.outcome, "escaped")) {
+            *from = j;
+            return 1;
+        }
+    }
+    *from = -1;
+    return 1;
+}
+
+/* The initial.* keys that start a run at the state saved in point j's checkpoint: x^B,
+ * the orientation as angle, azimuth and roll, the hook state and phi^H, as exact decimals
+ * (17 digits: they read back to the same doubles; the orientation to rounding). */
+static hs_status continued_start(const hs_study *s, int i, int j, char sets[N_START][160], hs_error *err)
+{
+    char path[1200];
+    hs_study_point_dir(s, j, path, sizeof path - 16);
+    strcat(path, "/checkpoint");
+    hs_checkpoint c = {0};
+    hs_error e = {0};
+    if (hs_checkpoint_read(path, &c, &e))
+        return hs_error_set(err, HS_EIO, "study %s: point %d continues from point %d, whose final state cannot be "
+                            "read: %s", s->dir, i, j, e.msg);
+    const hs_state *st = &c.state;
+    const double *Q = st->Q, eB[3] = {Q[0], Q[3], Q[6]}, eP[3] = {Q[1], Q[4], Q[7]};
+    const double deg = 180 / M_PI, az = atan2(eB[1], eB[0]), eL[3] = {-sin(az), cos(az), 0};
+    double eL3[3];
+    hs_v3_cross(eL3, eB, eL);
+    snprintf(sets[0], 160, "initial.hook=given");
+    snprintf(sets[1], 160, "initial.force=%.17g,%.17g,%.17g", st->h.n[0], st->h.n[1], st->h.n[2]);
+    snprintf(sets[2], 160, "initial.moment=%.17g,%.17g", st->h.m[0], st->h.m[1]);
+    snprintf(sets[3], 160, "initial.position=%.17g,%.17g,%.17g", st->x[0], st->x[1], st->x[2]);
+    snprintf(sets[4], 160, "initial.height=%.17g", st->x[2]);
+    snprintf(sets[5], 160, "initial.angle=%.17g", asin(fmax(-1, fmin(1, eB[2]))) * deg);
+    snprintf(sets[6], 160, "initial.azimuth=%.17g", az * deg);
+    snprintf(sets[7], 160, "initial.roll=%.17g", atan2(hs_v3_dot(eP, eL3), hs_v3_dot(eP, eL)) * deg);
+    snprintf(sets[8], 160, "initial.phase=%.17g", st->h.phi);
+    hs_checkpoint_clear(&c);
+    return HS_OK;
+}
+
 hs_status hs_study_write_point_scene(const hs_study *s, int i, hs_error *err)
 {
     char dir[1100], path[1200];
     snprintf(dir, sizeof dir, "%s/points", s->dir);
     if (mkdir(dir, 0777) && errno != EEXIST) return hs_error_set(err, HS_EIO, "%s: cannot create: %s", dir, strerror(errno));
-    hs_scene sc;
-    hs_status st = hs_study_point_scene(s, i, &sc, err);
+    int from = -1;
+    if (!hs_study_source(s, i, &from))
+        return hs_error_set(err, HS_EFAIL, "study %s: point %d continues from point %d, which is not done", s->dir, i,
+                            from);
+    char start[N_START][160];
+    hs_status st = from >= 0 ? continued_start(s, i, from, start, err) : HS_OK;
     if (st) return st;
+    hs_scene sc;
+    if ((st = point_scene(s, i, from >= 0 ? start : NULL, from >= 0 ? N_START : 0, &sc, err))) return st;
     char *buf = NULL;
     size_t len = 0;
     FILE *f = open_memstream(&buf, &len);
     if (!f) return hs_error_set(err, HS_ENOMEM, "study: out of memory");
     fprintf(f, "; study %s, point %d: %s = %.17g\n", s->dir, i, s->key, s->values[i]);
+    if (from >= 0)
+        fprintf(f, "; continued from point %d (%s = %.17g): its final state (checkpoint) as initial.*\n", from,
+                s->key, s->values[from]);
     hs_scene_write(&sc, f);
     fclose(f);
     hs_study_point_ini(s, i, path, sizeof path);
@@ -221,12 +309,15 @@ hs_status hs_study_write_index(const hs_study *s, int counts[4], hs_error *err)
     FILE *f = open_memstream(&buf, &len);
     if (!f) return hs_error_set(err, HS_ENOMEM, "study: out of memory");
     int c[4] = {0, 0, 0, 0};
-    fprintf(f, "point,%s,state,outcome,t_end,wall_seconds\n", s->key);
+    fprintf(f, "point,%s,state,outcome,t_end,wall_seconds,from\n", s->key);
     for (int i = 0; i < s->n; i++) {
         hs_point_status ps = hs_study_point_status(s, i);
         c[ps.state]++;
-        fprintf(f, "%d,%.12g,%s,%s,%.10g,%.6g\n", i, s->values[i], hs_point_state_name(ps.state), ps.outcome,
-                ps.t_end, ps.wall_seconds);
+        int from = -1, known = hs_study_source(s, i, &from);
+        char fr[16] = "";
+        if (known && from >= 0) snprintf(fr, sizeof fr, "%d", from);
+        fprintf(f, "%d,%.12g,%s,%s,%.10g,%.6g,%s\n", i, s->values[i], hs_point_state_name(ps.state), ps.outcome,
+                ps.t_end, ps.wall_seconds, fr);
     }
     fclose(f);
     char path[1100];
