@@ -142,11 +142,11 @@ option(HS_PLOT "Build the plots (PLplot, libplplot-dev plplot-driver-cairo)" ON)
 if(HS_PLOT)
   pkg_check_modules(PLPLOT IMPORTED_TARGET plplot)
   if(PLPLOT_FOUND)
-    add_library(hookswim_plot STATIC src/plot/plot.c)
+    add_library(hookswim_plot STATIC src/plot/plot.c src/plot/plot_map.c)
     target_link_libraries(hookswim_plot PUBLIC hookswim_core PkgConfig::PLPLOT m)
     # the paper's figures: drive the core (sweeps, studies) and plot
     add_library(hookswim_figure STATIC src/figure/figure.c src/figure/fig_study.c src/figure/fig_steady.c
-                src/figure/fig_runs.c src/figure/fig_wall.c)
+                src/figure/fig_runs.c src/figure/fig_wall.c src/figure/fig_outcome.c)
     target_include_directories(hookswim_figure PRIVATE src/figure)
     target_link_libraries(hookswim_figure PUBLIC hookswim_study hookswim_run hookswim_plot hookswim_scene hookswim_core)
     if(TARGET hookswim_movie) # the pictures (Figs. 1, 2, 4, 10) need the renderer

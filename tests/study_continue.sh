@@ -1,11 +1,12 @@
 #!/bin/bash
-# Studies whose points continue from their neighbours (study.ini: continue): with
-# `continue = nearest` and values 1, 0.9, 1.1 both later points start from point 0's final
-# state (their first trajectory row is point 0's last: pose, hook state, phase), index.csv
-# says so, and their scenes hold that state as initial.* keys; a point whose source
-# collided continues from the source's own source; a point whose source is not done
-# exits 2 under --point; --slurm runs the points one at a time; 2 MPI ranks give the
-# same bytes as one process.
+# Studies whose points continue from their neighbours (study.ini: continue), above the
+# wall: with `continue = nearest` and values 1, 0.9, 1.1 both later points start from
+# point 0's final state (their first trajectory row is point 0's last: the pose, the
+# flagellum's axis e^T and the gap to the wall; the hook state is the one of the new
+# stiffness that puts the flagellum there), index.csv says so, and their scenes hold that
+# state as initial.* keys; a point whose source collided continues from the source's own
+# source; a point whose source is not done exits 2 under --point; --slurm runs the points
+# one at a time; 2 MPI ranks give the same bytes as one process.
 # Usage: study_continue.sh HOOKSWIM
 set -u
 exe=$1
@@ -22,14 +23,16 @@ values = $3
 continue = $2
 set = mesh.nodes=300
 set = initial.hook=steady
-set = time.duration=0.1
+set = wall.enabled=1
+set = initial.height=1.2
+set = time.duration=0.05
 INI
 }
-# the largest difference between the state columns (x^B, e^B, e^perp, n, m, phi^H) of two
-# trajectory rows, relative to 1 + |value|
+# the largest difference between the placing columns (x^B, e^B, e^perp, e^T, the gap) of
+# two trajectory rows, relative to 1 + |value|
 state_diff() { # FILE_A ROW_A FILE_B ROW_B (ROW: a line number, or "last")
   awk -F, -v ra="$2" -v rb="$4" '
-    FNR == 1 { n = 0; for (c = 1; c <= NF; c++) if ($c ~ /^(x|y|z|eB_.|eP_.|n[123]|m[12]|phi_H)$/) col[++n] = c; next }
+    FNR == 1 { n = 0; for (c = 1; c <= NF; c++) if ($c ~ /^(x|y|z|eB_.|eP_.|eT_.|gap)$/) col[++n] = c; next }
     { last[FILENAME] = $0 }
     FILENAME == ARGV[1] && FNR == ra { a = $0 }
     FILENAME == ARGV[2] && FNR == rb { b = $0 }
@@ -47,7 +50,7 @@ make_study "$dir/near" nearest "1, 0.9, 1.1"
   || bad "continue = nearest: exit $rc: $(cat "$dir/near.out")"
 for p in 001 002; do
   d=$(state_diff "$dir/near/points/000/trajectory.csv" last "$dir/near/points/$p/trajectory.csv" 2)
-  awk -v d="$d" 'BEGIN { exit !(d < 1e-9) }' && ok "point $p starts at point 000's final state (largest difference $d)" \
+  awk -v d="$d" 'BEGIN { exit !(d < 1e-9) }' && ok "point $p starts where point 000 ended: pose, e^T, gap (largest difference $d)" \
     || bad "point $p's first row differs from point 000's last by $d"
   grep -q "^; continued from point 0 " "$dir/near/points/$p.ini" && grep -q "^hook = given" "$dir/near/points/$p.ini" \
     && ok "points/$p.ini says where it continued from and holds the state" || bad "points/$p.ini: $(head -3 "$dir/near/points/$p.ini")"

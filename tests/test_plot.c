@@ -107,6 +107,60 @@ static void layout_checks(void)
             l[3].legend_box.x0, l[3].xmax);
 }
 
+/* The map of outcomes: each cell's colour where the layout puts it (read back from the
+ * PNG), the shaded cells darker for larger values, and bad maps refused. */
+static void map_checks(void)
+{
+    static const double kv[3] = {0.6, 1, 2};
+    static const char *const xt[3] = {"0.6", "1", "2"}, *const yt[2] = {"1", "cont."};
+    const hs_plot_category cats[3] = {{"collided", 1, "C"}, {"escaped", 0, "E"}, {"accumulating", -1, NULL}};
+    int cat[6] = {0, 2, 1, 2, 2, -1};
+    double val[6] = {NAN, 0.9, NAN, 1.0, 1.1, NAN};
+    const hs_plot_span span[1] = {{0.65, 2, "paper"}};
+    hs_plot_map m = {"k#uH#d", "h#d0#u", "(a)", 3, 2, kv, xt, yt, cat, val, cats, 3, NAN, NAN, "h̄", span, 1};
+    hs_plot_opts o = {.width = 800, .height = 600};
+    hs_error err = {0};
+    hs_status st = hs_plot_map_write("plot_map.png", &m, 1, &o, &err);
+    hs_test(st == HS_OK, "a map drawn%s%s", st ? ": " : "", st ? err.msg : "");
+    uint8_t *px = NULL;
+    int w = 0, h = 0, c = 0;
+    if (!st) st = hs_png_read("plot_map.png", &px, &w, &h, &c, &err);
+    if (st) return;
+    /* cell (col, row) centred at the grid's viewport (0.17-0.80 across, 0.27 to 0.86 -
+     * 0.065 per span up), sampled a third of a cell above its centre, clear of its text */
+    double top = 0.86 - 0.065, lum[6];
+    int rgb[6][3];
+    for (int r = 0; r < 2; r++)
+        for (int col = 0; col < 3; col++) {
+            double fx = 0.17 + 0.63 * (col + 0.5) / 3, fy = 0.27 + (top - 0.27) * (r + 0.8) / 2;
+            int x = (int)(fx * w), y = (int)((1 - fy) * h);
+            const uint8_t *q = px + ((size_t)y * w + x) * c;
+            for (int a = 0; a < 3; a++) rgb[3 * r + col][a] = q[a];
+            lum[3 * r + col] = 0.2126 * q[0] + 0.7152 * q[1] + 0.0722 * q[2];
+        }
+    hs_test(abs(rgb[0][0] - 213) < 8 && abs(rgb[0][1] - 94) < 8 && abs(rgb[0][2]) < 8,
+            "collided cell vermillion (%d, %d, %d)", rgb[0][0], rgb[0][1], rgb[0][2]);
+    hs_test(abs(rgb[2][0]) < 8 && abs(rgb[2][1] - 114) < 8 && abs(rgb[2][2] - 178) < 8,
+            "escaped cell blue (%d, %d, %d)", rgb[2][0], rgb[2][1], rgb[2][2]);
+    hs_test(rgb[1][1] > rgb[1][0] && rgb[3][1] > rgb[3][0] && rgb[4][1] > rgb[4][0],
+            "accumulating cells green (%d, %d, %d)", rgb[3][0], rgb[3][1], rgb[3][2]);
+    hs_test(lum[1] > lum[3] && lum[3] > lum[4], "darker for larger h: luminance %.0f, %.0f, %.0f at 0.9, 1.0, 1.1",
+            lum[1], lum[3], lum[4]);
+    hs_test(rgb[5][0] == 255 && rgb[5][1] == 255 && rgb[5][2] == 255, "an empty cell stays white (%d, %d, %d)",
+            rgb[5][0], rgb[5][1], rgb[5][2]);
+    free(px);
+    hs_plot_map bad = m;
+    const double kb[3] = {0.6, 0.6, 2};
+    bad.xval = kb;
+    st = hs_plot_map_write("plot_never.png", &bad, 1, &o, &err);
+    hs_test(st == HS_EINPUT, "columns not increasing: refused: %s", err.msg);
+    bad = m;
+    int cb[6] = {0, 3, 1, 2, 2, -1};
+    bad.cat = cb;
+    st = hs_plot_map_write("plot_never.png", &bad, 1, &o, &err);
+    hs_test(st == HS_EINPUT, "a category out of range: refused: %s", err.msg);
+}
+
 int main(int argc, char **argv)
 {
     const char *refdir = argc > 1 ? argv[1] : "../../tests/regress";
@@ -168,6 +222,7 @@ int main(int argc, char **argv)
 
     /* refusals */
     remove("plot_never.png");
+    map_checks();
     hs_plot_panel empty = panels[0];
     empty.n_series = 0;
     st = hs_plot_write("plot_never.png", &empty, 1, NULL, &err);

@@ -94,6 +94,17 @@ hs_status hs_dynamics_create_pose_only(const hs_swimmer *s, hs_dynamics **out, h
 hs_status hs_dynamics_pose(const hs_dynamics *d, const hs_hook_state *h, hs_hook_pose *pose,
                            double *xs, hs_error *err);
 
+/* The hook state that places the flagellum where `target` has it (its far-end frame D^T
+ * and position X^T relative to the body): Newton's method on the five loads n^B, m_1^B,
+ * m_2^B and the phase phi^H (six unknowns, six conditions), from *h, which it
+ * overwrites.  For continuing a run at other hook parameters: the same loads bend a
+ * stiffer hook less, and the fixed twist moment -tau^M makes even loads scaled with the
+ * stiffness miss (study.h).  *miss receives the largest remaining difference (abar,
+ * rad).  HS_EFAIL when Newton does not get within 1e-10; the rigid hook returns *h as
+ * it is. */
+hs_status hs_dynamics_match_pose(const hs_dynamics *d, const hs_hook_pose *target, hs_hook_state *h, double *miss,
+                                 hs_error *err);
+
 /* Number of RK4 steps along the hook (the length of xs is 3 (steps + 1)). */
 int hs_dynamics_hook_steps(const hs_dynamics *d);
 

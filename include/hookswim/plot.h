@@ -93,4 +93,45 @@ typedef struct hs_plot_opts {
 hs_status hs_plot_write(const char *png_path, const hs_plot_panel *panels, int n_panels,
                         const hs_plot_opts *opts, hs_error *err);
 
+/* A map of outcomes: a grid of nx columns (ordered values such as k^H, drawn evenly
+ * spaced, each labelled) by ny rows (labelled, bottom row first), each cell of one
+ * category: a palette colour with a short mark, or, for a shaded category, a colour from
+ * its value on a colour bar (the value written in the cell); the legend lists the
+ * categories; marked ranges of x (the paper's) run as labelled bars above the grid. */
+typedef struct hs_plot_category {
+    const char *name;  /* legend entry */
+    int colour;        /* palette index 0..7; -1: shaded by the cell's value (the colour bar) */
+    const char *mark;  /* text in each cell of the category ("C", "?"); NULL: none (a shaded
+                        * cell shows its value, two decimals) */
+} hs_plot_category;
+
+typedef struct hs_plot_span { /* a range of x marked above the grid */
+    double x0, x1;            /* in the columns' values: between column centres by interpolation,
+                               * beyond the first or last column half a column further */
+    const char *label;
+} hs_plot_span;
+
+typedef struct hs_plot_map {
+    const char *xlabel, *ylabel, *title;
+    int nx, ny;
+    const double *xval;       /* nx increasing values of the columns */
+    const char *const *xtick; /* nx labels */
+    const char *const *ytick; /* ny labels, bottom row first */
+    const int *cat;           /* nx * ny: cat[row * nx + col], an index into cats; -1: empty */
+    const double *value;      /* nx * ny: the values of shaded cells (may be NULL without any) */
+    const hs_plot_category *cats;
+    int n_cats;
+    double vmin, vmax;        /* the colour bar's range; NAN: from the shaded cells' values */
+    const char *vlabel;       /* the colour bar's label */
+    const hs_plot_span *spans;
+    int n_spans;
+} hs_plot_map;
+
+/* Draws the maps (opts->cols side by side; width, height, svg_path as for hs_plot_write;
+ * layout unused) into png_path, whole or not at all.  HS_EINPUT for a bad map (no cells,
+ * a category index out of range, xval not increasing, a bad palette index), else as
+ * hs_plot_write. */
+hs_status hs_plot_map_write(const char *png_path, const hs_plot_map *maps, int n_maps, const hs_plot_opts *opts,
+                            hs_error *err);
+
 #endif

@@ -303,6 +303,78 @@ hs_status hs_dynamics_pose(const hs_dynamics *d, const hs_hook_state *h, hs_hook
     return HS_OK;
 }
 
+/* The miss of pose p against target q: X^T's difference and the rotation D^T q^T
+ * (its axial vector, small-angle). */
+static void pose_miss(const hs_hook_pose *p, const hs_hook_pose *q, double r[6])
+{
+    double M[9] = {0}; /* sum_i d_i d_i*^T: the rotation taking q's frame to p's */
+    for (int i = 0; i < 3; i++)
+        for (int a = 0; a < 3; a++)
+            for (int b = 0; b < 3; b++) M[3 * a + b] += p->DT[3 * i + a] * q->DT[3 * i + b];
+    for (int a = 0; a < 3; a++) r[a] = p->XT[a] - q->XT[a];
+    r[3] = 0.5 * (M[7] - M[5]);
+    r[4] = 0.5 * (M[2] - M[6]);
+    r[5] = 0.5 * (M[3] - M[1]);
+}
+
+static void hook_unknowns(hs_hook_state *h, const double z[6], int to_state, double zo[6])
+{
+    double *v[6] = {&h->n[0], &h->n[1], &h->n[2], &h->m[0], &h->m[1], &h->phi};
+    for (int k = 0; k < 6; k++)
+        if (to_state) *v[k] = z[k];
+        else zo[k] = *v[k];
+}
+
+hs_status hs_dynamics_match_pose(const hs_dynamics *d, const hs_hook_pose *target, hs_hook_state *h, double *miss,
+                                 hs_error *err)
+{
+    *miss = 0;
+    if (d->rigid) return HS_OK;
+    double z[6], r[6], norm = INFINITY;
+    hs_hook_pose p;
+    hook_unknowns(h, NULL, 0, z);
+    for (int it = 0; it < 30; it++) {
+        hs_status st = hs_dynamics_pose(d, h, &p, NULL, err);
+        if (st) return st;
+        pose_miss(&p, target, r);
+        norm = 0;
+        for (int k = 0; k < 6; k++) norm = fmax(norm, fabs(r[k]));
+        if (norm < 1e-12) break;
+        double J[36], y[6]; /* column-major, by forward differences */
+        for (int c = 0; c < 6; c++) {
+            double zc[6], rc[6], step = 1e-7 * fmax(1, fabs(z[c]));
+            hs_hook_state hc = *h;
+            memcpy(zc, z, sizeof zc);
+            zc[c] += step;
+            hook_unknowns(&hc, zc, 1, NULL);
+            if ((st = hs_dynamics_pose(d, &hc, &p, NULL, err))) return st;
+            pose_miss(&p, target, rc);
+            for (int a = 0; a < 6; a++) J[6 * c + a] = (rc[a] - r[a]) / step;
+        }
+        for (int a = 0; a < 6; a++) y[a] = -r[a];
+        int ipiv[6];
+        if (LAPACKE_dgesv_work(LAPACK_COL_MAJOR, 6, 1, J, 6, ipiv, y, 6)) break;
+        for (double lam = 1; lam > 1e-3; lam *= 0.5) { /* the full step, or less where it overshoots */
+            double zt[6], rt[6], nt = 0;
+            hs_hook_state ht = *h;
+            for (int k = 0; k < 6; k++) zt[k] = z[k] + lam * y[k];
+            hook_unknowns(&ht, zt, 1, NULL);
+            if (hs_dynamics_pose(d, &ht, &p, NULL, NULL)) continue;
+            pose_miss(&p, target, rt);
+            for (int k = 0; k < 6; k++) nt = fmax(nt, fabs(rt[k]));
+            if (nt < norm) {
+                memcpy(z, zt, sizeof z);
+                *h = ht;
+                break;
+            }
+        }
+    }
+    *miss = norm;
+    if (!(norm < 1e-10))
+        return hs_error_set(err, HS_EFAIL, "dynamics: no hook state places the flagellum as asked (off by %.3g)", norm);
+    return HS_OK;
+}
+
 /* Places the flagellum nodes for pose p; fails when one is inside the body. */
 static hs_status place_flagellum(hs_dynamics *d, const hs_hook_pose *p, hs_error *err)
 {

@@ -78,5 +78,6 @@ hs_status hs_fig7(fig_ctx *c, hs_error *err);
 hs_status hs_fig8(fig_ctx *c, hs_error *err);
 hs_status hs_fig9(fig_ctx *c, hs_error *err);
 hs_status hs_fig10(fig_ctx *c, hs_error *err);
+hs_status hs_fig_outcome_map(fig_ctx *c, hs_error *err);
 
 #endif

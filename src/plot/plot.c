@@ -1,6 +1,7 @@
 /* plot.c - figures through PLplot's cairo driver: panels of lines and points, reference
  * lines, a legend; PNG and SVG, each written under a temporary name and renamed. */
 #include "hookswim/plot.h"
+#include "plot_impl.h"
 
 #include <plplot.h>
 
@@ -14,9 +15,8 @@
 #include <unistd.h>
 
 /* Okabe & Ito's colour-blind safe palette, in the order series take it. */
-static const unsigned char PALETTE[8][3] = {{0, 114, 178},  {213, 94, 0},   {0, 158, 115}, {230, 159, 0},
+const unsigned char plot_palette[8][3] = {{0, 114, 178},  {213, 94, 0},   {0, 158, 115}, {230, 159, 0},
                                             {204, 121, 167}, {86, 180, 233}, {0, 0, 0},     {240, 228, 66}};
-enum { COL_BG = 0, COL_FIRST = 1, COL_GREY = 9, COL_FG = 15 };
 
 /* PLplot ends the process on a fatal error unless its exit handler does not return: it
  * jumps back here.  PLplot keeps global state, so plotting is not reentrant anyway. */
@@ -430,10 +430,10 @@ static void panel(const hs_plot_panel *p, int index, int cols, int rows, double 
     }
 }
 
-/* Draws all panels with device dev into file: a first pass measures what each panel's
- * legend and labels take (sz), the second lays them out and draws (layout). */
-static hs_status draw(const char *dev, const char *file, const hs_plot_panel *p, int n, int w, int h, int cols,
-                      sizes *sz, int measuring, hs_plot_layout *layout, hs_error *err)
+/* Draws with device dev into file (w x h pixels, cols x rows subpages): PLplot set up in
+ * the house look, then paint(ctx, text scale, measuring). */
+static hs_status draw(const char *dev, const char *file, int w, int h, int cols, int rows, plot_painter *paint,
+                      void *ctx, int measuring, hs_error *err)
 {
     volatile int started = 0;
     if (setjmp(pl_jump)) {
@@ -445,27 +445,23 @@ static hs_status draw(const char *dev, const char *file, const hs_plot_panel *p,
     plsfnam(file);
     plspage(0, 0, w, h, 0, 0);
     plscolbg(255, 255, 255);
-    int rows = (n + cols - 1) / cols;
     plssub(cols, rows);
     started = 1;
     plinit();
     plscol0(COL_FG, 0, 0, 0);
     plscol0(COL_GREY, 110, 110, 110);
-    for (int i = 0; i < 8; i++) plscol0(COL_FIRST + i, PALETTE[i][0], PALETTE[i][1], PALETTE[i][2]);
+    for (int i = 0; i < 8; i++) plscol0(COL_FIRST + i, plot_palette[i][0], plot_palette[i][1], plot_palette[i][2]);
     plfont(1);
     /* text grows with the page, shrinks with the panels (PLplot scales by subpage too) */
     double scale = fmax(0.6, fmin(2.5, 1.0 * w / (800.0 * cols) * (cols > 1 ? 1.3 : 1.0)));
-    for (int k = 0; k < n; k++)
-        if (measuring) measure(&p[k], scale, &sz[k]);
-        else panel(&p[k], k, cols, rows, scale, &sz[k], &layout[k]);
+    paint(ctx, scale, measuring);
     plend();
     plsexit(NULL);
     return HS_OK;
 }
 
-/* Draws into a temporary file beside path, then renames it onto path. */
-static hs_status draw_file(const char *dev, const char *path, const hs_plot_panel *p, int n, int w, int h, int cols,
-                           sizes *sz, hs_plot_layout *layout, hs_error *err)
+hs_status plot_draw_file(const char *dev, const char *path, int w, int h, int cols, int rows, plot_painter *paint,
+                         void *ctx, hs_error *err)
 {
     size_t len = strlen(path);
     char *tmp = malloc(len + 16);
@@ -478,8 +474,8 @@ static hs_status draw_file(const char *dev, const char *path, const hs_plot_pane
         return st;
     }
     close(fd);
-    hs_status st = draw(dev, tmp, p, n, w, h, cols, sz, 1, layout, err);
-    if (!st) st = draw(dev, tmp, p, n, w, h, cols, sz, 0, layout, err);
+    hs_status st = draw(dev, tmp, w, h, cols, rows, paint, ctx, 1, err);
+    if (!st) st = draw(dev, tmp, w, h, cols, rows, paint, ctx, 0, err);
     struct stat sb;
     if (!st && (stat(tmp, &sb) || sb.st_size == 0))
         st = hs_error_set(err, HS_EIO, "plot %s: PLplot wrote nothing (is plplot-driver-cairo installed?)", path);
@@ -494,6 +490,23 @@ static hs_status draw_file(const char *dev, const char *path, const hs_plot_pane
     return st;
 }
 
+/* The panels' painter: a first pass measures what each panel's legend and labels take
+ * (sz), the second lays them out and draws (layout). */
+typedef struct panels_job {
+    const hs_plot_panel *p;
+    int n, cols, rows;
+    sizes *sz;
+    hs_plot_layout *layout;
+} panels_job;
+
+static void paint_panels(void *ctx, double scale, int measuring)
+{
+    panels_job *j = ctx;
+    for (int k = 0; k < j->n; k++)
+        if (measuring) measure(&j->p[k], scale, &j->sz[k]);
+        else panel(&j->p[k], k, j->cols, j->rows, scale, &j->sz[k], &j->layout[k]);
+}
+
 hs_status hs_plot_write(const char *png_path, const hs_plot_panel *panels, int n_panels,
                         const hs_plot_opts *opts, hs_error *err)
 {
@@ -506,9 +519,10 @@ hs_status hs_plot_write(const char *png_path, const hs_plot_panel *panels, int n
     sizes *sz = calloc((size_t)n_panels, sizeof *sz);
     hs_plot_layout *lay = o.layout ? o.layout : calloc((size_t)n_panels, sizeof *lay);
     if (!sz || !lay) st = hs_error_set(err, HS_ENOMEM, "plot: out of memory");
-    if (!st) st = draw_file("pngcairo", png_path, panels, n_panels, o.width, o.height, o.cols, sz, lay, err);
+    panels_job job = {panels, n_panels, o.cols, (n_panels + o.cols - 1) / o.cols, sz, lay};
+    if (!st) st = plot_draw_file("pngcairo", png_path, o.width, o.height, job.cols, job.rows, paint_panels, &job, err);
     if (!st && o.svg_path)
-        st = draw_file("svgcairo", o.svg_path, panels, n_panels, o.width, o.height, o.cols, sz, lay, err);
+        st = plot_draw_file("svgcairo", o.svg_path, o.width, o.height, job.cols, job.rows, paint_panels, &job, err);
     free(sz);
     if (lay != o.layout) free(lay);
     return st;

@@ -2,8 +2,10 @@
 #include "hookswim/study.h"
 
 #include "hookswim/checkpoint.h"
+#include "hookswim/dynamics.h"
 #include "hookswim/fileio.h"
 #include "hookswim/ini.h"
+#include "hookswim/swimmer.h"
 #include "hookswim/vec3.h"
 
 #include <cJSON.h>
@@ -176,10 +178,25 @@ int hs_study_source(const hs_study *s, int i, int *from)
     return 1;
 }
 
-/* The initial.* keys that start a run at the state saved in point j's checkpoint: x^B,
- * the orientation as angle, azimuth and roll, the hook state and phi^H, as exact decimals
- * (17 digits: they read back to the same doubles; the orientation to rounding). */
-static hs_status continued_start(const hs_study *s, int i, int j, char sets[N_START][160], hs_error *err)
+/* The pose-only dynamics of point i's swimmer (dynamics.h). */
+static hs_status pose_dynamics(const hs_study *s, int i, hs_swimmer **sw, hs_dynamics **d, hs_error *err)
+{
+    hs_scene sc;
+    hs_status st = point_scene(s, i, NULL, 0, &sc, err);
+    if (!st) st = hs_swimmer_create(&sc.swimmer, sw, err);
+    if (!st) st = hs_dynamics_create_pose_only(*sw, d, err);
+    return st;
+}
+
+/* The initial.* keys that start point i at the state saved in point j's checkpoint: x^B,
+ * the orientation as angle, azimuth and roll, the hook and phi^H, as exact decimals (17
+ * digits: they read back to the same doubles; the orientation to rounding).  The hook
+ * keeps its shape, so that the flagellum keeps its place: where the two points' hooks
+ * differ (the study varies hook.stiffness, say), the hook state is the one that places
+ * the flagellum where the source had it (hs_dynamics_match_pose, from the loads scaled by
+ * the stiffnesses' ratio); *miss is what remains of the difference (abar, rad). */
+static hs_status continued_start(const hs_study *s, int i, int j, char sets[N_START][160], double *miss,
+                                 hs_error *err)
 {
     char path[1200];
     hs_study_point_dir(s, j, path, sizeof path - 16);
@@ -190,19 +207,42 @@ static hs_status continued_start(const hs_study *s, int i, int j, char sets[N_ST
         return hs_error_set(err, HS_EIO, "study %s: point %d continues from point %d, whose final state cannot be "
                             "read: %s", s->dir, i, j, e.msg);
     const hs_state *st = &c.state;
+    hs_hook_state h = st->h;
+    hs_swimmer *sj = NULL, *si = NULL;
+    hs_dynamics *dj = NULL, *di = NULL;
+    hs_hook_pose target;
+    hs_status rc = pose_dynamics(s, j, &sj, &dj, err);
+    if (!rc) rc = pose_dynamics(s, i, &si, &di, err);
+    if (!rc) rc = hs_dynamics_pose(dj, &st->h, &target, NULL, err);
+    if (!rc && !strcmp(s->key, "hook.stiffness")) { /* the start: the loads of the same shape without twist */
+        const double sc = s->values[i] / s->values[j];
+        for (int a = 0; a < 3; a++) h.n[a] *= sc;
+        h.m[0] *= sc, h.m[1] *= sc;
+    }
+    if (!rc) rc = hs_dynamics_match_pose(di, &target, &h, miss, &e);
+    if (rc == HS_EFAIL)
+        hs_error_set(err, rc, "study %s: point %d cannot continue from point %d: %s", s->dir, i, j, e.msg);
+    hs_dynamics_free(dj);
+    hs_dynamics_free(di);
+    hs_swimmer_free(sj);
+    hs_swimmer_free(si);
+    if (rc) {
+        hs_checkpoint_clear(&c);
+        return rc;
+    }
     const double *Q = st->Q, eB[3] = {Q[0], Q[3], Q[6]}, eP[3] = {Q[1], Q[4], Q[7]};
     const double deg = 180 / M_PI, az = atan2(eB[1], eB[0]), eL[3] = {-sin(az), cos(az), 0};
     double eL3[3];
     hs_v3_cross(eL3, eB, eL);
     snprintf(sets[0], 160, "initial.hook=given");
-    snprintf(sets[1], 160, "initial.force=%.17g,%.17g,%.17g", st->h.n[0], st->h.n[1], st->h.n[2]);
-    snprintf(sets[2], 160, "initial.moment=%.17g,%.17g", st->h.m[0], st->h.m[1]);
+    snprintf(sets[1], 160, "initial.force=%.17g,%.17g,%.17g", h.n[0], h.n[1], h.n[2]);
+    snprintf(sets[2], 160, "initial.moment=%.17g,%.17g", h.m[0], h.m[1]);
     snprintf(sets[3], 160, "initial.position=%.17g,%.17g,%.17g", st->x[0], st->x[1], st->x[2]);
     snprintf(sets[4], 160, "initial.height=%.17g", st->x[2]);
     snprintf(sets[5], 160, "initial.angle=%.17g", asin(fmax(-1, fmin(1, eB[2]))) * deg);
     snprintf(sets[6], 160, "initial.azimuth=%.17g", az * deg);
     snprintf(sets[7], 160, "initial.roll=%.17g", atan2(hs_v3_dot(eP, eL3), hs_v3_dot(eP, eL)) * deg);
-    snprintf(sets[8], 160, "initial.phase=%.17g", st->h.phi);
+    snprintf(sets[8], 160, "initial.phase=%.17g", h.phi);
     hs_checkpoint_clear(&c);
     return HS_OK;
 }
@@ -217,7 +257,8 @@ hs_status hs_study_write_point_scene(const hs_study *s, int i, hs_error *err)
         return hs_error_set(err, HS_EFAIL, "study %s: point %d continues from point %d, which is not done", s->dir, i,
                             from);
     char start[N_START][160];
-    hs_status st = from >= 0 ? continued_start(s, i, from, start, err) : HS_OK;
+    double miss = 0;
+    hs_status st = from >= 0 ? continued_start(s, i, from, start, &miss, err) : HS_OK;
     if (st) return st;
     hs_scene sc;
     if ((st = point_scene(s, i, from >= 0 ? start : NULL, from >= 0 ? N_START : 0, &sc, err))) return st;
@@ -227,8 +268,8 @@ hs_status hs_study_write_point_scene(const hs_study *s, int i, hs_error *err)
     if (!f) return hs_error_set(err, HS_ENOMEM, "study: out of memory");
     fprintf(f, "; study %s, point %d: %s = %.17g\n", s->dir, i, s->key, s->values[i]);
     if (from >= 0)
-        fprintf(f, "; continued from point %d (%s = %.17g): its final state (checkpoint) as initial.*\n", from,
-                s->key, s->values[from]);
+        fprintf(f, "; continued from point %d (%s = %.17g): its final state (checkpoint) as initial.*, the hook\n"
+                "; state placing the flagellum where it was (to %.2g)\n", from, s->key, s->values[from], miss);
     hs_scene_write(&sc, f);
     fclose(f);
     hs_study_point_ini(s, i, path, sizeof path);
