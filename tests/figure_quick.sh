@@ -54,6 +54,16 @@ python3 -c "import sys;a,b=float(sys.argv[1]),float(sys.argv[2]);sys.exit(abs(a-
 cp "$dir/fig8.csv" "$dir/fig8.before.csv"
 "$exe" figure fig8 --quick --partial --out "$dir" > /dev/null 2>&1 && cmp -s "$dir/fig8.csv" "$dir/fig8.before.csv" \
   && ok "fig8 --partial redraws the finished study: the same CSV" || bad "fig8 --partial: CSV changed or failed"
+# --redraw draws fig8 again from fig8.csv and fig8_free.csv alone (no study): the same
+# CSV, a new PNG; a figure that keeps less than it draws refuses it (exit 2)
+mv "$dir/fig8.quick.study" "$dir/fig8.quick.moved"
+rm -f "$dir/fig8.png"
+"$exe" figure fig8 --quick --redraw --out "$dir" > /dev/null 2>&1 && [ "$(png_size "$dir/fig8.png")" = 1200x500 ] &&
+  cmp -s "$dir/fig8.csv" "$dir/fig8.before.csv" && ok "fig8 --redraw: drawn again from its CSV, no study" ||
+  bad "fig8 --redraw failed"
+mv "$dir/fig8.quick.moved" "$dir/fig8.quick.study"
+out=$("$exe" figure fig3 --quick --redraw --out "$dir" 2>&1); rc=$?
+[ $rc -eq 2 ] && echo "$out" | grep -q -- "--redraw is for fig8 and fig9" && ok "fig3 --redraw: exit 2: $out" || bad "fig3 --redraw: exit $rc: $out"
 # the free-space psi* curve is kept in fig8_free.csv and reused; a damaged one is swept again
 head -c 40 "$dir/fig8_free.csv" > "$dir/fig8_free.broken" && cp "$dir/fig8_free.broken" "$dir/fig8_free.csv"
 "$exe" figure fig8 --quick --partial --out "$dir" > /dev/null 2>&1 && cmp -s "$dir/fig8.csv" "$dir/fig8.before.csv" &&

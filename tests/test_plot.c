@@ -71,17 +71,17 @@ static void layout_checks(void)
         w1[i] = 0.5 + 0.48 * sin(40 * t[i]);
         w2[i] = 0.5 + 0.48 * cos(37 * t[i]);
     }
-    hs_plot_series sa[2] = {{k, a, 5, "shape A", HS_PLOT_LINE_POINTS, 0, 0}, {k, b, 5, "shape B", HS_PLOT_LINE_POINTS, 1, 1}};
-    hs_plot_series sb[2] = {{k, la, 5, "shape A", HS_PLOT_LINE_POINTS, 0, 0}, {k, lb, 5, "shape B", HS_PLOT_LINE_POINTS, 1, 1}};
-    hs_plot_series sc[2] = {{k, ua, 5, "shape A", HS_PLOT_LINE_POINTS, 0, 0}, {k, ub, 5, "shape B", HS_PLOT_LINE_POINTS, 1, 1}};
-    hs_plot_series sf[2] = {{t, w1, M, "sin", HS_PLOT_LINE, 0, 0}, {t, w2, M, "cos", HS_PLOT_LINE, 1, 1}};
+    hs_plot_series sa[2] = {{k, a, 5, "shape A", HS_PLOT_LINE_POINTS, 0, 0, NULL}, {k, b, 5, "shape B", HS_PLOT_LINE_POINTS, 1, 1, NULL}};
+    hs_plot_series sb[2] = {{k, la, 5, "shape A", HS_PLOT_LINE_POINTS, 0, 0, NULL}, {k, lb, 5, "shape B", HS_PLOT_LINE_POINTS, 1, 1, NULL}};
+    hs_plot_series sc[2] = {{k, ua, 5, "shape A", HS_PLOT_LINE_POINTS, 0, 0, NULL}, {k, ub, 5, "shape B", HS_PLOT_LINE_POINTS, 1, 1, NULL}};
+    hs_plot_series sf[2] = {{t, w1, M, "sin", HS_PLOT_LINE, 0, 0, NULL}, {t, w2, M, "cos", HS_PLOT_LINE, 1, 1, NULL}};
     hs_plot_ref ra[1] = {{0.13, 0, "0.13 (paper)"}}, rb[3] = {{0, 0, ""}, {0.5, 1, "0.5"}, {2.0, 1, "2"}},
                 rc[1] = {{1.0, 0, "U#dR#u"}};
     hs_plot_panel p[4] = {
-        {"k#uH#d", "ψ* (rad)", "(a)", sa, 2, ra, 1, NAN, NAN, NAN, NAN, HS_LEGEND_TOP_RIGHT},
-        {"k#uH#d", "Λ (1/τ̄)", "(b)", sb, 2, rb, 3, NAN, NAN, NAN, NAN, HS_LEGEND_BOTTOM_RIGHT},
-        {"k#uH#d", "U*/U#dR#u", "(c)", sc, 2, rc, 1, NAN, NAN, NAN, NAN, HS_LEGEND_BOTTOM_RIGHT},
-        {"t", "", "(d)", sf, 2, NULL, 0, 0, 1, 0, 1, HS_LEGEND_TOP_LEFT}};
+        {"k#uH#d", "ψ* (rad)", "(a)", sa, 2, ra, 1, NAN, NAN, NAN, NAN, HS_LEGEND_TOP_RIGHT, NULL, 0},
+        {"k#uH#d", "Λ (1/τ̄)", "(b)", sb, 2, rb, 3, NAN, NAN, NAN, NAN, HS_LEGEND_BOTTOM_RIGHT, NULL, 0},
+        {"k#uH#d", "U*/U#dR#u", "(c)", sc, 2, rc, 1, NAN, NAN, NAN, NAN, HS_LEGEND_BOTTOM_RIGHT, NULL, 0},
+        {"t", "", "(d)", sf, 2, NULL, 0, 0, 1, 0, 1, HS_LEGEND_TOP_LEFT, NULL, 0}};
     hs_plot_layout l[4];
     hs_plot_opts o = {.width = 1600, .height = 520, .cols = 4, .layout = l};
     hs_error err = {0};
@@ -105,6 +105,39 @@ static void layout_checks(void)
     hs_test(l[3].legend == HS_LEGEND_OUTSIDE && l[3].legend_box.x0 > l[3].xmax,
             "(d): data everywhere: the legend outside the frame, right of it (x from %g, the axis ends at %g)",
             l[3].legend_box.x0, l[3].xmax);
+}
+
+/* Spans: labelled dashed bars near the top of a panel; overlapping ones in separate rows;
+ * the legend and the labels keep clear of them. */
+static void span_checks(void)
+{
+    static double x[20], y[20];
+    for (int i = 0; i < 20; i++) x[i] = 0.5 + 0.1 * i, y[i] = 0.3 + 0.02 * i;
+    const hs_plot_series s[1] = {{x, y, 20, "data", HS_PLOT_LINE_POINTS, 0, 0, "×"}};
+    const hs_plot_span sp[3] = {{0.6, 1.0, "collided"}, {0.9, 1.6, "undecided"}, {2.0, 2.3, "collided"}};
+    const hs_plot_ref r[1] = {{0.35, 0, "a reference"}};
+    hs_plot_panel p = {"k", "h", "(s)", s, 1, r, 1, NAN, NAN, 0, NAN, HS_LEGEND_TOP_RIGHT, sp, 3};
+    hs_plot_layout L;
+    hs_plot_opts o = {.width = 700, .height = 500, .layout = &L};
+    hs_error err = {0};
+    hs_status st = hs_plot_write("plot_spans.png", &p, 1, &o, &err);
+    hs_test(st == HS_OK && L.n_spans == 3, "three spans drawn (%d)%s%s", L.n_spans, st ? ": " : "", st ? err.msg : "");
+    if (st) return;
+    const hs_plot_box *a = &L.span_box[0], *b = &L.span_box[1], *c = &L.span_box[2];
+    hs_test(b->y1 <= a->y0 || a->y1 <= b->y0, "overlapping spans in two rows (y %.3g-%.3g and %.3g-%.3g)", a->y0, a->y1,
+            b->y0, b->y1);
+    hs_test(fabs(c->y0 - a->y0) < 1e-9, "a span clear of the others stays in the first row");
+    const hs_plot_box *g = &L.legend_box;
+    int clear = 1;
+    for (int k = 0; k < 3; k++) {
+        const hs_plot_box *q = &L.span_box[k];
+        clear &= !(g->x0 < q->x1 && q->x0 < g->x1 && g->y0 < q->y1 && q->y0 < g->y1);
+    }
+    hs_test(L.legend != HS_LEGEND_NONE && clear, "the legend (%.3g-%.3g, %.3g-%.3g) over no span", g->x0, g->x1, g->y0,
+            g->y1);
+    double ymax_data = y[19];
+    hs_test(a->y0 > ymax_data && b->y0 > ymax_data, "the spans above the data (from y %.3g and %.3g; data up to %.3g)",
+            a->y0, b->y0, ymax_data);
 }
 
 /* The map of outcomes: each cell's colour where the layout puts it (read back from the
@@ -184,9 +217,9 @@ int main(int argc, char **argv)
     hs_plot_ref r2[1] = {{0.5, 1, "k#uH#d ≈ 0.5"}};
     hs_plot_panel panels[2] = {
         {.xlabel = "t (τ̄)", .ylabel = "", .title = "(a)", .series = s1, .n_series = 2, .refs = r1, .n_refs = 2,
-         .xmin = 0, .xmax = 4, .ymin = NAN, .ymax = NAN, .legend = HS_LEGEND_BOTTOM_RIGHT},
+         .xmin = 0, .xmax = 4, .ymin = NAN, .ymax = NAN, .legend = HS_LEGEND_BOTTOM_RIGHT, NULL, 0},
         {.xlabel = "k#uH#d", .ylabel = "", .title = "(b)", .series = s2, .n_series = 2, .refs = r2, .n_refs = 1,
-         .xmin = NAN, .xmax = NAN, .ymin = NAN, .ymax = NAN, .legend = HS_LEGEND_TOP_LEFT}};
+         .xmin = NAN, .xmax = NAN, .ymin = NAN, .ymax = NAN, .legend = HS_LEGEND_TOP_LEFT, NULL, 0}};
     hs_plot_opts o = {.width = 1000, .height = 420, .cols = 2, .svg_path = "plot_fixed.svg"};
     hs_error err = {0};
     hs_status st = hs_plot_write("plot_fixed.png", panels, 2, &o, &err);
@@ -223,6 +256,7 @@ int main(int argc, char **argv)
     /* refusals */
     remove("plot_never.png");
     map_checks();
+    span_checks();
     hs_plot_panel empty = panels[0];
     empty.n_series = 0;
     st = hs_plot_write("plot_never.png", &empty, 1, NULL, &err);

@@ -26,6 +26,10 @@ typedef struct hs_figure_opts {
      * study still running elsewhere); the figure's study must exist; figures drawn from
      * every point's trajectory (fig3, fig7, fig10) then fail on a point not yet done */
     int partial;
+    /* draw again from the numbers an earlier drawing left in out_dir (NAME.csv and the
+     * caches beside it) without the runs or their study: a new look for a figure whose
+     * runs are gone; the figures that keep all they draw there (fig8, fig9) */
+    int redraw;
 } hs_figure_opts;
 
 typedef struct hs_figure_result {

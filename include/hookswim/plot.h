@@ -27,6 +27,7 @@ typedef struct hs_plot_series {
     int colour;          /* palette index 0..7 (blue, vermillion, green, orange, purple, sky,
                           * black, yellow); -1: the series' place in the panel */
     int dashed;
+    const char *marker;  /* the points' glyph: NULL for "●", or e.g. "×", "○", "+" */
 } hs_plot_series;
 
 /* A reference value from the paper: a thin dashed grey line y = value (or x = value when
@@ -48,14 +49,30 @@ typedef enum hs_plot_legend {
     HS_LEGEND_TOP, HS_LEGEND_BOTTOM, HS_LEGEND_OUTSIDE, HS_LEGEND_RIGHT, HS_LEGEND_LEFT
 } hs_plot_legend;
 
+/* A labelled range of x: in a panel, a dashed bar with end ticks near the top of the
+ * frame, its label above it (a verdict over a run of points, say); in a map (below),
+ * above the grid, the columns' values placed between column centres by interpolation
+ * and beyond the first or last column half a column further. */
+typedef struct hs_plot_span {
+    double x0, x1;
+    const char *label;
+} hs_plot_span;
+
+enum { HS_PLOT_MAX_SPANS = 16 };
+
 typedef struct hs_plot_panel {
     const char *xlabel, *ylabel, *title; /* title: a panel letter such as "(a)", or NULL */
     const hs_plot_series *series;
     int n_series;
     const hs_plot_ref *refs;
     int n_refs;
-    double xmin, xmax, ymin, ymax;       /* axis limits; NAN: from the data (with a margin in y) */
+    double xmin, xmax, ymin, ymax;       /* axis limits; NAN: from the data (with a margin in y, and
+                                          * with spans the top sixth of the frame left to them) */
     hs_plot_legend legend;
+    const hs_plot_span *spans;           /* ranges marked near the top (the first
+                                          * HS_PLOT_MAX_SPANS), overlapping ones in rows below
+                                          * each other; the legend and labels keep clear of them */
+    int n_spans;
 } hs_plot_panel;
 
 /* A rectangle in a panel's axis (world) coordinates. */
@@ -76,6 +93,8 @@ typedef struct hs_plot_layout {
     int label_ref[HS_PLOT_MAX_LABELS]; /* the index of each one's reference line */
     int crossings;                 /* curve segments and markers under the legend and labels
                                     * where no free place was found (0 when every one was) */
+    int n_spans;                   /* spans drawn, and each one's bar and label */
+    hs_plot_box span_box[HS_PLOT_MAX_SPANS];
 } hs_plot_layout;
 
 typedef struct hs_plot_opts {
@@ -104,12 +123,6 @@ typedef struct hs_plot_category {
     const char *mark;  /* text in each cell of the category ("C", "?"); NULL: none (a shaded
                         * cell shows its value, two decimals) */
 } hs_plot_category;
-
-typedef struct hs_plot_span { /* a range of x marked above the grid */
-    double x0, x1;            /* in the columns' values: between column centres by interpolation,
-                               * beyond the first or last column half a column further */
-    const char *label;
-} hs_plot_span;
 
 typedef struct hs_plot_map {
     const char *xlabel, *ylabel, *title;

@@ -25,7 +25,7 @@ static void on_progress(void *user, const char *figure, const char *what, double
 int hs_cmd_figure(int argc, char **argv)
 {
     const char *name = NULL, *out = "figures";
-    int quick = 0, partial = 0, show = isatty(2), list = 0;
+    int quick = 0, partial = 0, redraw = 0, show = isatty(2), list = 0;
     for (int i = 2; i < argc; i++) {
         const char *a = argv[i];
         if (!strcmp(a, "--out")) {
@@ -35,6 +35,8 @@ int hs_cmd_figure(int argc, char **argv)
             quick = 1;
         } else if (!strcmp(a, "--partial")) {
             partial = 1;
+        } else if (!strcmp(a, "--redraw")) {
+            redraw = 1;
         } else if (!strcmp(a, "--progress")) {
             show = 1;
         } else if (!strcmp(a, "--list")) {
@@ -54,7 +56,7 @@ int hs_cmd_figure(int argc, char **argv)
         for (int i = 0; i < n; i++) printf("%-6s %s\n", figs[i].name, figs[i].what);
         return 0;
     }
-    if (!name) return hs_cli_bad("usage: hookswim figure NAME|all [--out DIR] [--quick] [--partial] [--progress] | --list", NULL);
+    if (!name) return hs_cli_bad("usage: hookswim figure NAME|all [--out DIR] [--quick] [--partial | --redraw] [--progress] | --list", NULL);
     int all = !strcmp(name, "all"), found = all;
     for (int i = 0; i < n && !found; i++) found = !strcmp(figs[i].name, name);
     if (!found) return hs_cli_bad("figure: no such figure (hookswim figure --list)", name);
@@ -64,7 +66,7 @@ int hs_cmd_figure(int argc, char **argv)
     for (int i = 0; i < n && !rc; i++) {
         if (!all && strcmp(figs[i].name, name)) continue;
         hs_figure_opts o = {.out_dir = out, .quick = quick, .progress = on_progress, .user = &show,
-                            .run_study = run_study, .partial = partial};
+                            .run_study = run_study, .partial = partial, .redraw = redraw};
         hs_figure_result r;
         hs_error err = {0};
         hs_status st = hs_figure_make(figs[i].name, &o, &r, &err);

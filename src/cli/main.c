@@ -52,7 +52,7 @@ static const char usage[] =
     "  plot DIR|FILE.csv [--x COLUMN] [--y COLUMN,...] [-o OUT.png]\n"
     "        a quick plot of a run's trajectory.csv (default psi against t), PNG and\n"
     "        SVG beside it (DIR/plot.png by default)\n"
-    "  figure NAME|all [--out DIR] [--quick] [--partial] [--progress] | --list\n"
+    "  figure NAME|all [--out DIR] [--quick] [--partial | --redraw] [--progress] | --list\n"
     "        the paper's figures from hookswim's computations: DIR/NAME.png, .svg, the\n"
     "        numbers drawn (.csv), the scenes (NAME_*.ini), a line against the paper\n"
     "        (.txt); --quick: coarse and fast (DIR defaults to figures); --partial:\n"

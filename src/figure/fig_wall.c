@@ -7,6 +7,7 @@
 #include "hookswim/study.h"
 #include "hookswim/sweep.h"
 
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -102,11 +103,142 @@ static hs_status free_curve(fig_ctx *c, char shape, int nodes, double step, doub
     return st;
 }
 
+/* One point of the figure: its verdict, the statistics of its orbit (accumulating), or,
+ * without one, its ranges over the last tau-bar. */
+typedef struct wall_row {
+    double k;
+    char outcome[32];
+    double h_min, h_max, h_mean, psi_min, psi_max, gap_min, orbit_radius, t_end;
+    double l_hmin, l_hmax, l_pmin, l_pmax, l_gmin; /* last tau-bar (no orbit) */
+} wall_row;
+
+/* The runs of equal verdicts other than accumulating among consecutive points, each a
+ * labelled range reaching a third of the way to its neighbours (the paper's dashed
+ * ranges). */
+static int verdict_spans(const wall_row *r, int n, hs_plot_span *sp)
+{
+    int ns = 0;
+    for (int i = 0; i < n && ns < HS_PLOT_MAX_SPANS;) {
+        int j = i;
+        while (j + 1 < n && !strcmp(r[j + 1].outcome, r[i].outcome)) j++;
+        if (strcmp(r[i].outcome, "accumulating") && (!strcmp(r[i].outcome, "collided") ||
+            !strcmp(r[i].outcome, "escaped") || !strcmp(r[i].outcome, "undecided"))) {
+            double lo = i > 0 ? (r[i].k - r[i - 1].k) / 3 : j > i ? (r[i + 1].k - r[i].k) / 3 : 0.05;
+            double hi = j + 1 < n ? (r[j + 1].k - r[j].k) / 3 : j > i ? (r[j].k - r[j - 1].k) / 3 : 0.05;
+            sp[ns++] = (hs_plot_span){r[i].k - lo, r[j].k + hi, r[i].outcome};
+        }
+        i = j + 1;
+    }
+    return ns;
+}
+
+/* The figure of rows r (increasing k), as the paper draws Figs. 8 and 9: (a) psi, (b) h,
+ * the orbits' minimum and maximum as curves with dots over the accumulating points, the
+ * least gap as crosses, the ranges of the other verdicts as labelled dashed bars, the
+ * points without an orbit as rings (their ranges over the last tau-bar); the free
+ * swimmer's psi* (a) and the rigid hook's height (b) for reference. */
+static hs_status draw_wall(fig_ctx *c, const wall_row *r, int n, const fig_psi_curve *fp, double h_paper,
+                           char shape, hs_error *err)
+{
+    static double k[MAX_K], pmin[MAX_K], pmax[MAX_K], hmin[MAX_K], hmax[MAX_K], gmin[MAX_K];
+    static double k2[2 * MAX_K], lp[2 * MAX_K], lh[2 * MAX_K];
+    double kmin = INFINITY, kmax = -INFINITY;
+    for (int i = 0; i < n; i++) {
+        const int orbit = !strcmp(r[i].outcome, "accumulating");
+        k[i] = k2[2 * i] = k2[2 * i + 1] = r[i].k;
+        kmin = fmin(kmin, r[i].k), kmax = fmax(kmax, r[i].k);
+        pmin[i] = orbit ? r[i].psi_min : NAN, pmax[i] = orbit ? r[i].psi_max : NAN;
+        hmin[i] = orbit ? r[i].h_min : NAN, hmax[i] = orbit ? r[i].h_max : NAN, gmin[i] = orbit ? r[i].gap_min : NAN;
+        lp[2 * i] = orbit ? NAN : r[i].l_pmin, lp[2 * i + 1] = orbit ? NAN : r[i].l_pmax;
+        lh[2 * i] = orbit ? NAN : r[i].l_hmin, lh[2 * i + 1] = orbit ? NAN : r[i].l_hmax;
+    }
+    hs_plot_span spans[HS_PLOT_MAX_SPANS];
+    int ns = verdict_spans(r, n, spans);
+    const hs_plot_series sa[4] = {
+        {fp->k, fp->psi, fp->n, "ψ* (free space)", HS_PLOT_LINE, 6, 0, NULL},
+        {k, pmin, n, "ψ min (orbit)", HS_PLOT_LINE_POINTS, 0, 0, NULL},
+        {k, pmax, n, "ψ max (orbit)", HS_PLOT_LINE_POINTS, 1, 0, NULL},
+        {k2, lp, 2 * n, "no orbit: ψ range over the last τ̄", HS_PLOT_POINTS, 6, 0, "○"}};
+    const hs_plot_series sb[4] = {
+        {k, hmin, n, "h min (orbit)", HS_PLOT_LINE_POINTS, 0, 0, NULL},
+        {k, hmax, n, "h max (orbit)", HS_PLOT_LINE_POINTS, 1, 0, NULL},
+        {k, gmin, n, "least gap (orbit)", HS_PLOT_POINTS, 2, 0, "×"},
+        {k2, lh, 2 * n, "no orbit: h range over the last τ̄", HS_PLOT_POINTS, 6, 0, "○"}};
+    const hs_plot_ref rb[1] = {{h_paper, 0, shape == 'A' ? "h*/ā ≈ 0.94 (rigid)" : "h*/ā ≈ 0.92 (rigid)"}};
+    /* both panels over the whole sweep and a little beyond (the end points whole), from 0 */
+    double pad = kmin < kmax ? 0.04 * (kmax - kmin) : 0.1;
+    double x0 = isfinite(kmin) ? kmin - pad : NAN, x1 = isfinite(kmax) ? kmax + pad : NAN;
+    hs_plot_panel p[2] = {
+        {"k#uH#d", "ψ (rad)", "(a)", sa, 4, NULL, 0, x0, x1, 0, NAN, HS_LEGEND_TOP_RIGHT, spans, ns},
+        {"k#uH#d", "h, gap (ā)", "(b)", sb, 4, rb, 1, x0, x1, 0, NAN, HS_LEGEND_BOTTOM_RIGHT, spans, ns}};
+    char svg[1100];
+    fig_path(c, ".svg", svg, sizeof svg);
+    hs_plot_opts po = {.width = 1200, .height = 500, .cols = 2, .svg_path = svg};
+    return hs_plot_write(c->r->png, p, 2, &po, err);
+}
+
+/* The rows and the free-space curve an earlier drawing left in OUT/NAME.csv and
+ * OUT/NAME_free.csv (hs_figure_opts.redraw). */
+static hs_status read_drawn(fig_ctx *c, wall_row *rows, int *n, fig_psi_curve *fp, hs_error *err)
+{
+    char path[1200], line[1024];
+    fig_path(c, ".csv", path, sizeof path);
+    FILE *f = fopen(path, "r");
+    if (!f) return hs_error_set(err, HS_EINPUT, "--redraw: %s: %s (draw the figure once first)", path, strerror(errno));
+    *n = 0;
+    int ln = 1, bad = !fgets(line, sizeof line, f) || strncmp(line, "k_H,outcome,h_min,", 18);
+    while (!bad && *n < MAX_K && fgets(line, sizeof line, f)) {
+        wall_row *r = &rows[*n];
+        ln++;
+        char *comma = strchr(line, ',');
+        char *rest = comma ? strchr(comma + 1, ',') : NULL;
+        bad = !rest || rest - comma - 1 >= (long)sizeof r->outcome;
+        if (bad) break;
+        snprintf(r->outcome, sizeof r->outcome, "%.*s", (int)(rest - comma - 1), comma + 1);
+        double *v[13] = {&r->h_min, &r->h_max, &r->h_mean, &r->psi_min, &r->psi_max, &r->gap_min, &r->orbit_radius,
+                         &r->t_end, &r->l_hmin, &r->l_hmax, &r->l_pmin, &r->l_pmax, &r->l_gmin};
+        char *p = rest + 1, *end;
+        r->k = strtod(line, &end);
+        bad = end != comma || (*n > 0 && !(r->k > rows[*n - 1].k));
+        for (int k = 0; k < 13 && !bad; k++) {
+            *v[k] = strtod(p, &end);
+            bad = end == p || (k < 12 ? *end != ',' : (*end != '\n' && *end));
+            p = end + 1;
+        }
+        if (!bad) (*n)++;
+    }
+    fclose(f);
+    if (bad || *n == 0) return hs_error_set(err, HS_EINPUT, "--redraw: %s:%d: not a row of this figure's CSV", path, ln);
+    fig_path(c, "_free.csv", path, sizeof path);
+    f = fopen(path, "r");
+    fp->n = 0;
+    int ok = f && fgets(line, sizeof line, f) && fgets(line, sizeof line, f) && !strcmp(line, "k_H,psi_star\n");
+    while (ok && fp->n < 64 && fgets(line, sizeof line, f))
+        ok = sscanf(line, "%lf,%lf", &fp->k[fp->n], &fp->psi[fp->n]) == 2 && (fp->n == 0 || fp->k[fp->n] > fp->k[fp->n - 1]) &&
+             ++fp->n;
+    if (f) fclose(f);
+    if (!ok || fp->n == 0)
+        return hs_error_set(err, HS_EINPUT, "--redraw: %s: missing or damaged (the free-space psi* the figure draws)",
+                            path);
+    return HS_OK;
+}
+
 /* The near-wall study of shape `shape` at the stiffnesses ks, and its figure. */
 static hs_status near_wall(fig_ctx *c, char shape, const double *ks, int nk, double h_paper, const char *paper,
                            hs_error *err)
 {
     int quick = c->o->quick;
+    if (c->o->redraw) {
+        static wall_row rows[MAX_K];
+        fig_psi_curve fp = {0};
+        int n = 0;
+        hs_status st = read_drawn(c, rows, &n, &fp, err);
+        if (!st) st = draw_wall(c, rows, n, &fp, h_paper, shape, err);
+        if (!st)
+            snprintf(c->r->summary, sizeof c->r->summary, "shape %c above the wall: redrawn from %s.csv (%d points); "
+                     "paper: %s", shape, c->name, n, paper);
+        return st;
+    }
     char ini[2048];
     fig_wall_study_ini(c->name, quick, shape, ks, nk, ini, sizeof ini);
     hs_study s;
@@ -121,48 +253,37 @@ static hs_status near_wall(fig_ctx *c, char shape, const double *ks, int nk, dou
 
     /* accumulating points: the statistics of their orbit; the others (collided, escaped,
      * undecided): over their last tau-bar, drawn apart (the paper draws only orbits) */
-    double k[MAX_K], pmin[MAX_K], pmax[MAX_K], hmin[MAX_K], hmax[MAX_K], gmin[MAX_K];
-    double lpmin[MAX_K], lpmax[MAX_K], lhmin[MAX_K], lhmax[MAX_K], lgmin[MAX_K];
-    hs_plot_ref refs_a[MAX_K + 1], refs_b[MAX_K + 1];
-    int nra = 0, nrb = 0;
+    static wall_row rows[MAX_K];
     char outcomes[1024] = "", *csv = NULL;
     size_t len = 0;
     FILE *f = open_memstream(&csv, &len);
     if (!f) return hs_error_set(err, HS_ENOMEM, "%s: out of memory", c->name);
     fprintf(f, "k_H,outcome,h_min,h_max,h_mean,psi_min,psi_max,gap_min,orbit_radius,t_end,last_tau_h_min,"
                "last_tau_h_max,last_tau_psi_min,last_tau_psi_max,last_tau_gap_min\n");
-    static char labels[MAX_K][32];
-    int done = 0;
-    char prev_oc[32] = "";
-    for (int i = 0; i < s.n && i < MAX_K; i++) {
+    int done = 0, n = s.n < MAX_K ? s.n : MAX_K;
+    for (int i = 0; i < n; i++) {
         hs_point_status ps = hs_study_point_status(&s, i);
-        const char *oc = ps.outcome[0] ? ps.outcome : hs_point_state_name(ps.state);
-        k[i] = s.values[i];
-        if (ps.state != HS_POINT_DONE) { /* drawn --partial: nothing yet, no dashed line */
+        wall_row *r = &rows[i];
+        snprintf(r->outcome, sizeof r->outcome, "%s", ps.outcome[0] ? ps.outcome : hs_point_state_name(ps.state));
+        r->k = s.values[i];
+        if (ps.state != HS_POINT_DONE) { /* drawn --partial: nothing yet */
             ps.h_min = ps.h_max = ps.h_mean = ps.psi_min = ps.psi_max = ps.gap_min = ps.orbit_radius = NAN;
-            oc = hs_point_state_name(ps.state);
+            snprintf(r->outcome, sizeof r->outcome, "%s", hs_point_state_name(ps.state));
         } else {
             done++;
         }
-        lpmin[i] = lpmax[i] = lhmin[i] = lhmax[i] = lgmin[i] = NAN;
-        if (ps.state == HS_POINT_DONE && strcmp(oc, "accumulating")) {
-            if ((st = last_tau(c, &s, i, &lhmin[i], &lhmax[i], &lpmin[i], &lpmax[i], &lgmin[i], err))) break;
+        r->l_pmin = r->l_pmax = r->l_hmin = r->l_hmax = r->l_gmin = NAN;
+        if (ps.state == HS_POINT_DONE && strcmp(r->outcome, "accumulating")) {
+            if ((st = last_tau(c, &s, i, &r->l_hmin, &r->l_hmax, &r->l_pmin, &r->l_pmax, &r->l_gmin, err))) break;
             ps.h_min = ps.h_max = ps.psi_min = ps.psi_max = ps.gap_min = NAN; /* no orbit */
         }
-        pmin[i] = ps.psi_min, pmax[i] = ps.psi_max, hmin[i] = ps.h_min, hmax[i] = ps.h_max, gmin[i] = ps.gap_min;
-        fprintf(f, "%g,%s,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g\n", k[i], oc, ps.h_min,
-                ps.h_max, ps.h_mean, ps.psi_min, ps.psi_max, ps.gap_min, ps.orbit_radius, ps.t_end, lhmin[i], lhmax[i],
-                lpmin[i], lpmax[i], lgmin[i]);
+        r->h_min = ps.h_min, r->h_max = ps.h_max, r->h_mean = ps.h_mean, r->psi_min = ps.psi_min;
+        r->psi_max = ps.psi_max, r->gap_min = ps.gap_min, r->orbit_radius = ps.orbit_radius, r->t_end = ps.t_end;
+        fprintf(f, "%g,%s,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g\n", r->k, r->outcome,
+                r->h_min, r->h_max, r->h_mean, r->psi_min, r->psi_max, r->gap_min, r->orbit_radius, r->t_end,
+                r->l_hmin, r->l_hmax, r->l_pmin, r->l_pmax, r->l_gmin);
         snprintf(outcomes + strlen(outcomes), sizeof outcomes - strlen(outcomes), "%s%g %s (t %.3g)", i ? ", " : "",
-                 k[i], oc, ps.t_end);
-        if (ps.state == HS_POINT_DONE && strcmp(oc, "accumulating")) { /* dashed verticals: no orbit there */
-            /* a run of equal outcomes is labelled once, at its start */
-            snprintf(labels[nra], sizeof labels[nra], "%s", strcmp(prev_oc, oc) ? oc : "");
-            refs_a[nra] = (hs_plot_ref){k[i], 1, labels[nra]};
-            nra++;
-            refs_b[nrb++] = (hs_plot_ref){k[i], 1, ""};
-        }
-        snprintf(prev_oc, sizeof prev_oc, "%s", oc);
+                 r->k, r->outcome, r->t_end);
     }
     fclose(f);
     if (st) {
@@ -174,39 +295,8 @@ static hs_status near_wall(fig_ctx *c, char shape, const double *ks, int nk, dou
     if (!st)
         st = fig_write_point_scene(c, &s, 0, "_point0.ini", "the study's point 0; the others differ in hook.stiffness",
                                    err);
+    if (!st) st = draw_wall(c, rows, n, &fp, h_paper, shape, err);
     if (st) return st;
-    refs_b[nrb++] = (hs_plot_ref){h_paper, 0, shape == 'A' ? "h*/ā ≈ 0.94 (rigid)" : "h*/ā ≈ 0.92 (rigid)"};
-    int n = s.n < MAX_K ? s.n : MAX_K;
-    hs_plot_series sa[5] = {{fp.k, fp.psi, fp.n, "ψ* (free space)", HS_PLOT_LINE, 6, 0},
-                            {k, pmin, n, "ψ min (orbit)", HS_PLOT_LINE_POINTS, 0, 0},
-                            {k, pmax, n, "ψ max (orbit)", HS_PLOT_LINE_POINTS, 1, 0},
-                            {k, lpmin, n, "ψ min, last τ̄ (no orbit)", HS_PLOT_POINTS, 5, 0},
-                            {k, lpmax, n, "ψ max, last τ̄ (no orbit)", HS_PLOT_POINTS, 3, 0}};
-    hs_plot_series sb[6] = {{k, hmin, n, "h min (orbit)", HS_PLOT_LINE_POINTS, 0, 0},
-                            {k, hmax, n, "h max (orbit)", HS_PLOT_LINE_POINTS, 1, 0},
-                            {k, gmin, n, "least gap (orbit)", HS_PLOT_POINTS, 2, 0},
-                            {k, lhmin, n, "h min, last τ̄", HS_PLOT_POINTS, 5, 0},
-                            {k, lhmax, n, "h max, last τ̄", HS_PLOT_POINTS, 3, 0},
-                            {k, lgmin, n, "least gap, last τ̄", HS_PLOT_POINTS, 4, 0}};
-    /* both panels over the whole sweep and a little beyond (the end points whole),
-     * whatever has been computed (--partial), and tall enough that the legend sits above
-     * the data */
-    double pad = 0.03 * (kmax - kmin);
-    double x0 = kmin < kmax ? kmin - pad : NAN, x1 = kmin < kmax ? kmax + pad : NAN, ya = 0, yb = h_paper;
-    for (int j = 0; j < fp.n; j++) ya = fmax(ya, fp.psi[j]);
-    for (int j = 0; j < n; j++) {
-        const double va[4] = {pmin[j], pmax[j], lpmin[j], lpmax[j]}, vb[4] = {hmin[j], hmax[j], lhmin[j], lhmax[j]};
-        for (int q = 0; q < 4; q++) {
-            if (isfinite(va[q])) ya = fmax(ya, va[q]);
-            if (isfinite(vb[q])) yb = fmax(yb, vb[q]);
-        }
-    }
-    hs_plot_panel p[2] = {{"k#uH#d", "ψ (rad)", "(a)", sa, 5, refs_a, nra, x0, x1, 0, 1.7 * ya, HS_LEGEND_TOP_LEFT},
-                          {"k#uH#d", "h, gap (ā)", "(b)", sb, 6, refs_b, nrb, x0, x1, 0, 1.8 * yb, HS_LEGEND_TOP_LEFT}};
-    char svg[1100];
-    fig_path(c, ".svg", svg, sizeof svg);
-    hs_plot_opts po = {.width = 1200, .height = 500, .cols = 2, .svg_path = svg};
-    if ((st = hs_plot_write(c->r->png, p, 2, &po, err))) return st;
     snprintf(c->r->summary, sizeof c->r->summary, "shape %c above the wall%s, k^H: %s; paper: %s", shape,
              done < s.n ? " (partial: not every point done)" : "", outcomes, paper);
     return HS_OK;

@@ -58,6 +58,9 @@ hs_status hs_figure_make(const char *name, const hs_figure_opts *o, hs_figure_re
     memset(r, 0, sizeof *r);
     for (int i = 0; i < N_FIGURES; i++) {
         if (strcmp(FIGURES[i].info.name, name)) continue;
+        if (o->redraw && FIGURES[i].make != hs_fig8 && FIGURES[i].make != hs_fig9)
+            return hs_error_set(err, HS_EINPUT, "figure %s: --redraw is for fig8 and fig9 (their CSV holds all they "
+                                "draw); redraw this one from its runs with --partial", name);
         fig_ctx c = {.o = o, .name = name, .r = r};
         snprintf(r->png, sizeof r->png, "%s/%s.png", o->out_dir, name);
         snprintf(r->csv, sizeof r->csv, "%s/%s.csv", o->out_dir, name);

@@ -81,6 +81,7 @@ static void limits(const hs_plot_panel *p, double *x0, double *x1, double *y0, d
     *x1 = isnan(p->xmax) ? hi[0] : p->xmax;
     *y0 = isnan(p->ymin) ? lo[1] - m : p->ymin;
     *y1 = isnan(p->ymax) ? hi[1] + m : p->ymax;
+    if (p->n_spans > 0 && isnan(p->ymax)) *y1 = *y0 + (*y1 - *y0) / 0.80; /* the top fifth for the spans */
 }
 
 /* The series' finite runs as lines. */
@@ -101,7 +102,7 @@ static void points(const hs_plot_series *s, double text_scale)
 {
     plschr(0, 0.55 * text_scale); /* the marker is a glyph: its size is the text's */
     for (int i = 0; i < s->n; i++)
-        if (isfinite(s->x[i]) && isfinite(s->y[i])) plstring(1, s->x + i, s->y + i, "●");
+        if (isfinite(s->x[i]) && isfinite(s->y[i])) plstring(1, s->x + i, s->y + i, s->marker ? s->marker : "●");
     plschr(0, text_scale);
 }
 
@@ -124,6 +125,7 @@ typedef struct nbox {
 typedef struct sizes {
     double lw, lh;
     double rw[HS_PLOT_MAX_LABELS], rh[HS_PLOT_MAX_LABELS];
+    double sw[HS_PLOT_MAX_SPANS], sh[HS_PLOT_MAX_SPANS]; /* the spans' labels */
 } sizes;
 
 /* Whether the segment a-b meets box b (Liang-Barsky). */
@@ -260,7 +262,7 @@ static int entries(const hs_plot_panel *p, legend_entries *e)
         e->tcol[nl] = COL_FG, e->lcol[nl] = c, e->scol[nl] = c;
         e->lsty[nl] = s->dashed ? 2 : 1;
         e->lwid[nl] = 2.0, e->sscl[nl] = 0.6, e->snum[nl] = 1;
-        e->text[nl] = s->label, e->sym[nl] = "●";
+        e->text[nl] = s->label, e->sym[nl] = s->marker ? s->marker : "●";
         nl++;
     }
     return nl;
@@ -293,6 +295,21 @@ static void frame(double text_scale)
     plvsta();
 }
 
+/* The size of a label (0 for none) at 0.75 of the text, in the frame's normalised units. */
+static void text_size(const char *t, double text_scale, double *w, double *h)
+{
+    *w = *h = 0;
+    if (!t || !*t) return;
+    PLINT opt = PL_LEGEND_NONE, col = COL_FG;
+    PLFLT lw = 0, lh = 0;
+    plschr(0, 0.75 * text_scale); /* the label's size, as pllegend's text_scale sets it too */
+    pllegend(&lw, &lh, 0, PL_POSITION_INSIDE | PL_POSITION_TOP | PL_POSITION_LEFT, 0, 0, 0, COL_BG, COL_FG, 1, 0, 0, 1,
+             &opt, 0, 0.75 * text_scale, 1.0, 0.0, &col, &t, NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL,
+             NULL);
+    *w = lw, *h = lh;
+    plschr(0, text_scale);
+}
+
 /* The first pass: the sizes of p's legend and reference labels, as PLplot draws them. */
 static void measure(const hs_plot_panel *p, double text_scale, sizes *sz)
 {
@@ -303,18 +320,42 @@ static void measure(const hs_plot_panel *p, double text_scale, sizes *sz)
     PLFLT w = 0, h = 0;
     if (nl && p->legend != HS_LEGEND_NONE) legend_at(&e, nl, HS_LEGEND_TOP_RIGHT, text_scale, &w, &h);
     sz->lw = w, sz->lh = h;
-    for (int i = 0; i < p->n_refs && i < HS_PLOT_MAX_LABELS; i++) {
-        const char *t = p->refs[i].label;
-        sz->rw[i] = sz->rh[i] = 0;
-        if (!t || !*t) continue;
-        PLINT opt = PL_LEGEND_NONE, col = COL_FG;
-        plschr(0, 0.75 * text_scale); /* the label's size, as pllegend's text_scale sets it too */
-        pllegend(&w, &h, 0, PL_POSITION_INSIDE | PL_POSITION_TOP | PL_POSITION_LEFT, 0, 0, 0, COL_BG, COL_FG, 1, 0,
-                 0, 1, &opt, 0, 0.75 * text_scale, 1.0, 0.0, &col, &t, NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL,
-                 NULL, NULL, NULL);
-        sz->rw[i] = w, sz->rh[i] = h;
-        plschr(0, text_scale);
+    for (int i = 0; i < p->n_refs && i < HS_PLOT_MAX_LABELS; i++)
+        text_size(p->refs[i].label, text_scale, &sz->rw[i], &sz->rh[i]);
+    for (int i = 0; i < p->n_spans && i < HS_PLOT_MAX_SPANS; i++)
+        text_size(p->spans[i].label, text_scale, &sz->sw[i], &sz->sh[i]);
+}
+
+/* The spans' places (normalised frame units): each a bar from u(x0) to u(x1) at height v,
+ * its label centred above it and kept inside the frame, rows from the top, each span in
+ * the first row where it meets no earlier one.  bar[k] = {u0, u1, v}; box[k] holds the
+ * bar and the label.  Returns the spans placed. */
+static int layout_spans(const hs_plot_panel *p, const double lim[4], const sizes *sz, double stretch, double bar[][3],
+                        nbox *box)
+{
+    int n = p->n_spans < HS_PLOT_MAX_SPANS ? p->n_spans : HS_PLOT_MAX_SPANS, row[HS_PLOT_MAX_SPANS];
+    for (int k = 0; k < n; k++) {
+        const hs_plot_span *sp = &p->spans[k];
+        double a = (sp->x0 - lim[0]) / (lim[1] - lim[0]), b = (sp->x1 - lim[0]) / (lim[1] - lim[0]);
+        if (a > b) {
+            double t = a;
+            a = b, b = t;
+        }
+        a = fmax(0.01, fmin(0.99, a)), b = fmax(0.01, fmin(0.99, b));
+        const double w = sz->sw[k] * stretch, h = sz->sh[k], c = 0.5 * (a + b);
+        const double l0 = fmax(0.005, fmin(c - 0.5 * w, 0.995 - w));
+        for (int r = 0;; r++) {
+            const double v = 0.93 - 0.085 * r;
+            nbox bx = {fmin(a, l0) - 0.005, fmax(b, l0 + w) + 0.005, v - 0.02, v + 0.01 + h};
+            int meets = 0;
+            for (int j = 0; j < k && !meets; j++) meets = row[j] == r && overlaps(bx, box[j]);
+            if (meets && r < 4) continue;
+            row[k] = r, box[k] = bx;
+            bar[k][0] = a, bar[k][1] = b, bar[k][2] = v;
+            break;
+        }
     }
+    return n;
 }
 
 static void panel(const hs_plot_panel *p, int index, int cols, int rows, double text_scale, const sizes *sz,
@@ -331,13 +372,15 @@ static void panel(const hs_plot_panel *p, int index, int cols, int rows, double 
     /* the labels first (each beside its line), then the legend clear of data and labels;
      * with no free place inside, the legend goes right of a narrower frame, and the
      * labels are placed again in it */
-    nbox taken[HS_PLOT_MAX_LABELS + 1];
-    double stretch = 1;
+    nbox taken[HS_PLOT_MAX_SPANS + HS_PLOT_MAX_LABELS + 1];
+    double stretch = 1, bar[HS_PLOT_MAX_SPANS][3];
     hs_plot_legend where = HS_LEGEND_NONE;
     nbox lbox = {0, 0, 0, 0};
+    int n_sp = 0;
     for (int pass = 0; pass < 2; pass++) {
         L->n_labels = 0;
         L->crossings = 0;
+        n_sp = layout_spans(p, lim, sz, stretch, bar, taken); /* first: the labels and legend keep clear */
         for (int i = 0; i < p->n_refs && L->n_labels < HS_PLOT_MAX_LABELS; i++) {
             const hs_plot_ref *r = &p->refs[i];
             if (!isfinite(r->value) || !r->label || !*r->label || i >= HS_PLOT_MAX_LABELS) continue;
@@ -346,17 +389,17 @@ static void panel(const hs_plot_panel *p, int index, int cols, int rows, double 
                 continue;
             nbox c[6];
             int nc = label_candidates(r, lim, sz->rw[i] * stretch, sz->rh[i], c), hit;
-            int k = choose(p, lim, c, nc, taken, L->n_labels, &hit);
+            int k = choose(p, lim, c, nc, taken, n_sp + L->n_labels, &hit);
             if (k < 0) continue; /* no room inside the frame: no label */
             L->crossings += hit;
             L->label_ref[L->n_labels] = i;
-            taken[L->n_labels++] = c[k];
+            taken[n_sp + L->n_labels++] = c[k];
         }
         if (!nl || where == HS_LEGEND_OUTSIDE) break;
         nbox c[8];
         hs_plot_legend pos[8];
         int nc = legend_candidates(p->legend, sz->lw * stretch, sz->lh, c, pos), hit;
-        int k = choose(p, lim, c, nc, taken, L->n_labels, &hit);
+        int k = choose(p, lim, c, nc, taken, n_sp + L->n_labels, &hit);
         if (k >= 0 && !hit) {
             where = pos[k], lbox = c[k];
             break;
@@ -397,12 +440,37 @@ static void panel(const hs_plot_panel *p, int index, int cols, int rows, double 
     plschr(0, 0.75 * text_scale);
     plcol0(COL_GREY);
     for (int j = 0; j < L->n_labels; j++) {
-        L->label_box[j] = to_world(taken[j], lim);
+        L->label_box[j] = to_world(taken[n_sp + j], lim);
         const hs_plot_box *b = &L->label_box[j];
         /* the reference point: the left end of the text, half its height up */
         plptex(b->x0 + 0.02 * (b->x1 - b->x0), 0.5 * (b->y0 + b->y1), 1, 0, 0.0, p->refs[L->label_ref[j]].label);
     }
     plschr(0, text_scale);
+    /* the spans: dashed bars with end ticks, labelled above */
+    L->n_spans = n_sp;
+    for (int k = 0; k < n_sp; k++) {
+        L->span_box[k] = to_world(taken[k], lim);
+        const double du = lim[1] - lim[0], dv = lim[3] - lim[2];
+        PLFLT xs[2] = {lim[0] + bar[k][0] * du, lim[0] + bar[k][1] * du}, ys[2] = {lim[2] + bar[k][2] * dv,
+                                                                                  lim[2] + bar[k][2] * dv};
+        PLFLT ty[2] = {ys[0] - 0.015 * dv, ys[0] + 0.015 * dv}, ta[2] = {xs[0], xs[0]}, tb[2] = {xs[1], xs[1]};
+        PLINT dash = 1500, gap = 900;
+        plcol0(COL_FG);
+        plwidth(1.5);
+        plstyl(1, &dash, &gap);
+        plline(2, xs, ys);
+        plstyl(0, NULL, NULL);
+        plline(2, ta, ty);
+        plline(2, tb, ty);
+        const char *t = p->spans[k].label;
+        if (t && *t) {
+            const nbox *b = &taken[k];
+            plschr(0, 0.75 * text_scale);
+            plptex(lim[0] + 0.5 * (fmax(b->u0, 0) + fmin(b->u1, 1)) * du, lim[2] + (bar[k][2] + 0.01 + 0.5 * sz->sh[k]) * dv,
+                   1, 0, 0.5, t);
+            plschr(0, text_scale);
+        }
+    }
     for (int i = 0; i < p->n_series; i++) {
         const hs_plot_series *s = &p->series[i];
         int c = COL_FIRST + (s->colour >= 0 ? s->colour : i % 8);

@@ -192,13 +192,13 @@ int main(int argc, char **argv)
                 static const char *bot[6] = {"rigid, body", "rigid, flagellum", "attached, body", "attached, flagellum",
                                              "quasi-static, body", "quasi-static, flagellum"};
                 series[pn][ns++] = (hs_plot_series){xs, ys[pn][j], NE, row ? bot[j] : top[j], HS_PLOT_LINE_POINTS,
-                                                    m, row && j % 2};
+                                                    m, row && j % 2, NULL};
             }
             snprintf(titles[pn], sizeof titles[pn], "(%c) h = %.1f ā", 'a' + pn, heights[ih]);
             panels[pn] = (hs_plot_panel){"e#uB#d#dz#u (tail down < 0)",
                                          row ? "with one part's image only (rad/τ̄)" : "d e#uB#d#dz#u/dt (rad/τ̄)",
                                          titles[pn], series[pn], ns, &zero, 1, -0.125, 0.005, row ? -0.3 : -0.2,
-                                         row ? 0.05 : 0.03, ih == 0 ? HS_LEGEND_BOTTOM_LEFT : HS_LEGEND_NONE};
+                                         row ? 0.05 : 0.03, ih == 0 ? HS_LEGEND_BOTTOM_LEFT : HS_LEGEND_NONE, NULL, 0};
         }
     snprintf(path, sizeof path, "%s.png", prefix);
     hs_plot_opts po = {1800, 1000, 3, NULL, NULL};
