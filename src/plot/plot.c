@@ -217,7 +217,7 @@ static int label_candidates(const hs_plot_ref *r, const double lim[4], double w,
 
 /* The legend's candidate boxes (w x h) in the order of the positions tried: the corner
  * asked first.  pos[] receives the hs_plot_legend of each. */
-static int legend_candidates(hs_plot_legend asked, double w, double h, nbox *c, hs_plot_legend *pos)
+static int legend_candidates(hs_plot_legend asked, double w, double h, double top_off, nbox *c, hs_plot_legend *pos)
 {
     const double o = 0.02;
     hs_plot_legend order[8] = {HS_LEGEND_TOP_RIGHT, HS_LEGEND_TOP_LEFT, HS_LEGEND_BOTTOM_RIGHT,
@@ -229,7 +229,7 @@ static int legend_candidates(hs_plot_legend asked, double w, double h, nbox *c, 
     for (int i = 0; i < n; i++) {
         int top = pos[i] == HS_LEGEND_TOP_RIGHT || pos[i] == HS_LEGEND_TOP_LEFT || pos[i] == HS_LEGEND_TOP;
         int side = pos[i] == HS_LEGEND_RIGHT || pos[i] == HS_LEGEND_LEFT;
-        double v0 = side ? 0.5 - 0.5 * h : top ? 1 - o - h : o, u0 = 0.5 - 0.5 * w;
+        double v0 = side ? 0.5 - 0.5 * h : top ? 1 - o - top_off - h : o, u0 = 0.5 - 0.5 * w;
         if (pos[i] == HS_LEGEND_TOP_RIGHT || pos[i] == HS_LEGEND_BOTTOM_RIGHT || pos[i] == HS_LEGEND_RIGHT)
             u0 = 1 - o - w;
         if (pos[i] == HS_LEGEND_TOP_LEFT || pos[i] == HS_LEGEND_BOTTOM_LEFT || pos[i] == HS_LEGEND_LEFT) u0 = o;
@@ -269,7 +269,8 @@ static int entries(const hs_plot_panel *p, legend_entries *e)
 }
 
 /* Draws the legend at pos (an hs_plot_legend); its size into *w, *h. */
-static void legend_at(const legend_entries *e, int nl, hs_plot_legend pos, double text_scale, PLFLT *w, PLFLT *h)
+static void legend_at(const legend_entries *e, int nl, hs_plot_legend pos, double top_off, double text_scale, PLFLT *w,
+                      PLFLT *h)
 {
     PLINT where = pos == HS_LEGEND_OUTSIDE ? PL_POSITION_OUTSIDE | PL_POSITION_RIGHT : PL_POSITION_INSIDE;
     if (pos == HS_LEGEND_TOP_RIGHT || pos == HS_LEGEND_TOP_LEFT || pos == HS_LEGEND_TOP) where |= PL_POSITION_TOP;
@@ -279,6 +280,7 @@ static void legend_at(const legend_entries *e, int nl, hs_plot_legend pos, doubl
     if (pos == HS_LEGEND_TOP_LEFT || pos == HS_LEGEND_BOTTOM_LEFT || pos == HS_LEGEND_LEFT) where |= PL_POSITION_LEFT;
     double x = pos == HS_LEGEND_TOP || pos == HS_LEGEND_BOTTOM ? 0 : 0.02,
            y = pos == HS_LEGEND_OUTSIDE || pos == HS_LEGEND_LEFT || pos == HS_LEGEND_RIGHT ? 0 : 0.02;
+    if (pos == HS_LEGEND_TOP_RIGHT || pos == HS_LEGEND_TOP_LEFT || pos == HS_LEGEND_TOP) y += top_off;
     plschr(0, 0.85 * text_scale);
     plwidth(1.0);
     pllegend(w, h, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, where, x, y, 0.08, COL_BG, COL_FG, 1, 0, 0, nl,
@@ -318,7 +320,7 @@ static void measure(const hs_plot_panel *p, double text_scale, sizes *sz)
     legend_entries e;
     int nl = entries(p, &e);
     PLFLT w = 0, h = 0;
-    if (nl && p->legend != HS_LEGEND_NONE) legend_at(&e, nl, HS_LEGEND_TOP_RIGHT, text_scale, &w, &h);
+    if (nl && p->legend != HS_LEGEND_NONE) legend_at(&e, nl, HS_LEGEND_TOP_RIGHT, 0, text_scale, &w, &h);
     sz->lw = w, sz->lh = h;
     for (int i = 0; i < p->n_refs && i < HS_PLOT_MAX_LABELS; i++)
         text_size(p->refs[i].label, text_scale, &sz->rw[i], &sz->rh[i]);
@@ -373,7 +375,7 @@ static void panel(const hs_plot_panel *p, int index, int cols, int rows, double 
      * with no free place inside, the legend goes right of a narrower frame, and the
      * labels are placed again in it */
     nbox taken[HS_PLOT_MAX_SPANS + HS_PLOT_MAX_LABELS + 1];
-    double stretch = 1, bar[HS_PLOT_MAX_SPANS][3];
+    double stretch = 1, bar[HS_PLOT_MAX_SPANS][3], top_off = 0;
     hs_plot_legend where = HS_LEGEND_NONE;
     nbox lbox = {0, 0, 0, 0};
     int n_sp = 0;
@@ -381,6 +383,8 @@ static void panel(const hs_plot_panel *p, int index, int cols, int rows, double 
         L->n_labels = 0;
         L->crossings = 0;
         n_sp = layout_spans(p, lim, sz, stretch, bar, taken); /* first: the labels and legend keep clear */
+        top_off = 0; /* a legend at the top goes below the spans */
+        for (int k = 0; k < n_sp; k++) top_off = fmax(top_off, 1 - taken[k].v0);
         for (int i = 0; i < p->n_refs && L->n_labels < HS_PLOT_MAX_LABELS; i++) {
             const hs_plot_ref *r = &p->refs[i];
             if (!isfinite(r->value) || !r->label || !*r->label || i >= HS_PLOT_MAX_LABELS) continue;
@@ -398,7 +402,7 @@ static void panel(const hs_plot_panel *p, int index, int cols, int rows, double 
         if (!nl || where == HS_LEGEND_OUTSIDE) break;
         nbox c[8];
         hs_plot_legend pos[8];
-        int nc = legend_candidates(p->legend, sz->lw * stretch, sz->lh, c, pos), hit;
+        int nc = legend_candidates(p->legend, sz->lw * stretch, sz->lh, top_off, c, pos), hit;
         int k = choose(p, lim, c, nc, taken, n_sp + L->n_labels, &hit);
         if (k >= 0 && !hit) {
             where = pos[k], lbox = c[k];
@@ -483,14 +487,14 @@ static void panel(const hs_plot_panel *p, int index, int cols, int rows, double 
     }
     if (nl) {
         PLFLT w, h;
-        legend_at(&e, nl, where, text_scale, &w, &h);
+        legend_at(&e, nl, where, top_off, text_scale, &w, &h);
         L->legend = where;
         /* the box pllegend drew, from its own size */
         if (where == HS_LEGEND_OUTSIDE) lbox = (nbox){1.02, 1.02 + w, 0.5 - 0.5 * h, 0.5 + 0.5 * h};
         else {
             hs_plot_legend pos[8];
             nbox c[8];
-            int nc = legend_candidates(where, w, h, c, pos);
+            int nc = legend_candidates(where, w, h, top_off, c, pos);
             (void)nc;
             lbox = c[0];
         }
