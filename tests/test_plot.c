@@ -150,14 +150,14 @@ static void map_checks(void)
     int cat[6] = {0, 2, 1, 2, 2, -1};
     double val[6] = {NAN, 0.9, NAN, 1.0, 1.1, NAN};
     const hs_plot_span span[1] = {{0.65, 2, "paper"}};
-    hs_plot_map m = {"k#uH#d", "h#d0#u", "(a)", 3, 2, kv, xt, yt, cat, val, cats, 3, NAN, NAN, "h̄", span, 1};
+    hs_plot_cells m = {"k#uH#d", "h#d0#u", "(a)", 3, 2, kv, xt, yt, cat, val, cats, 3, NAN, NAN, "h̄", span, 1};
     hs_plot_opts o = {.width = 800, .height = 600};
     hs_error err = {0};
-    hs_status st = hs_plot_map_write("plot_map.png", &m, 1, &o, &err);
+    hs_status st = hs_plot_cells_write("plot_cells.png", &m, 1, &o, &err);
     hs_test(st == HS_OK, "a map drawn%s%s", st ? ": " : "", st ? err.msg : "");
     uint8_t *px = NULL;
     int w = 0, h = 0, c = 0;
-    if (!st) st = hs_png_read("plot_map.png", &px, &w, &h, &c, &err);
+    if (!st) st = hs_png_read("plot_cells.png", &px, &w, &h, &c, &err);
     if (st) return;
     /* cell (col, row) centred at the grid's viewport (0.17-0.80 across, 0.27 to 0.86 -
      * 0.065 per span up), sampled a third of a cell above its centre, clear of its text */
@@ -182,15 +182,15 @@ static void map_checks(void)
     hs_test(rgb[5][0] == 255 && rgb[5][1] == 255 && rgb[5][2] == 255, "an empty cell stays white (%d, %d, %d)",
             rgb[5][0], rgb[5][1], rgb[5][2]);
     free(px);
-    hs_plot_map bad = m;
+    hs_plot_cells bad = m;
     const double kb[3] = {0.6, 0.6, 2};
     bad.xval = kb;
-    st = hs_plot_map_write("plot_never.png", &bad, 1, &o, &err);
+    st = hs_plot_cells_write("plot_never.png", &bad, 1, &o, &err);
     hs_test(st == HS_EINPUT, "columns not increasing: refused: %s", err.msg);
     bad = m;
     int cb[6] = {0, 3, 1, 2, 2, -1};
     bad.cat = cb;
-    st = hs_plot_map_write("plot_never.png", &bad, 1, &o, &err);
+    st = hs_plot_cells_write("plot_never.png", &bad, 1, &o, &err);
     hs_test(st == HS_EINPUT, "a category out of range: refused: %s", err.msg);
 }
 

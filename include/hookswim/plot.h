@@ -124,7 +124,7 @@ typedef struct hs_plot_category {
                         * cell shows its value, two decimals) */
 } hs_plot_category;
 
-typedef struct hs_plot_map {
+typedef struct hs_plot_cells {
     const char *xlabel, *ylabel, *title;
     int nx, ny;
     const double *xval;       /* nx increasing values of the columns */
@@ -138,13 +138,13 @@ typedef struct hs_plot_map {
     const char *vlabel;       /* the colour bar's label */
     const hs_plot_span *spans;
     int n_spans;
-} hs_plot_map;
+} hs_plot_cells;
 
 /* Draws the maps (opts->cols side by side; width, height, svg_path as for hs_plot_write;
  * layout unused) into png_path, whole or not at all.  HS_EINPUT for a bad map (no cells,
  * a category index out of range, xval not increasing, a bad palette index), else as
  * hs_plot_write. */
-hs_status hs_plot_map_write(const char *png_path, const hs_plot_map *maps, int n_maps, const hs_plot_opts *opts,
+hs_status hs_plot_cells_write(const char *png_path, const hs_plot_cells *maps, int n_maps, const hs_plot_opts *opts,
                             hs_error *err);
 
 #endif

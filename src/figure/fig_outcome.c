@@ -3,7 +3,7 @@
  * body level, and a continuation: each k^H from the settled state of its neighbour,
  * outward from k^H = 1), every run to its verdict or to 120 tau-bar.  One study a row
  * (OUT/outcome-map_S_ROW.study), the map drawn as categorical cells (plot.h:
- * hs_plot_map), the accumulating ones coloured by their mean height, the paper's ranges
+ * hs_plot_cells), the accumulating ones coloured by their mean height, the paper's ranges
  * marked above; OUT/outcome-map.csv has every point's verdict and statistics. */
 #include "figure_impl.h"
 
@@ -159,7 +159,7 @@ hs_status hs_fig_outcome_map(fig_ctx *c, hs_error *err)
                                     {2.5, 3, "escapes"}};
     char ylabel[64];
     snprintf(ylabel, sizeof ylabel, "start height h#d0#u (ā)");
-    hs_plot_map pm[2] = {
+    hs_plot_cells pm[2] = {
         {"k#uH#d", ylabel, "(a) shape A", nk, nh + 1, k, xtick, ytick, maps[0].cat, maps[0].value, cats, N_CATS,
          NAN, NAN, "h̄ (ā)", span_a, 1},
         {"k#uH#d", ylabel, "(b) shape B", nk, nh + 1, k, xtick, ytick, maps[1].cat, maps[1].value, cats, N_CATS,
@@ -168,7 +168,7 @@ hs_status hs_fig_outcome_map(fig_ctx *c, hs_error *err)
     char svg[1100];
     fig_path(c, ".svg", svg, sizeof svg);
     hs_plot_opts po = {.width = 1000, .height = 1300, .cols = 1, .svg_path = svg};
-    if ((st = hs_plot_map_write(c->r->png, pm, 2, &po, err))) return st;
+    if ((st = hs_plot_cells_write(c->r->png, pm, 2, &po, err))) return st;
     char sum[2][160];
     for (int sh = 0; sh < 2; sh++) {
         const int *n = maps[sh].counts;

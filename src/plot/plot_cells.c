@@ -1,4 +1,4 @@
-/* plot_map.c - maps of outcomes (plot.h: hs_plot_map): a grid of categorical cells, the
+/* plot_cells.c - maps of outcomes (plot.h: hs_plot_cells): a grid of categorical cells, the
  * shaded ones coloured by a value on a colour bar, labelled columns and rows, marked
  * ranges above the grid, a legend of the categories below it. */
 #include "hookswim/plot.h"
@@ -26,7 +26,7 @@ static void greens(double f, double rgb[3])
 /* Black text on light colours, white on dark (relative luminance). */
 static int dark(const double rgb[3]) { return 0.2126 * rgb[0] + 0.7152 * rgb[1] + 0.0722 * rgb[2] < 140; }
 
-static hs_status check_map(const hs_plot_map *m, int k, hs_error *err)
+static hs_status check_map(const hs_plot_cells *m, int k, hs_error *err)
 {
     if (m->nx < 1 || m->ny < 1 || !m->xval || !m->cat || !m->xtick || !m->ytick || (m->n_cats > 0 && !m->cats))
         return hs_error_set(err, HS_EINPUT, "plot map %d: needs cells (nx, ny >= 1), their values and labels", k);
@@ -47,7 +47,7 @@ static hs_status check_map(const hs_plot_map *m, int k, hs_error *err)
 }
 
 /* A value of x in the grid's coordinates (column c centred at c). */
-static double column_of(const hs_plot_map *m, double v)
+static double column_of(const hs_plot_cells *m, double v)
 {
     if (m->nx == 1 || v <= m->xval[0]) return v < m->xval[0] ? -0.5 : 0;
     for (int i = 1; i < m->nx; i++)
@@ -55,7 +55,7 @@ static double column_of(const hs_plot_map *m, double v)
     return v > m->xval[m->nx - 1] ? m->nx - 0.5 : m->nx - 1;
 }
 
-static void bar_range(const hs_plot_map *m, double *v0, double *v1)
+static void bar_range(const hs_plot_cells *m, double *v0, double *v1)
 {
     *v0 = m->vmin, *v1 = m->vmax;
     if (isfinite(*v0) && isfinite(*v1) && *v1 > *v0) return;
@@ -75,7 +75,7 @@ static void box(double x0, double x1, double y0, double y1)
     plfill(4, x, y);
 }
 
-static void one_map(const hs_plot_map *m, double scale)
+static void one_map(const hs_plot_cells *m, double scale)
 {
     const double top = 0.86 - 0.065 * m->n_spans;
     double v0, v1;
@@ -194,7 +194,7 @@ static void one_map(const hs_plot_map *m, double scale)
 }
 
 typedef struct maps_job {
-    const hs_plot_map *m;
+    const hs_plot_cells *m;
     int n;
 } maps_job;
 
@@ -205,7 +205,7 @@ static void paint_maps(void *ctx, double scale, int measuring)
     for (int k = 0; k < j->n; k++) one_map(&j->m[k], scale);
 }
 
-hs_status hs_plot_map_write(const char *png_path, const hs_plot_map *maps, int n_maps, const hs_plot_opts *opts,
+hs_status hs_plot_cells_write(const char *png_path, const hs_plot_cells *maps, int n_maps, const hs_plot_opts *opts,
                             hs_error *err)
 {
     hs_plot_opts o = opts ? *opts : (hs_plot_opts){0};
