@@ -39,19 +39,10 @@ int main(int argc, char **argv)
         fprintf(stderr, "usage: bench_assembly [REPEATS (1..%d) [HEIGHT (abar, > 0)]]\n", MAX_REPS);
         return 2;
     }
-    hs_swimmer_params p;
-    hs_swimmer_params_preset(&p, 'A');
-    p.hook_model = HS_HOOK_RIGID;
     hs_swimmer *s;
     hs_error err = {0};
-    hs_mesh m = {0};
-    if (hs_swimmer_create(&p, &s, &err) || hs_swimmer_rigid_mesh(s, &m, &err)) {
-        fprintf(stderr, "bench_assembly: %s\n", err.msg);
-        return 1;
-    }
-    const double I[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, up[3] = {0, 0, height};
-    hs_mesh_transform(&m, 0, I, up);
-    hs_mesh_transform(&m, 1, I, up);
+    hs_mesh m;
+    bench_wall_mesh("bench_assembly", height, &s, &m);
     const int n = 3 * m.n_nodes;
     const size_t nn = (size_t)n * n;
     const hs_bem_opts o = hs_bem_opts_default();

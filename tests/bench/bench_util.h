@@ -6,6 +6,7 @@
 #include "hookswim/parallel.h"
 #include "hookswim/stepper.h"
 
+#include <stdio.h>
 #include <stdlib.h>
 #include <time.h>
 
@@ -36,5 +37,26 @@ static inline int count_newton(const hs_state *s, void *user)
     *(long *)user += s->newton;
     return 0;
 }
+
+#ifdef HOOKSWIM_BEM_H
+/* The shape-A swimmer's rigid-hook mesh (default resolution), level with x^B at `height`
+ * above the wall z = 0 (include bem.h and swimmer.h first).  Exits with a message when it
+ * cannot be built. */
+static inline void bench_wall_mesh(const char *prog, double height, hs_swimmer **s, hs_mesh *m)
+{
+    hs_swimmer_params p;
+    hs_swimmer_params_preset(&p, 'A');
+    p.hook_model = HS_HOOK_RIGID;
+    hs_error err = {0};
+    *m = (hs_mesh){0};
+    if (hs_swimmer_create(&p, s, &err) || hs_swimmer_rigid_mesh(*s, m, &err)) {
+        fprintf(stderr, "%s: %s\n", prog, err.msg);
+        exit(1);
+    }
+    const double id[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, up[3] = {0, 0, height};
+    hs_mesh_transform(m, 0, id, up);
+    hs_mesh_transform(m, 1, id, up);
+}
+#endif
 
 #endif
