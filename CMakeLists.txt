@@ -71,6 +71,11 @@ add_library(hookswim_run STATIC src/run/checkpoint.c src/run/fileio.c src/run/cs
             src/run/run_dir.c)
 target_link_libraries(hookswim_run PUBLIC hookswim_scene hookswim_core PkgConfig::CJSON)
 
+# VTK XML files for ParaView (.vtp, .vti, .pvd): no library beyond the whole-or-nothing
+# writes, so that a build without the renderer exports too.
+add_library(hookswim_vtk STATIC src/media/vtk.c)
+target_link_libraries(hookswim_vtk PUBLIC hookswim_run hookswim_core m)
+
 add_executable(hookswim src/cli/main.c src/cli/cli.c src/cli/cmd_resistance.c
   src/cli/cmd_steady.c src/cli/cmd_run.c src/cli/cmd_study.c)
 # Studies over MPI (mpirun -np N hookswim study DIR): optional, Open MPI from Debian.
