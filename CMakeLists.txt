@@ -75,9 +75,12 @@ target_link_libraries(hookswim_run PUBLIC hookswim_scene hookswim_core PkgConfig
 # writes, so that a build without the renderer exports too.
 add_library(hookswim_vtk STATIC src/media/vtk.c)
 target_link_libraries(hookswim_vtk PUBLIC hookswim_run hookswim_core m)
+# A run's states as VTK surfaces and path (the pose from the core, the files from vtk.c).
+add_library(hookswim_export STATIC src/movie/export.c)
+target_link_libraries(hookswim_export PUBLIC hookswim_vtk hookswim_core)
 
 add_executable(hookswim src/cli/main.c src/cli/cli.c src/cli/cmd_resistance.c
-  src/cli/cmd_steady.c src/cli/cmd_run.c src/cli/cmd_study.c)
+  src/cli/cmd_steady.c src/cli/cmd_run.c src/cli/cmd_study.c src/cli/cmd_export.c)
 # Studies over MPI (mpirun -np N hookswim study DIR): optional, Open MPI from Debian.
 option(HS_MPI "Share a study's points among MPI ranks (libopenmpi-dev)" ON)
 if(HS_MPI)
@@ -89,7 +92,7 @@ if(HS_MPI)
     message(STATUS "MPI not found: studies run on one machine only (apt-get install libopenmpi-dev)")
   endif()
 endif()
-target_link_libraries(hookswim PRIVATE hookswim_study hookswim_scene hookswim_run hookswim_core PkgConfig::CJSON ${CMAKE_DL_LIBS})
+target_link_libraries(hookswim PRIVATE hookswim_export hookswim_study hookswim_scene hookswim_run hookswim_core PkgConfig::CJSON ${CMAKE_DL_LIBS})
 target_compile_definitions(hookswim PRIVATE HS_VERSION="${PROJECT_VERSION}")
 
 # Off-screen renderer and media (PNG, MP4): everything that knows GL, FFmpeg, libpng or

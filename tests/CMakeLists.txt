@@ -15,6 +15,7 @@ hs_test(test_mesh unit hookswim_core)
 hs_test(test_rod physics hookswim_core)
 hs_test(test_outcome unit hookswim_core)
 hs_test(test_vtk media hookswim_vtk)
+hs_test(test_export physics hookswim_export)
 
 add_test(NAME cli_errors COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_errors.sh $<TARGET_FILE:hookswim>
          ${CMAKE_CURRENT_SOURCE_DIR}/data)

@@ -117,6 +117,21 @@ static inline void hs_m3_rotation(double m[9], const double u[3])
     m[7] = k[2] * k[1] * v + k[0] * s;
     m[8] = c + k[2] * k[2] * v;
 }
+/* The rotation whose columns are e1 = a/|a|, e2 = b less its part along e1, normalised,
+ * and e1 x e2 (axes read back from a file, orthonormal again). */
+static inline void hs_m3_from_axes(double m[9], const double a[3], const double b[3])
+{
+    double e1[3] = {a[0], a[1], a[2]}, e2[3] = {b[0], b[1], b[2]}, e3[3];
+    hs_v3_normalize(e1);
+    hs_v3_axpy(e2, -hs_v3_dot(e1, e2), e1);
+    hs_v3_normalize(e2);
+    hs_v3_cross(e3, e1, e2);
+    for (int k = 0; k < 3; k++) {
+        m[3 * k] = e1[k];
+        m[3 * k + 1] = e2[k];
+        m[3 * k + 2] = e3[k];
+    }
+}
 /* Some unit vector perpendicular to unit vector a. */
 static inline void hs_v3_perp(double r[3], const double a[3])
 {

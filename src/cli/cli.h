@@ -90,6 +90,7 @@ int hs_cmd_resistance(int argc, char **argv);
 int hs_cmd_steady(int argc, char **argv);
 int hs_cmd_run(int argc, char **argv);
 int hs_cmd_study(int argc, char **argv);
+int hs_cmd_export(int argc, char **argv);
 
 /* Runs the study in dir (cmd_study.c): jobs at a time (jobs_given: as asked, else one per
  * MPI rank under mpirun), the progress line when show, only the n_only points only[] (all

@@ -38,6 +38,16 @@ static const char usage[] =
     "        simulating: DIR/movie.mp4, or with --frame the still at time T (tau);\n"
     "        --set takes render.* keys only (another physics is another run);\n"
     "        interrupted (SIGINT/SIGTERM) it keeps the frames so far, exit 130/143\n"
+    "  export DIR [--every K] [-o OUT] [--progress]\n"
+    "        a saved run (DIR/scene.ini, DIR/trajectory.csv) as a VTK time series for\n"
+    "        ParaView: OUT/run.pvd (OUT defaults to DIR/export) of the surfaces of body,\n"
+    "        flagellum and hook with their velocity (swimmer_NNNNN.vtp), the path of x^B\n"
+    "        (path_NNNNN.vtp) and above a wall the wall (wall.vtp), at every K-th row (1)\n"
+    "        and the last; OUT is written whole or not at all (an earlier export in it\n"
+    "        is replaced)\n"
+    ;
+/* (in parts: ISO C asks compilers for string literals of up to 4095 characters only) */
+static const char usage_more[] =
     "  resistance [SCENE] [--set K=V]... [--height H]\n"
     "        6x6 resistance matrix of the scene's cell body about its centre, body axis\n"
     "        along x (JSON); --height H puts a no-slip wall at z = 0, centre at z = H\n"
@@ -103,12 +113,14 @@ int main(int argc, char **argv)
     }
     if (argc < 2) {
         fputs(usage, stderr);
+        fputs(usage_more, stderr);
         fputs(usage_options, stderr);
         return HS_EXIT_INPUT;
     }
     const char *cmd = argv[1];
     if (!strcmp(cmd, "-h") || !strcmp(cmd, "--help") || !strcmp(cmd, "help")) {
         fputs(usage, stdout);
+        fputs(usage_more, stdout);
         fputs(usage_options, stdout);
         return 0;
     }
@@ -136,6 +148,7 @@ int main(int argc, char **argv)
     if (!strcmp(cmd, "steady")) return hs_cmd_steady(argc, argv);
     if (!strcmp(cmd, "run")) return hs_cmd_run(argc, argv);
     if (!strcmp(cmd, "study")) return hs_cmd_study(argc, argv);
+    if (!strcmp(cmd, "export")) return hs_cmd_export(argc, argv);
 #ifdef HS_HAVE_RENDER
     if (!strcmp(cmd, "render")) return hs_cmd_render(argc, argv);
     if (!strcmp(cmd, "imgdiff")) return hs_cmd_imgdiff(argc, argv);

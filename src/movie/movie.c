@@ -164,16 +164,7 @@ void hs_movie_sample_from_row(const double *r, hs_movie_sample *s)
     memset(s, 0, sizeof *s);
     s->t = r[0];
     hs_v3_set(s->x, r[1], r[2], r[3]);
-    double e1[3] = {r[4], r[5], r[6]}, e2[3] = {r[7], r[8], r[9]}, e3[3];
-    hs_v3_normalize(e1);
-    hs_v3_axpy(e2, -hs_v3_dot(e1, e2), e1);
-    hs_v3_normalize(e2);
-    hs_v3_cross(e3, e1, e2);
-    for (int k = 0; k < 3; k++) {
-        s->Q[3 * k] = e1[k];
-        s->Q[3 * k + 1] = e2[k];
-        s->Q[3 * k + 2] = e3[k];
-    }
+    hs_m3_from_axes(s->Q, r + 4, r + 7);
     hs_v3_set(s->h.n, r[10], r[11], r[12]);
     hs_v3_set(s->h.m, r[13], r[14], r[15]);
     s->h.phi = r[16];
