@@ -17,6 +17,26 @@ hs_test(test_outcome unit hookswim_core)
 hs_test(test_vtk media hookswim_vtk)
 hs_test(test_export physics hookswim_export)
 
+# hookswim export read back by VTK's own readers: a python3 that imports vtk (Debian
+# python3-vtk9; .ci/setup installs it), looked for at configure time; without one the
+# test is skipped with a message (exit 77).
+set(HS_VTK_PYTHON "")
+find_program(HS_PYTHON3 python3)
+foreach(py ${HS_PYTHON3} /usr/bin/python3)
+  if(NOT HS_VTK_PYTHON AND EXISTS ${py})
+    execute_process(COMMAND ${py} -c "import vtk" RESULT_VARIABLE hs_vtk_rc OUTPUT_QUIET ERROR_QUIET)
+    if(hs_vtk_rc EQUAL 0)
+      set(HS_VTK_PYTHON ${py})
+    endif()
+  endif()
+endforeach()
+if(NOT HS_VTK_PYTHON)
+  message(STATUS "python3 with VTK not found: export_vtk will be skipped (apt-get install python3-vtk9)")
+endif()
+add_test(NAME export_vtk COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/export_vtk.sh $<TARGET_FILE:hookswim>
+         "${HS_VTK_PYTHON}" ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(export_vtk PROPERTIES LABELS e2e SKIP_RETURN_CODE 77 TIMEOUT 300)
+
 add_test(NAME cli_errors COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_errors.sh $<TARGET_FILE:hookswim>
          ${CMAKE_CURRENT_SOURCE_DIR}/data)
 set_tests_properties(cli_errors PROPERTIES LABELS e2e)

@@ -192,10 +192,11 @@ static void test_image(void)
 
 static void test_collection(void)
 {
-    const double t1 = 0.1 + 0.2; /* 17 digits read it back exactly */
-    const hs_vtk_entry e[3] = {{"frames/a.vtp", 0, 0, "swimmer"}, {"b&c.vtp", t1, 0, NULL}, {"p.vtp", t1, 1, "path"}};
+    const double t1 = 0.1 + 0.2; /* 17 digits read it back exactly, 15 do not */
+    const hs_vtk_entry e[4] = {{"frames/a.vtp", 0, 0, "swimmer"}, {"b&c.vtp", t1, 0, NULL}, {"p.vtp", t1, 1, "path"},
+                               {"d.vtp", 0.04, 0, NULL}};
     hs_error err;
-    hs_status st = hs_vtk_write_collection("test_vtk.pvd", e, 3, &err);
+    hs_status st = hs_vtk_write_collection("test_vtk.pvd", e, 4, &err);
     hs_test(st == HS_OK, "collection written (%s)", st ? err.msg : "ok");
     size_t len;
     char *t = slurp("test_vtk.pvd", &len);
@@ -203,11 +204,13 @@ static void test_collection(void)
     hs_test(t && strstr(t, "<DataSet timestep=\"0\" group=\"\" part=\"0\" file=\"frames/a.vtp\" name=\"swimmer\"/>"),
             "pvd: first entry");
     hs_test(t && strstr(t, "<DataSet timestep=\"0.30000000000000004\" group=\"\" part=\"0\" file=\"b&amp;c.vtp\"/>"),
-            "pvd: second entry, & escaped, the time to 17 digits");
+            "pvd: second entry, & escaped, the time in the 17 digits it needs");
     const char *p = t ? strstr(t, "part=\"1\" file=\"p.vtp\"") : NULL;
     const char *ts = p ? strstr(t, "timestep=\"0.30000000000000004\" group=\"\" part=\"1\"") : NULL;
     hs_test(ts != NULL, "pvd: a second part at the same time");
     if (ts) hs_test(strtod(ts + 10, NULL) == t1, "pvd: the time reads back to the same double");
+    hs_test(t && strstr(t, "<DataSet timestep=\"0.04\" group=\"\" part=\"0\" file=\"d.vtp\"/>"),
+            "pvd: 0.04 written as 0.04 (the fewest digits that read back)");
     hs_test(t && strstr(t, "</Collection>\n</VTKFile>\n"), "pvd: closed");
     free(t);
     const hs_vtk_entry nan[1] = {{"x.vtp", NAN, 0, NULL}};

@@ -72,8 +72,8 @@ typedef struct hs_vtk_entry {
     const char *name; /* the block's name in ParaView, or NULL */
 } hs_vtk_entry;
 
-/* Writes the collection of n entries to path (.pvd).  Times are written with 17
- * significant digits (they read back to the same double). */
+/* Writes the collection of n entries to path (.pvd).  Times are written in the fewest
+ * digits (15 to 17) that read back to the same double. */
 hs_status hs_vtk_write_collection(const char *path, const hs_vtk_entry *e, int n, hs_error *err);
 
 #endif

@@ -255,6 +255,15 @@ hs_status hs_vtk_write_image(const char *path, int nx, int ny, int nz, const dou
     return finish(&f, "ImageData", path, err);
 }
 
+/* x in the fewest significant digits (15 to 17) that read back to x. */
+static void shortest(char *out, size_t n, double x)
+{
+    for (int digits = 15; digits <= 17; digits++) {
+        snprintf(out, n, "%.*g", digits, x);
+        if (strtod(out, NULL) == x) return;
+    }
+}
+
 hs_status hs_vtk_write_collection(const char *path, const hs_vtk_entry *e, int n, hs_error *err)
 {
     if (n < 0) return hs_error_set(err, HS_EINPUT, "%s: %d entries", path, n);
@@ -266,7 +275,9 @@ hs_status hs_vtk_write_collection(const char *path, const hs_vtk_entry *e, int n
             free(b.p);
             return hs_error_set(err, HS_EINPUT, "%s: entry %d: no file or a time of %g", path, i, e[i].time);
         }
-        putf(&b, "<DataSet timestep=\"%.17g\" group=\"\" part=\"%d\" file=\"", e[i].time, e[i].part);
+        char t[32];
+        shortest(t, sizeof t, e[i].time);
+        putf(&b, "<DataSet timestep=\"%s\" group=\"\" part=\"%d\" file=\"", t, e[i].part);
         put_escaped(&b, e[i].file);
         if (e[i].name) {
             put(&b, "\" name=\"", 8);
