@@ -124,22 +124,22 @@ static void test_polydata(void)
     fc.text = (char *)(uintptr_t)pts_tag;
     hs_test(pts_tag && block_is(&fc, offset_of(&fc, "<DataArray type=\"Float64\"", 3), pts, sizeof pts),
             "vtp: points Float64 x 3, bit for bit");
-    const int64_t lc[3] = {4, 0, 2}, lo[1] = {3}, tc[6] = {0, 1, 2, 0, 2, 3}, to[2] = {3, 6};
+    const int32_t lc[3] = {4, 0, 2}, lo[1] = {3}, tc[6] = {0, 1, 2, 0, 2, 3}, to[2] = {3, 6};
     const char *lines = strstr(f.text, "<Lines>"), *polys = strstr(f.text, "<Polys>");
     hs_test(lines && polys && lines < polys, "vtp: Lines, then Polys");
     fc.text = (char *)(uintptr_t)lines;
-    hs_test(block_is(&fc, offset_of(&fc, "<DataArray type=\"Int64\" Name=\"connectivity\"", 1), lc, sizeof lc) &&
-                block_is(&fc, offset_of(&fc, "<DataArray type=\"Int64\" Name=\"offsets\"", 1), lo, sizeof lo),
+    hs_test(block_is(&fc, offset_of(&fc, "<DataArray type=\"Int32\" Name=\"connectivity\"", 1), lc, sizeof lc) &&
+                block_is(&fc, offset_of(&fc, "<DataArray type=\"Int32\" Name=\"offsets\"", 1), lo, sizeof lo),
             "vtp: polyline connectivity 4 0 2, offsets 3");
     fc.text = (char *)(uintptr_t)polys;
-    hs_test(block_is(&fc, offset_of(&fc, "<DataArray type=\"Int64\" Name=\"connectivity\"", 1), tc, sizeof tc) &&
-                block_is(&fc, offset_of(&fc, "<DataArray type=\"Int64\" Name=\"offsets\"", 1), to, sizeof to),
+    hs_test(block_is(&fc, offset_of(&fc, "<DataArray type=\"Int32\" Name=\"connectivity\"", 1), tc, sizeof tc) &&
+                block_is(&fc, offset_of(&fc, "<DataArray type=\"Int32\" Name=\"offsets\"", 1), to, sizeof to),
             "vtp: triangle connectivity, offsets 3 6");
     const char *tail = "\n</AppendedData>\n</VTKFile>\n";
     hs_test(f.data_len > strlen(tail) && !memcmp(f.data + f.data_len - strlen(tail), tail, strlen(tail)),
             "vtp: ends with </AppendedData></VTKFile>");
-    /* 9 blocks with 8-byte headers: 120 + 60 + 20 (point data), 12 (cell), 120 (points), 24 + 8, 48 + 16 */
-    hs_test(f.data_len == 9 * 8 + 120 + 60 + 20 + 12 + 120 + 24 + 8 + 48 + 16 + strlen(tail),
+    /* 9 blocks with 8-byte headers: 120 + 60 + 20 (point data), 12 (cell), 120 (points), 12 + 4, 24 + 8 */
+    hs_test(f.data_len == 9 * 8 + 120 + 60 + 20 + 12 + 120 + 12 + 4 + 24 + 8 + strlen(tail),
             "vtp: appended data of exactly the blocks (%zu bytes)", f.data_len);
     free(f.text);
 

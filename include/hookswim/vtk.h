@@ -11,7 +11,8 @@
  * base64: a third smaller and nothing to encode, and VTK's readers (ParaView,
  * python3-vtk9) read it directly; the price is that the file is not well-formed XML
  * after the <AppendedData> tag.  UInt64 headers so that no block is limited to 4 GB.
- * The header part (up to <AppendedData>) is plain ASCII XML.
+ * Cell connectivity and offsets are Int32 (the indices are ints).  The header part (up
+ * to <AppendedData>) is plain ASCII XML.
  */
 #ifndef HOOKSWIM_VTK_H
 #define HOOKSWIM_VTK_H

@@ -10,6 +10,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+_Static_assert(sizeof(int) == sizeof(int32_t), "point indices are written as Int32");
+
 /* A growing byte buffer; a failed allocation sets bad and later appends do nothing. */
 typedef struct buf {
     char *p;
@@ -162,20 +164,22 @@ static hs_status finish(vtkfile *f, const char *type, const char *path, hs_error
     return st;
 }
 
-/* A cell block (Lines, Polys): connectivity and end offsets, Int64. */
+/* A cell block (Lines, Polys): connectivity and end offsets, Int32 (the indices are ints;
+ * half the bytes of VTK's own Int64). */
 static hs_status cells(vtkfile *f, const char *tag, const int *conn, size_t n_conn, const int *sizes, int fixed,
                        int n, const char *path, hs_error *err)
 {
-    int64_t *c = malloc(sizeof *c * (n_conn + (size_t)n + 1));
-    if (!c) return hs_error_set(err, HS_ENOMEM, "%s: out of memory for %d cells", path, n);
-    int64_t *o = c + n_conn, end = 0;
-    for (size_t i = 0; i < n_conn; i++) c[i] = conn[i];
+    if (n_conn > INT32_MAX)
+        return hs_error_set(err, HS_EINPUT, "%s: %zu cell points: more than Int32 offsets hold", path, n_conn);
+    int32_t *o = malloc(sizeof *o * ((size_t)n + 1));
+    if (!o) return hs_error_set(err, HS_ENOMEM, "%s: out of memory for %d cells", path, n);
+    int32_t end = 0;
     for (int i = 0; i < n; i++) o[i] = end += sizes ? sizes[i] : fixed;
     putf(&f->xml, "<%s>\n", tag);
-    block_tag(f, "Int64", "connectivity", 1, c, sizeof *c * n_conn);
-    block_tag(f, "Int64", "offsets", 1, o, sizeof *o * (size_t)n);
+    block_tag(f, "Int32", "connectivity", 1, conn, sizeof *conn * n_conn); /* int is 32 bits (static_assert) */
+    block_tag(f, "Int32", "offsets", 1, o, sizeof *o * (size_t)n);
     putf(&f->xml, "</%s>\n", tag);
-    free(c);
+    free(o);
     return HS_OK;
 }
 
