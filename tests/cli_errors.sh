@@ -48,6 +48,10 @@ check "bad height" 2 "--height: expected a positive number" \
     "$exe" resistance --height -1
 check "height inside the body" 2 "would touch or cross the wall" \
     "$exe" resistance --height 0.5
+check "export of no run" 2 "export $data/no_such_run: No such file or directory" \
+    "$exe" export "$data/no_such_run"
+check "export --every 0" 2 "export --every: expected a whole number of rows >= 1, got: 0" \
+    "$exe" export "$data/no_such_run" --every 0
 check "unknown option" 2 "unknown option: --frobnicate" \
     "$exe" steady --frobnicate
 check "unknown command" 2 "unknown command: fly" \
