@@ -82,5 +82,25 @@ expect2 "malformed trajectory" "ex_mal/trajectory.csv:4" "$exe" export ex_mal
                                                                       || bad "a malformed trajectory left $(ls -d ex_mal/export*)"
 "$exe" --dry-run export ex_kh -o ex_dry 2>/dev/null && [ ! -e ex_dry ] && ok "--dry-run export writes nothing" \
                                                                        || bad "--dry-run export wrote or failed"
-rm -rf ex_mal
+# 6. SIGINT between two frames: exit 130, the .part folder removed, nothing in its place
+mkdir -p ex_long && cp ex_kh/scene.ini ex_long/
+"$py" -c "
+import sys
+L = open('ex_kh/trajectory.csv').read().split(chr(10))
+rows = [r for r in L[1:] if r]
+out = [L[0]]
+for k in range(2000):  # the run again and again, later: 10000 rows, several seconds to export
+    for r in rows[1:]:
+        f = r.split(','); f[0] = repr(float(f[0]) + 0.05 * k); out.append(','.join(f))
+open('ex_long/trajectory.csv', 'w').write(chr(10).join(out) + chr(10))"
+"$exe" export ex_long 2>long.err &
+pid=$!
+for _ in $(seq 100); do [ -n "$(ls ex_long/export.*.part/swimmer_00010.vtp 2>/dev/null)" ] && break; sleep 0.05; done
+kill -INT $pid
+wait $pid
+rc=$?
+[ $rc -eq 130 ] && [ -z "$(ls -d ex_long/export* 2>/dev/null)" ] && grep -q "interrupted (SIGINT)" long.err \
+    && ok "SIGINT: exit 130, nothing left ($(cat long.err))" \
+    || bad "SIGINT: exit $rc, left: $(ls -d ex_long/export* 2>/dev/null), $(cat long.err)"
+rm -rf ex_mal ex_long
 summary

@@ -16,7 +16,8 @@
  *   scene.ini          the run's resolved scene
  * every K-th trajectory row (K = 1 by default) and always the last.  Nothing is
  * half-written: everything goes into OUT.PID.part, which then takes OUT's place (an
- * earlier export there is replaced whole; an OUT holding other files is refused).
+ * earlier export there is replaced whole; an OUT holding other files is refused);
+ * SIGINT or SIGTERM stops it between two frames, removing that folder (exit 130, 143).
  * Everything about the input is checked before anything is written. */
 #include "cli.h"
 
@@ -26,12 +27,17 @@
 #include <dirent.h>
 #include <errno.h>
 #include <math.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
+
+static volatile sig_atomic_t stop_signal;
+
+static void on_signal(int sig) { stop_signal = sig; }
 
 static double seconds(void)
 {
@@ -197,6 +203,13 @@ static int write_export(const hs_scene *sc, const hs_csv *tr, long every, const 
     double t0 = seconds(), last = 0, lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
     long done = 0;
     for (long i = 0; i < tr->rows; i++) {
+        if (stop_signal) { /* the caller removes the folder: nothing is left */
+            if (show) fputc('\n', stderr);
+            fprintf(stderr, "hookswim: export: interrupted (%s) after %ld of %ld frames; nothing written\n",
+                    stop_signal == SIGINT ? "SIGINT" : "SIGTERM", done, frames);
+            rc = 128 + stop_signal;
+            goto end;
+        }
         hs_export_state st;
         hs_export_state_at(tr->v, tr->rows, i, &st);
         for (int k = 0; k < 2; k++) {
@@ -324,8 +337,14 @@ int hs_cmd_export(int argc, char **argv)
         hs_csv_free(&tr);
         return HS_EXIT_INPUT;
     }
+    struct sigaction sa = {0}, old_int, old_term;
+    sa.sa_handler = on_signal;
+    sigaction(SIGINT, &sa, &old_int);
+    sigaction(SIGTERM, &sa, &old_term);
     rc = write_export(&sc, &tr, ea.every, tmp, out, a.progress || isatty(STDERR_FILENO));
     if (!rc) rc = install(tmp, out);
+    sigaction(SIGINT, &old_int, NULL);
+    sigaction(SIGTERM, &old_term, NULL);
     if (rc) remove_folder(tmp);
     hs_csv_free(&tr);
     return rc;
