@@ -53,6 +53,32 @@ rc=$?
 cat py.out
 [ $rc -eq 0 ] && ok "VTK reads the export above the wall, wall.vtp included" || bad "wall export: exit $rc"
 
+# 4b. where ParaView itself is installed (package paraview python3-paraview; not in CI): its
+# PVD reader opens run.pvd as one multiblock time series, blocks swimmer, path, wall
+pvbatch=$(command -v pvbatch pvbatch3.11 2>/dev/null | head -1)
+if [ -n "$pvbatch" ]; then
+    cat > pv_check.py <<'PY'
+import sys
+from paraview.simple import OpenDataFile, servermanager
+r = OpenDataFile(sys.argv[1])
+ts = r.TimestepValues
+r.UpdatePipeline(ts[-1])
+d = servermanager.Fetch(r)
+names = [d.GetMetaData(b).Get(d.NAME()) for b in range(d.GetNumberOfBlocks())]
+leaf = d.GetBlock(0).GetBlock(0)
+print(r.GetXMLName(), len(ts), d.GetClassName(), ",".join(names), leaf.GetNumberOfPoints(),
+      leaf.GetPointData().GetArray("velocity").GetNumberOfComponents())
+PY
+    got=$(env -i PATH=/usr/bin:/bin HOME="$PWD" timeout -k 2 120 "$pvbatch" pv_check.py ex_wall/export/run.pvd 2>/dev/null | tail -1)
+    np=$("$py" -c "import json;print(json.load(open('ex_wall/summary.json'))['nodes'] + 12 * 17 + 2)")
+    nt=$(($(wc -l < ex_wall/trajectory.csv) - 1))
+    [ "$got" = "PVDReader $nt vtkMultiBlockDataSet swimmer,path,wall $np 3" ] \
+        && ok "ParaView ($pvbatch) opens run.pvd as one time series: $got" \
+        || bad "ParaView: '$got' (expected 'PVDReader $nt vtkMultiBlockDataSet swimmer,path,wall $np 3')"
+else
+    echo "(ParaView not installed: its own reader not tried; VTK's readers above are)"
+fi
+
 # 5. bad input: exit 2, a message, nothing written
 expect2() { # name text command...
     local name=$1 text=$2
