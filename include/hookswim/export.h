@@ -18,12 +18,13 @@
  * d/dt [x^B + Q (R y + t)] = U + Omega x (x - x^B) + Q (dR/dt y + dt/dt), where R, t
  * place the flagellum in the body frame (hs_hook_pose) and their rates come from the
  * hook state's: phi at omega_M (the row's), n and m by finite differences of the rows
- * (hs_export_state_at), carried through the pose by a fourth-order central difference in the
- * hook state (to 2e-8 of the swimmer's speed, test_export).  For the rigid hook this is U + (Omega + omega_M e^B)
- * x (x - x^B).  Hook: its centreline point's velocity by the same difference, plus the
- * spin of the cross-section, interpolated linearly in arc length from the rotor's
- * (Omega + omega_M e^B) at the body to the flagellum's at the far end; the hook carries no
- * traction in the model, so its surface velocity is a picture, not a boundary condition.
+ * (hs_export_state_at), carried through the pose by a fourth-order central difference
+ * in the hook state (to 2e-8 of the swimmer's speed, test_export).  For the rigid hook
+ * this is U + (Omega + omega_M e^B) x (x - x^B).  Hook: its centreline point's velocity
+ * by the same difference, plus the spin of the cross-section, interpolated linearly in
+ * arc length from the rotor's (Omega + omega_M e^B) at the body to the flagellum's at the
+ * far end; the hook carries no traction in the model, so its surface velocity is a
+ * picture, not a boundary condition.
  *
  * Path.  Every state fed (hs_export_feed) adds x^B to the path once it has moved
  * HS_EXPORT_PATH_SPACING from the last point kept; a path file holds those points and the
