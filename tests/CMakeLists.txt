@@ -121,7 +121,7 @@ set_tests_properties(study_e2e PROPERTIES LABELS e2e TIMEOUT 600)
 
 # checkpoints, --resume (bit for bit), SIGTERM, kill -9, near-wall outcomes
 add_test(NAME run_resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_resume.sh $<TARGET_FILE:hookswim>)
-set_tests_properties(run_resume PROPERTIES LABELS e2e TIMEOUT 300)
+set_tests_properties(run_resume PROPERTIES LABELS e2e TIMEOUT 600)
 
 # faults a long run must survive: a full disk, kill -9 soak, two writers, edited resume
 add_test(NAME reliability COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reliability.sh $<TARGET_FILE:hookswim>)

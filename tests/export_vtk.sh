@@ -56,6 +56,10 @@ cat py.out
 # 4b. where ParaView itself is installed (package paraview python3-paraview; not in CI): its
 # PVD reader opens run.pvd as one multiblock time series, blocks swimmer, path, wall
 pvbatch=$(command -v pvbatch pvbatch3.11 2>/dev/null | head -1)
+if [ -n "$pvbatch" ]; then # with its Python (python3-paraview, which Debian does not install beside python3-vtk9)
+    echo "import paraview.simple" > pv_probe.py
+    env -i PATH=/usr/bin:/bin HOME="$PWD" timeout -k 2 120 "$pvbatch" pv_probe.py > /dev/null 2>&1 || pvbatch=
+fi
 if [ -n "$pvbatch" ]; then
     cat > pv_check.py <<'PY'
 import sys
@@ -76,7 +80,7 @@ PY
         && ok "ParaView ($pvbatch) opens run.pvd as one time series: $got" \
         || bad "ParaView: '$got' (expected 'PVDReader $nt vtkMultiBlockDataSet swimmer,path,wall $np 3')"
 else
-    echo "(ParaView not installed: its own reader not tried; VTK's readers above are)"
+    echo "(ParaView with its Python (python3-paraview) not installed: its own reader not tried; VTK's readers above are)"
 fi
 
 # 5. bad input: exit 2, a message, nothing written
