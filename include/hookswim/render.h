@@ -98,9 +98,13 @@ typedef struct hs_render_opts {
                              * spacing above a wall */
     int trail;              /* 1: the path fades from x^B back (opacity 0.75 to 0.15 by length),
                              * translucent, so that it does not read as part of the swimmer; 0: opaque */
+    int no_cull;            /* 1: draw every triangle; 0: leave out the faces of the body and the tubes
+                             * that lie behind their own silhouette, which the depth test would reject
+                             * (the pixels are the same; a camera inside the swimmer needs 1) */
     hs_render_style style;
     hs_camera camera;
 } hs_render_opts;
+#define HS_RENDER_HAS_CULL 1 /* hs_render_opts.no_cull exists (for tests/bench/bench_render.c) */
 
 /* Defaults: 4x MSAA, auto back end, follow camera from azimuth -65, elevation 22
  * degrees, the house colours, the close-up, the scale bar and the fading path. */

@@ -15,6 +15,7 @@
 #include <time.h>
 
 enum { VERT_FLOATS = 7 };
+enum { BODY_RINGS = 32, BODY_MERIDIANS = 48 }; /* the spheroid's facets: along and round its axis */
 
 typedef struct range {
     size_t first, count; /* indices */
@@ -409,7 +410,7 @@ static int body_stripe(int j, int M) { return j < M / 8 || (j >= M / 2 && j < M 
  * two stripes along it in *mark, the rest in *out. */
 static int add_body(hs_render *r, const hs_render_frame *f, range *out, range *mark)
 {
-    const int S = 32, M = 48;
+    const int S = BODY_RINGS, M = BODY_MERIDIANS;
     if (reserve(r, (size_t)(S + 1) * M, (size_t)S * M * 6)) return -1;
     double a = f->body_a, b = f->body_b;
     const size_t v0 = r->n_vert;
@@ -442,6 +443,62 @@ static int add_body(hs_render *r, const hs_render_frame *f, range *out, range *m
         ranges[m]->count = r->n_idx - ranges[m]->first;
     }
     return 0;
+}
+
+/* ---------------------------------------------------------------- hidden faces */
+
+/* The least facing (cosine between a triangle's outward normal and the direction to the
+ * eye or the light) a triangle of a closed surface may have and still be drawn, when
+ * neighbouring facets' normals are `step` radians apart.  The facets at the silhouette and
+ * the first ones behind it (at most one step past grazing) are kept: there the rasteriser
+ * decides which samples the surface covers, and the front faces alone would give some edge
+ * samples to what lies behind (1-2 pixels a frame at the body's rim, measured).  Facets
+ * further behind cover only samples inside the silhouette, where the front faces are
+ * nearer: the depth test would reject them, so leaving them out changes no pixel.  Steps of
+ * 60 degrees and more (coarse tubes): everything is drawn. */
+static double facing_limit(double step) { return step >= M_PI / 3 ? -2.0 : -(sin(step) + 0.1); }
+
+/* The angle between neighbouring facets' normals of a tube of `sides` (its caps included). */
+static double tube_step(int sides)
+{
+    const int K = sides / 4 > 2 ? sides / 4 : 2; /* as add_tube_faded */
+    return fmax(2 * M_PI / sides, 0.5 * M_PI / K);
+}
+
+/* Copies the triangles of *in whose facing (towards eye, or along the unit vector `light`
+ * when eye is NULL) is at least `limit` to the end of the index array, as *out.  cw: the
+ * part's triangles turn clockwise seen from outside.  r->idx must have room for in->count
+ * more indices. */
+static void cull_range(hs_render *r, const range *in, range *out, const double *eye, const double *light, int cw,
+                       double limit)
+{
+    out->first = r->n_idx;
+    if (limit <= -1) {
+        memmove(r->idx + r->n_idx, r->idx + in->first, in->count * sizeof *r->idx);
+        r->n_idx += in->count;
+        out->count = in->count;
+        return;
+    }
+    const GLuint *t = r->idx + in->first;
+    GLuint *o = r->idx + r->n_idx;
+    for (size_t k = 0; k + 2 < in->count; k += 3, t += 3) {
+        const float *a = r->vert + VERT_FLOATS * t[0], *b = r->vert + VERT_FLOATS * t[1],
+                    *c = r->vert + VERT_FLOATS * t[2];
+        double u[3], v[3], n[3], e[3];
+        for (int j = 0; j < 3; j++) {
+            u[j] = (double)b[j] - a[j];
+            v[j] = (double)c[j] - a[j];
+            e[j] = eye ? eye[j] - a[j] : light[j];
+        }
+        hs_v3_cross(n, u, v);
+        double nn = hs_v3_norm(n), ne = hs_v3_norm(e), dot = hs_v3_dot(n, e);
+        if (cw) dot = -dot;
+        if (nn * ne > 0 && dot < limit * nn * ne) continue; /* hidden: behind the silhouette */
+        o[0] = t[0], o[1] = t[1], o[2] = t[2];
+        o += 3;
+    }
+    out->count = (size_t)(o - (r->idx + r->n_idx));
+    r->n_idx += out->count;
 }
 
 /* ---------------------------------------------------------------- GL set-up */
@@ -787,10 +844,10 @@ typedef struct parts {
     range body, mark, flag, hook, path, drops, eb, et;
 } parts;
 
-/* The wall, the swimmer's shadow on it, the swimmer and (with_path) the translucent path,
+/* The wall, the swimmer's shadow on it (the triangles of S), the swimmer (of P) and (with_path) the translucent path,
  * its drop-lines and the arrows, into the bound framebuffer's viewport as seen from eye (view-projection vp; tgt and d:
  * where the camera looks and how far away). */
-static void draw_view(hs_render *r, const hs_render_frame *f, const parts *P, const GLfloat vp[16],
+static void draw_view(hs_render *r, const hs_render_frame *f, const parts *P, const parts *S, const GLfloat vp[16],
                       const double eye[3], const double tgt[3], double d, const double key[3], const double fill[3],
                       int with_path)
 {
@@ -836,10 +893,10 @@ static void draw_view(hs_render *r, const hs_render_frame *f, const parts *P, co
         g->Enable(GL_BLEND);
         g->BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
         g->BindVertexArray(r->vao);
-        draw_range(r, &P->body);
-        draw_range(r, &P->mark);
-        draw_range(r, &P->flag);
-        draw_range(r, &P->hook);
+        draw_range(r, &S->body);
+        draw_range(r, &S->mark);
+        draw_range(r, &S->flag);
+        draw_range(r, &S->hook);
         g->Disable(GL_BLEND);
         g->Disable(GL_STENCIL_TEST);
         g->Enable(GL_DEPTH_TEST);
@@ -1020,6 +1077,35 @@ hs_status hs_render_draw(hs_render *r, const hs_render_frame *f, const hs_camera
         st = hs_error_set(err, HS_ENOMEM, "render: out of memory");
         goto end;
     }
+    /* the close-up's view */
+    int box[4];
+    hs_camera in;
+    const int have_inset = inset_view(r, f, cam, box, &in);
+    double mi[16], eyei[3];
+    if (have_inset) view_proj_aspect(f, &in, (double)box[2] / box[3], 0, mi, eyei);
+    /* hidden faces left out: for the shadow as the key light sees the swimmer, for each view
+     * as its eye does (opts.no_cull: all drawn) */
+    parts S = P, V = P, VI = P;
+    if (!r->o.no_cull) {
+        const double lb = facing_limit(fmax(2 * M_PI / BODY_MERIDIANS,
+                                            fmax(f->body_a / f->body_b, f->body_b / f->body_a) * M_PI / BODY_RINGS));
+        const double lt = facing_limit(tube_step(sides)), lp = facing_limit(tube_step(thin));
+        const size_t need = 3 * (P.body.count + P.mark.count + P.flag.count + P.hook.count) + P.path.count + P.drops.count;
+        if (reserve(r, 0, need)) {
+            st = hs_error_set(err, HS_ENOMEM, "render: out of memory");
+            goto end;
+        }
+        for (int v = 0; v < 2 + have_inset; v++) {
+            parts *q = v == 0 ? &S : v == 1 ? &V : &VI;
+            const double *e = v == 0 ? NULL : v == 1 ? eye : eyei;
+            cull_range(r, &P.body, &q->body, e, key, 1, lb);
+            cull_range(r, &P.mark, &q->mark, e, key, 1, lb);
+            cull_range(r, &P.flag, &q->flag, e, key, 0, lt);
+            cull_range(r, &P.hook, &q->hook, e, key, 0, lt);
+        }
+        cull_range(r, &P.path, &V.path, eye, NULL, 0, lp);
+        cull_range(r, &P.drops, &V.drops, eye, NULL, 0, lp);
+    }
     double t1 = now();
     g->BindVertexArray(r->vao);
     g->BindBuffer(GL_ARRAY_BUFFER, r->vbo); /* not part of the VAO's state */
@@ -1036,15 +1122,10 @@ hs_status hs_render_draw(hs_render *r, const hs_render_frame *f, const hs_camera
     double tgt[3], up[3], e2[3];
     hs_render_camera_resolve(cam, f, e2, tgt, up);
     const double d_main = hs_v3_dist(e2, tgt);
-    draw_view(r, f, &P, vp, eye, tgt, d_main, key, fill, 1);
+    draw_view(r, f, &V, &S, vp, eye, tgt, d_main, key, fill, 1);
 
     /* the close-up, drawn over its corner of the frame */
-    int box[4];
-    hs_camera in;
-    const int have_inset = inset_view(r, f, cam, box, &in);
     if (have_inset) {
-        double mi[16], eyei[3];
-        view_proj_aspect(f, &in, (double)box[2] / box[3], 0, mi, eyei);
         GLfloat vpi[16];
         for (int i = 0; i < 16; i++) vpi[i] = (GLfloat)mi[i];
         g->Enable(GL_SCISSOR_TEST);
@@ -1054,7 +1135,7 @@ hs_status hs_render_draw(hs_render *r, const hs_render_frame *f, const hs_camera
         g->ClearColor(s->background[0] + k * (1 - s->background[0]), s->background[1] + k * (1 - s->background[1]),
                       s->background[2] + k * (1 - s->background[2]), 1);
         g->Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
-        draw_view(r, f, &P, vpi, eyei, in.target, hs_v3_dist(in.eye, in.target), key, fill, 0); /* no path: it
+        draw_view(r, f, &VI, &S, vpi, eyei, in.target, hs_v3_dist(in.eye, in.target), key, fill, 0); /* no path: it
                                                                                                   * would hide the hook */
         g->Disable(GL_SCISSOR_TEST);
         g->Viewport(0, 0, r->o.width, r->o.height);
