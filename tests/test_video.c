@@ -154,11 +154,13 @@ static void box_offsets(const char *path, long *moov, long *mdat)
     fclose(f);
 }
 
-static void movie(const char *codec, int n, int stop_after, double min_psnr)
+/* async: converted and encoded on the video's own thread (push copies the frame and
+ * returns; the same frames, the same movie). */
+static void movie(const char *codec, int n, int stop_after, double min_psnr, int async)
 {
     char path[64];
-    snprintf(path, sizeof path, "movie_%s_%d.mp4", codec, stop_after);
-    hs_video_opts o = {.width = W, .height = H, .fps = FPS, .codec = codec};
+    snprintf(path, sizeof path, "movie_%s_%d%s.mp4", codec, stop_after, async ? "_async" : "");
+    hs_video_opts o = {.width = W, .height = H, .fps = FPS, .codec = codec, .async = async};
     hs_video *v = NULL;
     hs_error err = {0};
     hs_status st = hs_video_open(path, &o, &v, &err);
@@ -219,16 +221,20 @@ static void movie(const char *codec, int n, int stop_after, double min_psnr)
     } else {
         printf("SKIP: ffprobe not installed (Debian package ffmpeg)\n");
     }
-    printf("info: %s %dx%d %d frames: %ld bytes, %.2f ms/frame pushing (incl. RGBA->yuv420p), "
-           "%.2f s total\n", codec, W, H, pushed, size, 1e3 * tpush / (pushed ? pushed : 1), t1 - t0);
+    printf("info: %s%s %dx%d %d frames: %ld bytes, %.2f ms/frame pushing (%s), "
+           "%.2f s total\n", codec, async ? " (own thread)" : "", W, H, pushed, size,
+           1e3 * tpush / (pushed ? pushed : 1), async ? "a copy" : "incl. RGBA->yuv420p", t1 - t0);
     remove(path);
 }
 
 int main(void)
 {
-    movie("libx264", 40, -1, 35);
-    movie("mpeg4", 40, -1, 35);
-    movie("libx264", 40, 13, 35); /* interrupted after 13 frames */
+    movie("libx264", 40, -1, 35, 0);
+    movie("mpeg4", 40, -1, 35, 0);
+    movie("libx264", 40, 13, 35, 0); /* interrupted after 13 frames */
+    movie("libx264", 40, -1, 35, 1);
+    movie("mpeg4", 40, -1, 35, 1);
+    movie("libx264", 40, 13, 35, 1);
 
     hs_video *v = NULL;
     hs_error err = {0};

@@ -142,7 +142,8 @@ const double *hs_movie_drop_points(const hs_movie *m, int *n);
 long hs_movie_frame_total(const hs_movie_opts *o, double t);
 
 /* Seconds spent so far: building frames and drawing (pose included), RGBA -> yuv420p and
- * encoding, writing PNGs. */
+ * encoding (which run on the video's own thread: the time the drawing waited to hand
+ * frames over, and the flush at close), writing PNGs. */
 typedef struct hs_movie_times {
     double draw, encode, png;
 } hs_movie_times;

@@ -27,7 +27,12 @@ typedef struct hs_video_opts {
     const char *preset; /* libx264 preset; NULL: "veryfast" */
     int mpeg4_q;        /* mpeg4 fixed quantiser 1..31; 0: 3 */
     int threads;        /* encoder threads; 0: libavcodec's choice */
+    int async;          /* 1: convert and encode on a thread of the video's own, so that the
+                         * caller draws the next frame meanwhile; push then copies the pixels and
+                         * returns (waiting while the previous frame is still being converted), and
+                         * a failure of the encoding comes back from a later push or from close */
 } hs_video_opts;
+#define HS_VIDEO_HAS_ASYNC 1 /* hs_video_opts.async exists (for tests/bench/bench_render.c) */
 
 typedef struct hs_video hs_video;
 
@@ -37,8 +42,9 @@ typedef struct hs_video hs_video;
 hs_status hs_video_open(const char *path, const hs_video_opts *opts, hs_video **out, hs_error *err);
 
 /* Encodes one frame: width x height RGBA8 pixels (alpha ignored), rows top to bottom,
- * `stride` bytes apart (0: 4 * width).  The pixels are converted before it returns: the
- * caller may reuse the buffer at once. */
+ * `stride` bytes apart (0: 4 * width).  The pixels are converted (or with opts.async
+ * copied) before it returns: the caller may reuse the buffer at once.  With opts.async the
+ * status is that of the frames before (HS_OK while the worker has not failed). */
 hs_status hs_video_push(hs_video *v, const uint8_t *rgba, int stride, hs_error *err);
 
 /* Flushes the encoder, writes the MP4 index (moved to the front) and frees v
@@ -49,8 +55,9 @@ hs_status hs_video_close(hs_video *v, hs_error *err);
 /* The encoder in use ("libx264" or "mpeg4"). */
 const char *hs_video_codec(const hs_video *v);
 
-/* Seconds spent so far converting RGBA to yuv420p and encoding + muxing. */
-void hs_video_times(const hs_video *v, double *convert, double *encode);
+/* Seconds spent so far converting RGBA to yuv420p and encoding + muxing (with opts.async,
+ * on the video's thread: this waits until it has caught up with the frames pushed). */
+void hs_video_times(hs_video *v, double *convert, double *encode);
 
 /* Frames pushed so far. */
 long hs_video_frames(const hs_video *v);

@@ -8,6 +8,7 @@
 #include <libavutil/opt.h>
 #include <libswscale/swscale.h>
 
+#include <pthread.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -23,9 +24,21 @@ struct hs_video {
     struct SwsContext *sws;
     int header_written;
     int mpeg4;
-    long n_frames;
+    long n_frames;              /* pushed */
+    long pts;                   /* handed to the encoder */
     double t_convert, t_encode; /* s */
     char path[512];
+    /* opts.async: the worker thread converts and encodes the frame in `slot` (4 width
+     * bytes a row); the mutex guards slot_full, pending, stop and the worker's status */
+    int async, thread_started;
+    pthread_t thread;
+    pthread_mutex_t mu;
+    pthread_cond_t cv;
+    uint8_t *slot;
+    int slot_full, stop;
+    long pending;               /* frames pushed and not yet encoded */
+    hs_status worker_st;        /* the worker's first failure, returned by the next push or close */
+    hs_error worker_err;
 };
 
 static double now(void)
@@ -76,9 +89,18 @@ static hs_status drain(hs_video *v, hs_error *err)
     }
 }
 
+static void stop_worker(hs_video *v);
+static void *worker(void *arg);
+
 static void video_free(hs_video *v)
 {
     if (!v) return;
+    stop_worker(v);
+    if (v->async) {
+        pthread_mutex_destroy(&v->mu);
+        pthread_cond_destroy(&v->cv);
+    }
+    free(v->slot);
     if (v->fmt && v->fmt->pb) avio_closep(&v->fmt->pb);
     avformat_free_context(v->fmt);
     avcodec_free_context(&v->enc);
@@ -206,6 +228,21 @@ hs_status hs_video_open(const char *path, const hs_video_opts *opts, hs_video **
         goto fail;
     }
     v->header_written = 1;
+    if (opts->async) {
+        v->slot = malloc((size_t)4 * w * h);
+        if (!v->slot) {
+            st = hs_error_set(err, HS_ENOMEM, "video %s: out of memory", path);
+            goto fail;
+        }
+        pthread_mutex_init(&v->mu, NULL);
+        pthread_cond_init(&v->cv, NULL);
+        v->async = 1;
+        if ((ret = pthread_create(&v->thread, NULL, worker, v))) {
+            st = hs_error_set(err, HS_EFAIL, "video %s: cannot start the encoder's thread: %s", path, strerror(ret));
+            goto fail;
+        }
+        v->thread_started = 1;
+    }
     av_dict_free(&copts);
     av_dict_free(&mopts);
     *out = v;
@@ -217,33 +254,139 @@ fail:
     return st;
 }
 
-hs_status hs_video_push(hs_video *v, const uint8_t *rgba, int stride, hs_error *err)
+static void release_slot(hs_video *v)
+{
+    pthread_mutex_lock(&v->mu);
+    v->slot_full = 0;
+    pthread_cond_broadcast(&v->cv);
+    pthread_mutex_unlock(&v->mu);
+}
+
+/* Converts rgba into v->frame and encodes it; from_slot: rgba is the worker's slot, released
+ * (for the next push) as soon as it has been read. */
+static hs_status encode_one(hs_video *v, const uint8_t *rgba, int stride, int from_slot, hs_error *err)
 {
     int ret = av_frame_make_writable(v->frame); /* the encoder may still hold the last one */
-    if (ret < 0) return av_fail(err, HS_ENOMEM, v->path, "frame buffer", ret);
+    if (ret < 0) {
+        if (from_slot) release_slot(v);
+        return av_fail(err, HS_ENOMEM, v->path, "frame buffer", ret);
+    }
     const uint8_t *src[1] = {rgba};
     int src_stride[1] = {stride > 0 ? stride : 4 * v->enc->width};
     double t0 = now();
     sws_scale(v->sws, src, src_stride, 0, v->enc->height, v->frame->data, v->frame->linesize);
     double t1 = now();
+    if (from_slot) release_slot(v);
     v->t_convert += t1 - t0;
-    v->frame->pts = v->n_frames;
+    v->frame->pts = v->pts;
     if (v->mpeg4) v->frame->quality = v->enc->global_quality; /* else mpeg4 ignores it */
     if ((ret = avcodec_send_frame(v->enc, v->frame)) < 0)
         return av_fail(err, HS_EFAIL, v->path, "encoding failed", ret);
-    v->n_frames++;
+    v->pts++;
     hs_status st = drain(v, err);
     v->t_encode += now() - t1;
     return st;
+}
+
+/* The worker (opts.async): takes each frame from the slot, converts and encodes it; after a
+ * failure it only empties the slot, so that pushes do not wait for ever. */
+static void *worker(void *arg)
+{
+    hs_video *v = arg;
+    pthread_mutex_lock(&v->mu);
+    for (;;) {
+        while (!v->slot_full && !v->stop) pthread_cond_wait(&v->cv, &v->mu);
+        if (!v->slot_full) break; /* stopped, nothing left */
+        hs_status failed = v->worker_st;
+        pthread_mutex_unlock(&v->mu);
+        hs_error e = {0};
+        hs_status st = HS_OK;
+        if (!failed)
+            st = encode_one(v, v->slot, 0, 1, &e);
+        else
+            release_slot(v);
+        pthread_mutex_lock(&v->mu);
+        if (st && !v->worker_st) {
+            v->worker_st = st;
+            v->worker_err = e;
+        }
+        v->pending--;
+        pthread_cond_broadcast(&v->cv);
+    }
+    pthread_mutex_unlock(&v->mu);
+    return NULL;
+}
+
+/* Waits until the worker has encoded every frame pushed (no-op without one). */
+static void wait_idle(hs_video *v)
+{
+    if (!v->thread_started) return;
+    pthread_mutex_lock(&v->mu);
+    while (v->pending > 0) pthread_cond_wait(&v->cv, &v->mu);
+    pthread_mutex_unlock(&v->mu);
+}
+
+/* Lets the worker finish the frames pushed and ends it (no-op without one). */
+static void stop_worker(hs_video *v)
+{
+    if (!v->thread_started) return;
+    pthread_mutex_lock(&v->mu);
+    v->stop = 1;
+    pthread_cond_broadcast(&v->cv);
+    pthread_mutex_unlock(&v->mu);
+    pthread_join(v->thread, NULL);
+    v->thread_started = 0;
+}
+
+/* The worker's failure, if any, as this call's. */
+static hs_status worker_status(hs_video *v, hs_error *err)
+{
+    pthread_mutex_lock(&v->mu);
+    hs_status st = v->worker_st;
+    if (st && err) *err = v->worker_err;
+    pthread_mutex_unlock(&v->mu);
+    return st;
+}
+
+hs_status hs_video_push(hs_video *v, const uint8_t *rgba, int stride, hs_error *err)
+{
+    if (!v->async) {
+        hs_status st = encode_one(v, rgba, stride, 0, err);
+        if (!st) v->n_frames++;
+        return st;
+    }
+    hs_status st = worker_status(v, err);
+    if (st) return st;
+    const size_t row = (size_t)4 * v->enc->width;
+    const size_t from = stride > 0 ? (size_t)stride : row;
+    pthread_mutex_lock(&v->mu);
+    while (v->slot_full) pthread_cond_wait(&v->cv, &v->mu); /* the worker converts the last one */
+    pthread_mutex_unlock(&v->mu);
+    if (from == row) {
+        memcpy(v->slot, rgba, row * v->enc->height);
+    } else {
+        for (int y = 0; y < v->enc->height; y++) memcpy(v->slot + row * y, rgba + from * y, row);
+    }
+    pthread_mutex_lock(&v->mu);
+    v->slot_full = 1;
+    v->pending++;
+    pthread_cond_broadcast(&v->cv);
+    pthread_mutex_unlock(&v->mu);
+    v->n_frames++;
+    return HS_OK;
 }
 
 hs_status hs_video_close(hs_video *v, hs_error *err)
 {
     if (!v) return HS_OK;
     hs_status st = HS_OK;
-    if (v->header_written) {
+    if (v->async) {
+        stop_worker(v); /* encodes what was pushed */
+        st = worker_status(v, err);
+    }
+    if (v->header_written) { /* after a failed frame too: the frames before it still play */
         int ret = avcodec_send_frame(v->enc, NULL); /* flush */
-        if (ret < 0 && ret != AVERROR_EOF) st = av_fail(err, HS_EFAIL, v->path, "flushing failed", ret);
+        if (ret < 0 && ret != AVERROR_EOF && !st) st = av_fail(err, HS_EFAIL, v->path, "flushing failed", ret);
         hs_status st2 = drain(v, st ? NULL : err);
         if (!st) st = st2;
         ret = av_write_trailer(v->fmt);
@@ -255,8 +398,9 @@ hs_status hs_video_close(hs_video *v, hs_error *err)
 
 const char *hs_video_codec(const hs_video *v) { return v->mpeg4 ? "mpeg4" : "libx264"; }
 
-void hs_video_times(const hs_video *v, double *convert, double *encode)
+void hs_video_times(hs_video *v, double *convert, double *encode)
 {
+    wait_idle(v);
     *convert = v->t_convert;
     *encode = v->t_encode;
 }

@@ -312,7 +312,8 @@ hs_status hs_movie_create(const hs_movie_opts *o, const hs_dynamics *d, hs_movie
     if (o->movie_path) {
         snprintf(m->movie_path, sizeof m->movie_path, "%s", o->movie_path);
         snprintf(m->part_path, sizeof m->part_path, "%s.part", o->movie_path);
-        hs_video_opts vo = {.width = o->width, .height = o->height, .fps = m->o.fps};
+        /* encoded on the video's thread while the next frame is drawn */
+        hs_video_opts vo = {.width = o->width, .height = o->height, .fps = m->o.fps, .async = 1};
         if ((st = hs_video_open(m->part_path, &vo, &m->v, err))) goto fail;
     }
     *out = m;
