@@ -271,6 +271,53 @@ static void features(const test_scene *s)
     free(plain);
 }
 
+/* The faces left out (behind their own silhouettes, and the shadow's as the light sees
+ * it) change no pixel: each view drawn with and without them, at two sizes, from several
+ * cameras (one close to the body, one from below the body's height), with the arrows. */
+static void hidden_faces(void)
+{
+    static test_scene sc;
+    const struct {
+        int w, h;
+        double h0, heading, phase;
+        hs_camera_mode mode;
+        double az, el, dist;
+    } cases[] = {{W, H, 1.6, 0.0, 0.0, HS_CAMERA_FOLLOW, -65, 22, 0},  {W, H, 1.2, 0.7, 1.3, HS_CAMERA_TOP, 0, 0, 0},
+                 {640, 360, 2.0, -0.4, 2.1, HS_CAMERA_FOLLOW, 30, 60, 0}, {640, 360, 1.6, 0.2, 0.5, HS_CAMERA_FOLLOW, 120, 3, 0},
+                 {W, H, 1.6, 0.0, 0.9, HS_CAMERA_FOLLOW, -20, 15, 3.5}};
+    for (int c = 0; c < (int)(sizeof cases / sizeof cases[0]); c++) {
+        test_scene_make(&sc, cases[c].h0, cases[c].heading, cases[c].phase);
+        hs_render_frame *f = &sc.frame;
+        hs_v3_copy(f->axes_origin, sc.hook);
+        const double eb[3] = {f->body_R[0], f->body_R[3], f->body_R[6]};
+        hs_v3_copy(f->axis_body, eb);
+        hs_v3_set(f->axis_tail, eb[0], eb[1] + 0.2, eb[2]);
+        hs_v3_normalize(f->axis_tail);
+        f->axis_length = 4;
+        const int w = cases[c].w, h = cases[c].h;
+        uint8_t *px[2] = {malloc((size_t)4 * w * h), malloc((size_t)4 * w * h)};
+        hs_error err = {0};
+        int ok = 1;
+        for (int k = 0; k < 2 && ok; k++) {
+            hs_render_opts o = hs_render_opts_default(w, h);
+            o.no_cull = k;
+            o.camera.mode = cases[c].mode;
+            o.camera.azimuth = cases[c].az;
+            o.camera.elevation = cases[c].el;
+            o.camera.distance = cases[c].dist;
+            hs_render *r = NULL;
+            ok = !hs_render_create(&o, &r, &err) && !hs_render_draw(r, f, NULL, px[k], &err);
+            hs_render_free(r);
+        }
+        long differ = 0;
+        for (size_t i = 0; ok && i < (size_t)4 * w * h; i++) differ += px[0][i] != px[1][i];
+        hs_test(ok && differ == 0, "hidden faces left out, case %d (%dx%d): %ld bytes differ from all faces drawn%s%s", c,
+                w, h, differ, ok ? "" : ": ", ok ? "" : err.msg);
+        free(px[0]);
+        free(px[1]);
+    }
+}
+
 int main(void)
 {
     /* llvmpipe raises FP exceptions internally: the renderer must mask them */
@@ -299,6 +346,7 @@ int main(void)
     cameras(&s);
     axes(&s);
     features(&s);
+    hidden_faces();
     free(a);
     free(b);
     return hs_test_summary();

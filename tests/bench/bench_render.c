@@ -7,7 +7,9 @@
  * junction; BENCH_NOWALL=1, BENCH_NOPATH=1: without the wall, the path; BENCH_PNG=0: no
  * PNG timings; BENCH_SERIAL=1: conversion and encoding on the drawing thread, one frame
  * after the other (as before the encoder got its own thread); BENCH_CULL=0: no back-face
- * culling; BENCH_SAVE=DIR: frames 1, 11, 21, ... as DIR/frame_NNN.png (to compare the
+ * culling; BENCH_PRESET=ultrafast...: the libx264 preset (default veryfast); BENCH_THREADS=N:
+ * encoder threads (default libavcodec's choice); BENCH_SIDES=N: facets round the tubes
+ * (default 16); BENCH_SAVE=DIR: frames 1, 11, 21, ... as DIR/frame_NNN.png (to compare the
  * pictures of two builds with `hookswim imgdiff`; their writing is not timed).  The last line, "bench_render:", holds the figures for
  * tests/bench/render_compare.sh. */
 #include "hookswim/png.h"
@@ -50,6 +52,7 @@ int main(int argc, char **argv)
 #ifdef HS_RENDER_HAS_CULL
     o.no_cull = !env_int("BENCH_CULL", 1);
 #endif
+    o.tube_sides = env_int("BENCH_SIDES", o.tube_sides);
     if (argc > 4 && hs_gl_backend_parse(argv[4], &o.gl, &err)) return 2;
     static test_scene s;
     hs_render *r = NULL;
@@ -59,7 +62,8 @@ int main(int argc, char **argv)
     double t0 = now();
     if (hs_render_create(&o, &r, &err)) goto fail;
     double t1 = now();
-    hs_video_opts vo = {.width = w, .height = h, .fps = 30};
+    hs_video_opts vo = {.width = w, .height = h, .fps = 30, .preset = getenv("BENCH_PRESET"),
+                        .threads = env_int("BENCH_THREADS", 0)};
 #ifdef HS_VIDEO_HAS_ASYNC
     vo.async = !env_int("BENCH_SERIAL", 0);
     serial = !vo.async;
