@@ -15,6 +15,9 @@
 #include <string.h>
 #include <time.h>
 
+#include <signal.h>
+#include <sys/resource.h>
+
 enum { W = 320, H = 180, FPS = 30 };
 
 static double now(void)
@@ -227,6 +230,44 @@ static void movie(const char *codec, int n, int stop_after, double min_psnr, int
     remove(path);
 }
 
+/* A failure on the video's thread (the file may not grow past 8 KB: writes fail with
+ * EFBIG once the muxer's buffer is flushed) comes back from a push or from close, and
+ * neither waits for ever. */
+static void async_failure(void)
+{
+    struct rlimit old;
+    if (getrlimit(RLIMIT_FSIZE, &old)) {
+        printf("SKIP: getrlimit\n");
+        return;
+    }
+    signal(SIGXFSZ, SIG_IGN); /* a write past the limit fails instead of killing the process */
+    hs_video_opts o = {.width = W, .height = H, .fps = FPS, .codec = "libx264", .async = 1};
+    hs_video *v = NULL;
+    hs_error err = {0};
+    hs_status st = hs_video_open("movie_full.mp4", &o, &v, &err);
+    hs_test(st == HS_OK, "open movie_full.mp4%s%s", st ? ": " : "", st ? err.msg : "");
+    if (st) return;
+    struct rlimit lim = old;
+    lim.rlim_cur = 8192;
+    setrlimit(RLIMIT_FSIZE, &lim);
+    uint8_t *px = malloc(4 * W * H);
+    int i = 0;
+    unsigned rng = 12345;
+    for (; i < 200 && st == HS_OK; i++) {
+        for (int k = 0; k < 4 * W * H; k++) px[k] = (uint8_t)((rng = rng * 1664525u + 1013904223u) >> 24); /* noise: */
+        st = hs_video_push(v, px, 0, &err); /* tens of KB a frame, past the limit at once */
+    }
+    hs_error err2 = {0};
+    hs_status st2 = hs_video_close(v, &err2);
+    setrlimit(RLIMIT_FSIZE, &old);
+    signal(SIGXFSZ, SIG_DFL);
+    hs_test(st != HS_OK && i < 200 && strstr(err.msg, "movie_full.mp4") && st2 != HS_OK,
+            "a file that cannot grow: push %d says '%s', close says '%s'", i, st ? err.msg : "ok",
+            st2 ? err2.msg : "ok");
+    free(px);
+    remove("movie_full.mp4");
+}
+
 int main(void)
 {
     movie("libx264", 40, -1, 35, 0);
@@ -235,6 +276,7 @@ int main(void)
     movie("libx264", 40, -1, 35, 1);
     movie("mpeg4", 40, -1, 35, 1);
     movie("libx264", 40, 13, 35, 1);
+    async_failure();
 
     hs_video *v = NULL;
     hs_error err = {0};
