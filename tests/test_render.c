@@ -273,7 +273,8 @@ static void features(const test_scene *s)
 
 /* The faces left out (behind their own silhouettes, and the shadow's as the light sees
  * it) change no pixel: each view drawn with and without them, at two sizes, from several
- * cameras (one close to the body, one from below the body's height), with the arrows. */
+ * cameras (one close to the body, one from below the body's height, one inside the body,
+ * where nothing is left out), with the arrows. */
 static void hidden_faces(void)
 {
     static test_scene sc;
@@ -284,7 +285,8 @@ static void hidden_faces(void)
         double az, el, dist;
     } cases[] = {{W, H, 1.6, 0.0, 0.0, HS_CAMERA_FOLLOW, -65, 22, 0},  {W, H, 1.2, 0.7, 1.3, HS_CAMERA_TOP, 0, 0, 0},
                  {640, 360, 2.0, -0.4, 2.1, HS_CAMERA_FOLLOW, 30, 60, 0}, {640, 360, 1.6, 0.2, 0.5, HS_CAMERA_FOLLOW, 120, 3, 0},
-                 {W, H, 1.6, 0.0, 0.9, HS_CAMERA_FOLLOW, -20, 15, 3.5}};
+                 {W, H, 1.6, 0.0, 0.9, HS_CAMERA_FOLLOW, -20, 15, 3.5},
+                 {W, H, 1.6, 0.0, 0.0, HS_CAMERA_FIXED, 0, 0, 0}}; /* the eye inside the body */
     for (int c = 0; c < (int)(sizeof cases / sizeof cases[0]); c++) {
         test_scene_make(&sc, cases[c].h0, cases[c].heading, cases[c].phase);
         hs_render_frame *f = &sc.frame;
@@ -305,6 +307,10 @@ static void hidden_faces(void)
             o.camera.azimuth = cases[c].az;
             o.camera.elevation = cases[c].el;
             o.camera.distance = cases[c].dist;
+            if (cases[c].mode == HS_CAMERA_FIXED) { /* from the body's centre along its axis */
+                hs_v3_copy(o.camera.eye, f->body_centre);
+                for (int j = 0; j < 3; j++) o.camera.target[j] = f->body_centre[j] + f->body_R[3 * j];
+            }
             hs_render *r = NULL;
             ok = !hs_render_create(&o, &r, &err) && !hs_render_draw(r, f, NULL, px[k], &err);
             hs_render_free(r);

@@ -100,7 +100,8 @@ typedef struct hs_render_opts {
                              * translucent, so that it does not read as part of the swimmer; 0: opaque */
     int no_cull;            /* 1: draw every triangle; 0: leave out the faces of the body and the tubes
                              * that lie behind their own silhouette, which the depth test would reject
-                             * (the pixels are the same; a camera inside the swimmer needs 1) */
+                             * (the pixels are the same; a view whose eye is inside the body, or so
+                             * near a surface that the near plane may cut it open, draws all anyway) */
     hs_render_style style;
     hs_camera camera;
 } hs_render_opts;

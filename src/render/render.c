@@ -465,6 +465,26 @@ static double tube_step(int sides)
     return fmax(2 * M_PI / sides, 0.5 * M_PI / K);
 }
 
+/* Whether faces may be left out for an eye `d` from where it looks: not when it is inside
+ * the body or so near any vertex that the near plane (at 0.01 d, as view_proj_aspect puts
+ * it) may cut the surfaces open, showing their insides. */
+static int eye_clear(const hs_render *r, const hs_render_frame *f, const double eye[3], double d)
+{
+    double rel[3], loc[3];
+    hs_v3_sub(rel, eye, f->body_centre);
+    for (int k = 0; k < 3; k++) /* into the body frame: R^T rel */
+        loc[k] = f->body_R[k] * rel[0] + f->body_R[3 + k] * rel[1] + f->body_R[6 + k] * rel[2];
+    const double q = loc[0] * loc[0] / (f->body_a * f->body_a) + (loc[1] * loc[1] + loc[2] * loc[2]) / (f->body_b * f->body_b);
+    if (q < 1.1) return 0;
+    const double near = 2 * fmax(0.01 * d, 1e-3), near2 = near * near;
+    for (size_t i = 0; i < r->n_vert; i++) {
+        const float *p = r->vert + VERT_FLOATS * i;
+        const double dx = p[0] - eye[0], dy = p[1] - eye[1], dz = p[2] - eye[2];
+        if (dx * dx + dy * dy + dz * dz < near2) return 0;
+    }
+    return 1;
+}
+
 /* Copies the triangles of *in whose facing (towards eye, or along the unit vector `light`
  * when eye is NULL) is at least `limit` to the end of the index array, as *out.  cw: the
  * part's triangles turn clockwise seen from outside.  r->idx must have room for in->count
@@ -1077,6 +1097,9 @@ hs_status hs_render_draw(hs_render *r, const hs_render_frame *f, const hs_camera
         st = hs_error_set(err, HS_ENOMEM, "render: out of memory");
         goto end;
     }
+    double tgt[3], up[3], e2[3];
+    hs_render_camera_resolve(cam, f, e2, tgt, up);
+    const double d_main = hs_v3_dist(e2, tgt);
     /* the close-up's view */
     int box[4];
     hs_camera in;
@@ -1095,16 +1118,21 @@ hs_status hs_render_draw(hs_render *r, const hs_render_frame *f, const hs_camera
             st = hs_error_set(err, HS_ENOMEM, "render: out of memory");
             goto end;
         }
+        const int clear_main = eye_clear(r, f, eye, d_main),
+                  clear_inset = have_inset && eye_clear(r, f, eyei, hs_v3_dist(in.eye, in.target));
         for (int v = 0; v < 2 + have_inset; v++) {
             parts *q = v == 0 ? &S : v == 1 ? &V : &VI;
             const double *e = v == 0 ? NULL : v == 1 ? eye : eyei;
+            if (v > 0 && !(v == 1 ? clear_main : clear_inset)) continue; /* that view draws all */
             cull_range(r, &P.body, &q->body, e, key, 1, lb);
             cull_range(r, &P.mark, &q->mark, e, key, 1, lb);
             cull_range(r, &P.flag, &q->flag, e, key, 0, lt);
             cull_range(r, &P.hook, &q->hook, e, key, 0, lt);
         }
-        cull_range(r, &P.path, &V.path, eye, NULL, 0, lp);
-        cull_range(r, &P.drops, &V.drops, eye, NULL, 0, lp);
+        if (clear_main) {
+            cull_range(r, &P.path, &V.path, eye, NULL, 0, lp);
+            cull_range(r, &P.drops, &V.drops, eye, NULL, 0, lp);
+        }
     }
     double t1 = now();
     g->BindVertexArray(r->vao);
@@ -1119,9 +1147,6 @@ hs_status hs_render_draw(hs_render *r, const hs_render_frame *f, const hs_camera
     g->StencilMask(0xFF);
     g->DepthMask(GL_TRUE);
     g->Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
-    double tgt[3], up[3], e2[3];
-    hs_render_camera_resolve(cam, f, e2, tgt, up);
-    const double d_main = hs_v3_dist(e2, tgt);
     draw_view(r, f, &V, &S, vp, eye, tgt, d_main, key, fill, 1);
 
     /* the close-up, drawn over its corner of the frame */
