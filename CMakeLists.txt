@@ -49,11 +49,12 @@ add_library(hookswim_core STATIC
   src/core/dynamics.c
   src/core/steady.c
   src/core/stepper.c
-  src/core/outcome.c)
+  src/core/outcome.c
+  src/core/flow.c)
 target_include_directories(hookswim_core PUBLIC include)
 # the quadrature's kernel loops vectorise only when sqrt need not set errno (results
 # are the same: sqrt is correctly rounded either way)
-set_source_files_properties(src/core/layer.c PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+set_source_files_properties(src/core/layer.c src/core/flow.c PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 target_link_libraries(hookswim_core PUBLIC PkgConfig::LAPACKE PkgConfig::OPENBLAS Threads::Threads
                       ${CMAKE_DL_LIBS} m)
 

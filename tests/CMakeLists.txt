@@ -14,6 +14,7 @@ hs_test(test_swimmer physics hookswim_core)
 hs_test(test_mesh unit hookswim_core)
 hs_test(test_rod physics hookswim_core)
 hs_test(test_outcome unit hookswim_core)
+hs_test(test_flow physics hookswim_core)
 
 add_test(NAME cli_errors COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_errors.sh $<TARGET_FILE:hookswim>
          ${CMAKE_CURRENT_SOURCE_DIR}/data)

@@ -200,4 +200,16 @@ void hs_dynamics_scales(const hs_dynamics *d, const double z[5], double sc[5]);
 /* The swimmer it was built for. */
 const hs_swimmer *hs_dynamics_swimmer(const hs_dynamics *d);
 
+/* The surface tractions of hook state h (flow.h draws the flow from them): one solve of
+ * the whole system, as hs_dynamics_rates without a held geometry (a held geometry is
+ * released; r receives the rates, may be NULL).  q[3N]: the force per area each surface
+ * exerts on the fluid at the nodes (body, then flagellum; bem.h's q, in the solver's
+ * units tau^M/abar^2: its single layer gives velocities in abar/tau divided by
+ * HS_TAU_BAR).  m (may be NULL; replaced): the mesh they sit on.  Both are turned into
+ * the lab frame x = xB + Q y (xB and Q NULL: the body frame).  With a wall the pose must
+ * have been set at the same xB, Q and h (hs_dynamics_set_wall_pose). */
+hs_status hs_dynamics_tractions(hs_dynamics *d, const hs_hook_state *h, const double xB[3],
+                                const double Q[9], double *q, hs_mesh *m, hs_rates *r,
+                                hs_error *err);
+
 #endif

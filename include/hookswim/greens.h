@@ -52,6 +52,30 @@ static inline void hs_blake_image(const double x[3], const double y[3], double G
     }
 }
 
+/* The image part's eight distinct components for R = x - y* = (R0, R1, z0 + h), h = y_3,
+ * z0 = x_3, in the form of layer.c's vector loops (and flow.c's): g = (xx, yy, zz,
+ * xy = yx, xz, yz, zx, zy), g[3 a + b] of hs_blake_image rearranged.  With
+ * alpha = 6h z0/R^5 - 1/R^3, beta = 1/R + 2h z0/R^3, gamma = 1/R^3 + 6h z0/R^5:
+ *     G_ab = R_a R_b alpha - d_ab beta           (a, b in x, y)
+ *     G_a3 = R_a (2h/R^3 - R_3 gamma),  G_3a = R_a (2h/R^3 + R_3 alpha)
+ *     G_33 = 2h z0/R^3 - 1/R - R_3^2 gamma. */
+static inline void hs_blake_image8(double R0, double R1, double z0, double h, double g[8])
+{
+    double R2 = z0 + h;
+    double iR = 1.0 / __builtin_sqrt(R0 * R0 + R1 * R1 + R2 * R2), iR3 = iR * iR * iR;
+    double th = 2.0 * h, ths = th * z0 * iR3, thq = 3.0 * th * z0 * iR3 * iR * iR;
+    double alpha = thq - iR3, beta = iR + ths, gamma = iR3 + thq;
+    double c3 = th * iR3 - R2 * gamma, c3t = th * iR3 + R2 * alpha;
+    g[0] = R0 * R0 * alpha - beta;
+    g[1] = R1 * R1 * alpha - beta;
+    g[2] = ths - iR - R2 * R2 * gamma;
+    g[3] = R0 * R1 * alpha;
+    g[4] = R0 * c3;
+    g[5] = R1 * c3;
+    g[6] = R0 * c3t;
+    g[7] = R1 * c3t;
+}
+
 static inline void hs_blake(const double x[3], const double y[3], double G[9])
 {
     double v[3] = {x[0] - y[0], x[1] - y[1], x[2] - y[2]};

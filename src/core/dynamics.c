@@ -965,3 +965,23 @@ double hs_dynamics_wall_gap(const hs_dynamics *d, const double xB[3], const doub
     }
     return g;
 }
+
+hs_status hs_dynamics_tractions(hs_dynamics *d, const hs_hook_state *h, const double xB[3],
+                                const double Q[9], double *q, hs_mesh *m, hs_rates *r,
+                                hs_error *err)
+{
+    hs_rates own;
+    d->held = 0; /* the full system's solution holds the tractions */
+    hs_status st = hs_dynamics_rates(d, h, r ? r : &own, err);
+    if (st) return st;
+    const int N = d->mesh.n_nodes;
+    for (int i = 0; i < N; i++)
+        if (Q) hs_m3_apply(q + 3 * i, Q, d->rhs + 3 * i);
+        else hs_v3_copy(q + 3 * i, d->rhs + 3 * i);
+    if (!m) return HS_OK;
+    hs_mesh_clear(m);
+    if ((st = hs_mesh_append(m, &d->mesh, err))) return st;
+    const double eye[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, origin[3] = {0, 0, 0};
+    for (int part = 0; part < 2; part++) hs_mesh_transform(m, part, Q ? Q : eye, xB ? xB : origin);
+    return HS_OK;
+}

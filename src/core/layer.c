@@ -103,33 +103,16 @@ static void cached_free(const double (*s)[16], const double (*w)[16], int n, con
         for (int m = 0; m < 6; m++) B[6 * k + m] += acc[k][m];
 }
 
-/* The same for the wall image part of Blake's tensor (greens.h).  With R = x0 - y*,
- * h = y_3, and x0_3 in place of R_3 - h, its nine components (eight distinct: G_xy = G_yx)
- * are
- *     G_ab = R_a R_b alpha - d_ab beta           (a, b in x, y)
- *     G_a3 = R_a (2h/R^3 - R_3 gamma),  G_3a = R_a (2h/R^3 + R_3 alpha)
- *     G_33 = 2h x0_3/R^3 - 1/R - R_3^2 gamma
- * with alpha = 6h x0_3/R^5 - 1/R^3, beta = 1/R + 2h x0_3/R^3, gamma = 1/R^3 + 6h x0_3/R^5.
- * B holds all nine per k. */
+/* The same for the wall image part of Blake's tensor (greens.h, hs_blake_image8: with
+ * R = x0 - y*, h = y_3, its eight distinct components).  B holds all nine per k. */
 static void cached_image(const double (*s)[16], const double (*w)[16], int n, const double x0[3],
                          double *B)
 {
     double g[8][16];
-    const double z0 = x0[2];
     for (int p = 0; p < n; p++) {
-        double h = s[2][p], R0 = x0[0] - s[0][p], R1 = x0[1] - s[1][p], R2 = z0 + h;
-        double iR = 1.0 / sqrt(R0 * R0 + R1 * R1 + R2 * R2), iR3 = iR * iR * iR;
-        double th = 2.0 * h, ths = th * z0 * iR3, thq = 3.0 * th * z0 * iR3 * iR * iR;
-        double alpha = thq - iR3, beta = iR + ths, gamma = iR3 + thq;
-        double c3 = th * iR3 - R2 * gamma, c3t = th * iR3 + R2 * alpha;
-        g[0][p] = R0 * R0 * alpha - beta;  /* xx */
-        g[1][p] = R1 * R1 * alpha - beta;  /* yy */
-        g[2][p] = ths - iR - R2 * R2 * gamma; /* zz */
-        g[3][p] = R0 * R1 * alpha;         /* xy = yx */
-        g[4][p] = R0 * c3;                 /* xz */
-        g[5][p] = R1 * c3;                 /* yz */
-        g[6][p] = R0 * c3t;                /* zx */
-        g[7][p] = R1 * c3t;                /* zy */
+        double gp[8];
+        hs_blake_image8(x0[0] - s[0][p], x0[1] - s[1][p], x0[2], s[2][p], gp);
+        for (int m = 0; m < 8; m++) g[m][p] = gp[m];
     }
     double acc[6][8] = {{0}};
     for (int p = 0; p < n; p++)
