@@ -133,7 +133,7 @@ if(HS_RENDER)
   # encoding).  Joins the core to the renderer and media; the core does not know it.
   add_library(hookswim_movie STATIC src/movie/movie.c)
   target_link_libraries(hookswim_movie PUBLIC hookswim_render hookswim_media hookswim_core)
-  target_sources(hookswim PRIVATE src/cli/cmd_render.c src/cli/cmd_imgdiff.c)
+  target_sources(hookswim PRIVATE src/cli/cmd_render.c src/cli/cmd_imgdiff.c src/cli/cmd_field.c)
   target_link_libraries(hookswim PRIVATE hookswim_movie)
   target_compile_definitions(hookswim PRIVATE HS_HAVE_RENDER)
 endif()

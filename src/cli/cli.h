@@ -99,6 +99,7 @@ int hs_cmd_plot(int argc, char **argv);
 int hs_cmd_figure(int argc, char **argv);
 #ifdef HS_HAVE_RENDER
 int hs_cmd_render(int argc, char **argv);
+int hs_cmd_field(int argc, char **argv);
 int hs_cmd_imgdiff(int argc, char **argv);
 
 /* The movie options the scene's render.* keys give (size, fps, time_per_second, camera,

@@ -139,7 +139,9 @@ int main(int argc, char **argv)
 #ifdef HS_HAVE_RENDER
     if (!strcmp(cmd, "render")) return hs_cmd_render(argc, argv);
     if (!strcmp(cmd, "imgdiff")) return hs_cmd_imgdiff(argc, argv);
+    if (!strcmp(cmd, "field")) return hs_cmd_field(argc, argv);
 #else
+    if (!strcmp(cmd, "field")) return hs_cli_bad("field: built without the movie layer (-DHS_RENDER=OFF)", NULL);
     if (!strcmp(cmd, "imgdiff")) return hs_cli_bad("imgdiff: built without the media layer (-DHS_RENDER=OFF)", NULL);
     if (!strcmp(cmd, "render")) return hs_cli_bad("render: built without the renderer (-DHS_RENDER=OFF)", NULL);
 #endif

@@ -1,0 +1,376 @@
+/* cmd_field.c - `hookswim field DIR`: the fluid velocity on a plane around a saved run's
+ * swimmer at one time.
+ *
+ * The swimmer comes from DIR/scene.ini, its state at time T from DIR/trajectory.csv (the
+ * row at T, or between two rows the state interpolated as movies do, movie.h); one solve
+ * of the BEM system gives the tractions (flow.h: hs_flow_of_state) and the single layer
+ * gives u on a grid of NX x NY points of the plane:
+ *   symmetry    the vertical plane through the body's axis (e^B and the lab's z): the side
+ *               view, the wall (when there is one) along its bottom;
+ *   horizontal  the plane z = Z (--height, default the height of x^B);
+ *   across      the plane through the flagellum's middle normal to its axis e^T.
+ * The grid's first axis runs along the swimmer (e^B's horizontal part; for across, the
+ * horizontal normal to e^T), the second up the plane, centred on the swimmer.  Outputs,
+ * each whole or not at all (fileio.h, plot.h): OUT.csv (x, y, z, ux, uy, uz, speed, mask:
+ * lab frame, abar and abar/tau; mask as flow.h, 0 in the fluid; rows with x fastest),
+ * OUT.ini (the resolved scene, the field's parameters in its first comment lines) and,
+ * with PLplot, OUT.png (speed in colour with its bar, arrows of the in-plane flow, the
+ * swimmer's section in grey).  OUT defaults to DIR/field. */
+#include "cli.h"
+
+#include "hookswim/fileio.h"
+#include "hookswim/flow.h"
+#include "hookswim/movie.h"
+#include "hookswim/parallel.h"
+#include "hookswim/vec3.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+
+enum { PLANE_SYMMETRY, PLANE_HORIZONTAL, PLANE_ACROSS };
+static const char *const PLANES[] = {"symmetry", "horizontal", "across"};
+enum { MAX_SIDE = 4096, MAX_POINTS = 4 * 1024 * 1024 };
+
+static double wall_now(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+
+/* "A,B" as two positive finite numbers. */
+static int parse_pair(const char *v, double *a, double *b)
+{
+    char *end;
+    *a = strtod(v, &end);
+    if (end == v || *end != ',') return -1;
+    const char *w = end + 1;
+    *b = strtod(w, &end);
+    return end == w || *end || !isfinite(*a) || !isfinite(*b) || !(*a > 0) || !(*b > 0) ? -1 : 0;
+}
+
+/* The plane: origin c (the window's centre), axes a1, a2 (unit, orthogonal), lab frame. */
+typedef struct plane {
+    double c[3], a1[3], a2[3];
+} plane;
+
+/* A unit horizontal vector along v (v's part normal to z), or fallback when v is vertical. */
+static void horizontal_along(const double v[3], const double fallback[3], double out[3])
+{
+    hs_v3_set(out, v[0], v[1], 0);
+    if (hs_v3_normalize(out) < 1e-9) hs_v3_copy(out, fallback);
+}
+
+static void make_plane(int kind, const hs_movie_sample *smp, const hs_mesh *m, const hs_hook_pose *pose,
+                       double height, plane *pl)
+{
+    const double ez[3] = {0, 0, 1}, ex[3] = {1, 0, 0};
+    double eB[3] = {smp->Q[0], smp->Q[3], smp->Q[6]}, eP[3] = {smp->Q[1], smp->Q[4], smp->Q[7]};
+    double lo[3], hi[3], mid[3], eT[3], flag[3] = {0, 0, 0};
+    int nf = 0;
+    for (int a = 0; a < 3; a++) lo[a] = hi[a] = m->x[a];
+    for (int i = 0; i < m->n_nodes; i++) {
+        for (int a = 0; a < 3; a++) {
+            lo[a] = fmin(lo[a], m->x[3 * i + a]);
+            hi[a] = fmax(hi[a], m->x[3 * i + a]);
+        }
+        if (m->node_part[i] == 1) {
+            hs_v3_add(flag, flag, m->x + 3 * i);
+            nf++;
+        }
+    }
+    for (int a = 0; a < 3; a++) mid[a] = 0.5 * (lo[a] + hi[a]);
+    if (kind == PLANE_ACROSS) {
+        hs_m3_apply(eT, smp->Q, pose->eT);
+        hs_v3_scale(pl->c, 1.0 / (nf > 0 ? nf : 1), flag); /* the flagellum's nodes' mean: on its axis */
+        double h[3];
+        hs_v3_cross(h, ez, eT);
+        if (hs_v3_normalize(h) < 1e-9) hs_v3_copy(h, eP);
+        hs_v3_copy(pl->a1, h);
+        hs_v3_cross(pl->a2, eT, h);
+        return;
+    }
+    horizontal_along(eB, ex, pl->a1);
+    if (kind == PLANE_SYMMETRY) {
+        double n[3], d[3];
+        hs_v3_cross(n, pl->a1, ez);
+        hs_v3_copy(pl->a2, ez);
+        hs_v3_sub(d, mid, smp->x); /* the swimmer's middle, moved into the plane through x^B */
+        hs_v3_copy(pl->c, mid);
+        hs_v3_axpy(pl->c, -hs_v3_dot(d, n), n);
+    } else {
+        hs_v3_cross(pl->a2, ez, pl->a1);
+        hs_v3_set(pl->c, mid[0], mid[1], height);
+    }
+}
+
+/* The extent of the swimmer's nodes along a (for the default window). */
+static double extent(const hs_mesh *m, const double a[3])
+{
+    double lo = INFINITY, hi = -INFINITY;
+    for (int i = 0; i < m->n_nodes; i++) {
+        double s = hs_v3_dot(m->x + 3 * i, a);
+        lo = fmin(lo, s);
+        hi = fmax(hi, s);
+    }
+    return hi - lo;
+}
+
+/* The CSV of the points, whole into path. */
+static int write_csv(const char *path, int n, const double *x, const double *u, const unsigned char *mask)
+{
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&buf, &len);
+    if (!f) return fprintf(stderr, "hookswim: field: out of memory\n"), HS_EXIT_COMPUTE;
+    fputs("x,y,z,ux,uy,uz,speed,mask\n", f);
+    for (int i = 0; i < n; i++) {
+        const double *p = x + 3 * i, *v = u + 3 * i;
+        fprintf(f, "%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d\n", p[0], p[1], p[2], v[0], v[1], v[2], hs_v3_norm(v),
+                mask[i]);
+    }
+    if (fclose(f)) {
+        free(buf);
+        return fprintf(stderr, "hookswim: field: out of memory\n"), HS_EXIT_COMPUTE;
+    }
+    hs_error err;
+    int rc = 0;
+    if (hs_file_write_atomic(path, buf, len, &err)) {
+        fprintf(stderr, "hookswim: %s\n", err.msg);
+        rc = HS_EXIT_COMPUTE;
+    }
+    free(buf);
+    return rc;
+}
+
+static const char usage_field[] =
+    "usage: hookswim field DIR [--time T] [--plane symmetry|horizontal|across] [--height Z]\n"
+    "                          [--size W,H] [--resolution NX,NY] [-o OUT]";
+
+int hs_cmd_field(int argc, char **argv)
+{
+    const char *dir = NULL, *time_s = NULL, *out = NULL;
+    int kind = PLANE_SYMMETRY, has_height = 0, has_size = 0, nx = 0, ny = 0;
+    double height = 0, W = 0, H = 0;
+    for (int i = 2; i < argc; i++) {
+        const char *a = argv[i], *eq = strchr(a, '='), *v;
+        size_t name_len = a[0] == '-' && eq ? (size_t)(eq - a) : strlen(a);
+        static const char *const OPTS[] = {"--time", "--plane", "--height", "--size", "--resolution", "-o"};
+        int opt = -1;
+        for (int k = 0; k < 6; k++)
+            if (strlen(OPTS[k]) == name_len && !strncmp(a, OPTS[k], name_len)) opt = k;
+        if (opt < 0) {
+            if (a[0] == '-' && a[1]) return hs_cli_bad("field: unknown option", a);
+            if (dir) return hs_cli_bad("field takes one run directory; extra argument", a);
+            dir = a;
+            continue;
+        }
+        v = eq ? eq + 1 : i + 1 < argc ? argv[++i] : NULL;
+        if (!v || !*v) return hs_cli_bad("field: this option needs a value:", OPTS[opt]);
+        char *end;
+        double x, y;
+        switch (opt) {
+        case 0:
+            time_s = v;
+            break;
+        case 1:
+            kind = -1;
+            for (int k = 0; k < 3; k++)
+                if (!strcmp(v, PLANES[k])) kind = k;
+            if (kind < 0) return hs_cli_bad("field: --plane: expected symmetry, horizontal or across, got", v);
+            break;
+        case 2:
+            height = strtod(v, &end);
+            if (end == v || *end || !isfinite(height) || fabs(height) > 1e6)
+                return hs_cli_bad("field: --height: expected the height of the plane in abar, got", v);
+            has_height = 1;
+            break;
+        case 3:
+            if (parse_pair(v, &W, &H) || W > 1e6 || H > 1e6)
+                return hs_cli_bad("field: --size: expected W,H, the plane's width and height in abar (positive), got", v);
+            has_size = 1;
+            break;
+        case 4:
+            if (parse_pair(v, &x, &y) || x != floor(x) || y != floor(y) || x < 2 || y < 2 || x > MAX_SIDE ||
+                y > MAX_SIDE || x * y > MAX_POINTS) {
+                char what[160];
+                snprintf(what, sizeof what, "field: --resolution: expected NX,NY, whole numbers of points from 2 to %d "
+                                            "(at most %d in all), got", MAX_SIDE, MAX_POINTS);
+                return hs_cli_bad(what, v);
+            }
+            nx = (int)x;
+            ny = (int)y;
+            break;
+        default:
+            out = v;
+        }
+    }
+    if (!dir) return hs_cli_bad(usage_field, NULL);
+    if (has_height && kind != PLANE_HORIZONTAL)
+        return hs_cli_bad("field: --height sets the horizontal plane's height (--plane horizontal); the plane is",
+                          PLANES[kind]);
+    double T = NAN;
+    if (time_s) {
+        char *end;
+        T = strtod(time_s, &end);
+        if (end == time_s || *end || !isfinite(T)) return hs_cli_bad("field: --time: expected a time in tau, got", time_s);
+    }
+    char base[4096];
+    if (out) {
+        size_t l = strlen(out);
+        snprintf(base, sizeof base, "%.*s", (int)(l > 4 && !strcmp(out + l - 4, ".csv") ? l - 4 : l), out);
+    } else {
+        snprintf(base, sizeof base, "%s/field", dir);
+    }
+    struct stat sb;
+    if (stat(dir, &sb) || !S_ISDIR(sb.st_mode)) {
+        if (hs_cli_dry_run) return 0; /* a run an earlier command would make */
+        fprintf(stderr, "hookswim: field %s: %s\n", dir, stat(dir, &sb) ? strerror(errno) : "not a directory");
+        return HS_EXIT_INPUT;
+    }
+    char scene_path[4096], csv_path[4096], path[4200];
+    snprintf(scene_path, sizeof scene_path, "%s/scene.ini", dir);
+    snprintf(csv_path, sizeof csv_path, "%s/trajectory.csv", dir);
+    hs_scene sc;
+    hs_error err;
+    if (hs_scene_load(&sc, scene_path, NULL, 0, &err)) {
+        fprintf(stderr, "hookswim: %s\n", err.msg);
+        return err.status == HS_EINPUT ? HS_EXIT_INPUT : HS_EXIT_COMPUTE;
+    }
+    if (kind == PLANE_HORIZONTAL && has_height && sc.wall.enabled && height < 0) {
+        fprintf(stderr, "hookswim: field: --height %g: below the wall z = 0 (%s has wall.enabled = 1)\n", height,
+                scene_path);
+        return HS_EXIT_INPUT;
+    }
+    hs_csv tr = {0};
+    hs_swimmer *s = NULL;
+    hs_dynamics *d = NULL;
+    hs_flow *f = NULL;
+    double *x = NULL, *u = NULL;
+    unsigned char *mask = NULL;
+    char *scene_text = NULL;
+    int rc = hs_cli_read_csv(csv_path, hs_movie_columns, HS_MOVIE_COLUMNS, HS_CSV_FINITE | HS_CSV_INCREASING, &tr);
+    if (rc) goto end;
+    const int NC = HS_MOVIE_COLUMNS;
+    double t_first = tr.v[0], t_last = tr.v[(size_t)NC * (tr.rows - 1)];
+    if (!time_s) T = t_last;
+    if (T < t_first - 1e-9 || T > t_last + 1e-9) {
+        fprintf(stderr, "hookswim: field: --time %s: outside the run's times [%g, %g] tau (%s)\n", time_s, t_first,
+                t_last, csv_path);
+        rc = HS_EXIT_INPUT;
+        goto end;
+    }
+    if (hs_cli_dry_run) goto end;
+    /* the state at T: its row, or interpolated between the two about it */
+    long k = 0;
+    while (k + 1 < tr.rows && tr.v[(size_t)NC * (k + 1)] <= T + 1e-9) k++;
+    hs_movie_sample smp, sa, sb2;
+    hs_movie_sample_from_row(tr.v + (size_t)NC * k, &sa);
+    int interpolated = k + 1 < tr.rows && fabs(sa.t - T) > 1e-9;
+    if (interpolated) {
+        hs_movie_sample_from_row(tr.v + (size_t)NC * (k + 1), &sb2);
+        hs_movie_interpolate(&sa, &sb2, T, &smp);
+    } else {
+        smp = sa;
+    }
+    hs_bem_opts bo = hs_bem_opts_default();
+    bo.layer = sc.quad;
+    bo.wall = sc.wall.enabled;
+    hs_rates r;
+    hs_hook_pose pose;
+    if (hs_swimmer_create(&sc.swimmer, &s, &err) || hs_dynamics_create(s, &bo, &d, &err) ||
+        hs_flow_of_state(d, &smp.h, smp.x, smp.Q, &f, &r, &err) || hs_dynamics_pose(d, &smp.h, &pose, NULL, &err)) {
+        rc = hs_cli_fail(&sc, &err);
+        goto end;
+    }
+    /* the plane and its grid */
+    const hs_mesh *m = hs_flow_mesh(f);
+    plane pl;
+    if (!has_height) height = smp.x[2];
+    make_plane(kind, &smp, m, &pose, height, &pl);
+    if (!has_size) {
+        double L = extent(m, pl.a1);
+        W = kind == PLANE_ACROSS ? 3.0 : 1.4 * L + 2;
+        H = kind == PLANE_ACROSS ? 3.0 : 0.5 * W;
+    }
+    if (!nx) {
+        nx = kind == PLANE_ACROSS ? 120 : 200;
+        ny = kind == PLANE_ACROSS ? 120 : 100;
+    }
+    const int n = nx * ny;
+    x = malloc(sizeof(double) * 3 * (size_t)n);
+    u = malloc(sizeof(double) * 3 * (size_t)n);
+    mask = malloc((size_t)n);
+    if (!x || !u || !mask) {
+        fprintf(stderr, "hookswim: field: out of memory for %d points\n", n);
+        rc = HS_EXIT_COMPUTE;
+        goto end;
+    }
+    for (int j = 0; j < ny; j++)
+        for (int i = 0; i < nx; i++) {
+            double *p = x + 3 * ((size_t)nx * j + i);
+            hs_v3_copy(p, pl.c);
+            hs_v3_axpy(p, W * ((double)i / (nx - 1) - 0.5), pl.a1);
+            hs_v3_axpy(p, H * ((double)j / (ny - 1) - 0.5), pl.a2);
+        }
+    double t0 = wall_now();
+    if (hs_flow_eval(f, n, x, u, mask, &err)) {
+        rc = hs_cli_fail(&sc, &err);
+        goto end;
+    }
+    double seconds = wall_now() - t0, vmax = 0;
+    int masked = 0;
+    for (int i = 0; i < n; i++) {
+        masked += mask[i] != HS_FLOW_FLUID;
+        vmax = fmax(vmax, hs_v3_norm(u + 3 * i));
+    }
+    /* the outputs: CSV, the resolved scene, (VTK), the picture */
+    snprintf(path, sizeof path, "%s.csv", base);
+    if ((rc = write_csv(path, n, x, u, mask))) goto end;
+    char head[1024];
+    int hl = snprintf(head, sizeof head,
+                      "; hookswim field: %s plane at t = %.9g tau (%s), %d x %d points over %.6g x %.6g abar\n"
+                      "; centre (%.6g, %.6g, %.6g), axes (%.6g, %.6g, %.6g) and (%.6g, %.6g, %.6g)\n",
+                      PLANES[kind], smp.t, interpolated ? "between two rows" : "a row of trajectory.csv", nx, ny, W, H,
+                      pl.c[0], pl.c[1], pl.c[2], pl.a1[0], pl.a1[1], pl.a1[2], pl.a2[0], pl.a2[1], pl.a2[2]);
+    char *text = hs_cli_scene_text(&sc);
+    if (text && (scene_text = malloc((size_t)hl + strlen(text) + 1))) {
+        memcpy(scene_text, head, (size_t)hl);
+        strcpy(scene_text + hl, text);
+    }
+    free(text);
+    snprintf(path, sizeof path, "%s.ini", base);
+    if (!scene_text) {
+        fprintf(stderr, "hookswim: field: out of memory\n");
+        rc = HS_EXIT_COMPUTE;
+        goto end;
+    }
+    if (hs_file_write_atomic(path, scene_text, strlen(scene_text), &err)) {
+        fprintf(stderr, "hookswim: %s\n", err.msg);
+        rc = HS_EXIT_COMPUTE;
+        goto end;
+    }
+    /* VTK: OUT.vti (image data: origin pl.c - W/2 a1 - H/2 a2, spacing W/(nx-1), H/(ny-1),
+     * direction a1, a2, a1 x a2; the point arrays u, speed and mask) is to be written here,
+     * through vtk.h when it is merged (issue 20, item 4). */
+    fprintf(stderr,
+            "hookswim: %s.csv: %d x %d points on the %s plane at t = %g tau%s, %d masked, largest speed %.4g abar/tau; "
+            "evaluated in %.2f s on %d threads (%d nodes)\n",
+            base, nx, ny, PLANES[kind], smp.t, interpolated ? " (interpolated)" : "", masked, vmax, seconds,
+            hs_parallel_threads(), m->n_nodes);
+end:
+    free(scene_text);
+    free(x);
+    free(u);
+    free(mask);
+    hs_flow_free(f);
+    hs_dynamics_free(d);
+    hs_swimmer_free(s);
+    free(tr.v);
+    return rc;
+}
