@@ -143,7 +143,7 @@ option(HS_PLOT "Build the plots (PLplot, libplplot-dev plplot-driver-cairo)" ON)
 if(HS_PLOT)
   pkg_check_modules(PLPLOT IMPORTED_TARGET plplot)
   if(PLPLOT_FOUND)
-    add_library(hookswim_plot STATIC src/plot/plot.c)
+    add_library(hookswim_plot STATIC src/plot/plot.c src/plot/plot_map.c)
     target_link_libraries(hookswim_plot PUBLIC hookswim_core PkgConfig::PLPLOT m)
     # the paper's figures: drive the core (sweeps, studies) and plot
     add_library(hookswim_figure STATIC src/figure/figure.c src/figure/fig_study.c src/figure/fig_steady.c

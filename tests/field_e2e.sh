@@ -37,6 +37,14 @@ c=$(check field_free/field.csv 800)
 [ $rc -eq 0 ] && [ -z "$out" ] && [ -n "$c" ] && [ "${c#*,}" != "0,0" ] && [ "${c##*,}" = 0 ] &&
     ok "free: field DIR writes DIR/field.csv, 40 x 20 rows, finite, the swimmer masked (fluid,inside,below = $c): $(cat field.err)" ||
     bad "free: exit $rc, masks '$c', stderr $(cat field.err)"
+if "$exe" --version | grep -q "PLplot (cairo): yes"; then
+    python3 -c "
+import struct,sys
+d=open('field_free/field.png','rb').read(24)
+assert d[:8]==b'\x89PNG\r\n\x1a\n'
+w,h=struct.unpack('>II',d[16:24]); assert w==1200 and 300<h<1200, (w,h)" &&
+        ok "field.png: a PNG 1200 wide" || bad "field.png missing or not a PNG"
+fi
 "$exe" --dry-run steady field_free/field.ini >/dev/null 2>&1 && grep -q '^; hookswim field: symmetry plane' field_free/field.ini &&
     ok "field.ini: the resolved scene (it loads), the field's parameters first" || bad "field.ini does not load as a scene"
 for plane in horizontal across; do

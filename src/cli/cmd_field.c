@@ -23,6 +23,9 @@
 #include "hookswim/movie.h"
 #include "hookswim/parallel.h"
 #include "hookswim/vec3.h"
+#ifdef HS_HAVE_PLOT
+#include "hookswim/plot_map.h"
+#endif
 
 #include <errno.h>
 #include <math.h>
@@ -147,6 +150,43 @@ static int write_csv(const char *path, int n, const double *x, const double *u, 
     free(buf);
     return rc;
 }
+
+#ifdef HS_HAVE_PLOT
+/* OUT.png: the speed (log scale, at most three decades below the largest), arrows of the flow in
+ * the plane, the swimmer's section and what lies below the wall in grey. */
+static int write_png(const char *path, int kind, const plane *pl, double W, double H, int nx, int ny, double t,
+                     const double *u, const unsigned char *mask)
+{
+    const size_t n = (size_t)nx * ny;
+    double *sp = malloc(sizeof(double) * n * 3), *vx = sp + n, *vy = sp + 2 * n, vmax = 0, vmin = INFINITY;
+    if (!sp) return fprintf(stderr, "hookswim: field: out of memory\n"), HS_EXIT_COMPUTE;
+    for (size_t i = 0; i < n; i++) {
+        sp[i] = hs_v3_norm(u + 3 * i);
+        vx[i] = hs_v3_dot(u + 3 * i, pl->a1);
+        vy[i] = hs_v3_dot(u + 3 * i, pl->a2);
+        if (!mask[i]) vmax = fmax(vmax, sp[i]);
+        if (!mask[i] && sp[i] > 0) vmin = fmin(vmin, sp[i]);
+    }
+    static const char *const XL[] = {"along e#uB#d (ā)", "along e#uB#d (ā)", "horizontal, normal to e#uT#d (ā)"};
+    static const char *const YL[] = {"z (ā)", "across e#uB#d (ā)", "normal to both (ā)"};
+    char title[160];
+    snprintf(title, sizeof title, "|u| in the %s, t = %.4g τ̄",
+             kind == PLANE_ACROSS ? "plane across the flagellum" : kind == PLANE_SYMMETRY ? "symmetry plane" : "horizontal plane", t);
+    double y0 = kind == PLANE_SYMMETRY ? pl->c[2] : 0; /* the side view in heights above z = 0 */
+    hs_plot_map m = {.nx = nx, .ny = ny, .x0 = -W / 2, .x1 = W / 2, .y0 = y0 - H / 2, .y1 = y0 + H / 2,
+                     .value = sp, .mask = mask, .vx = vx, .vy = vy, .log_scale = 1,
+                     .vmin = vmax > 0 ? fmax(vmin, 1e-3 * vmax) : NAN, .vmax = vmax > 0 ? vmax : NAN, .xlabel = XL[kind],
+                     .ylabel = YL[kind], .title = title, .bar_label = "|u| (ā/τ̄)"};
+    hs_error err;
+    int rc = 0;
+    if (hs_plot_map_write(path, &m, 0, 0, &err)) {
+        fprintf(stderr, "hookswim: %s\n", err.msg);
+        rc = HS_EXIT_COMPUTE;
+    }
+    free(sp);
+    return rc;
+}
+#endif
 
 static const char usage_field[] =
     "usage: hookswim field DIR [--time T] [--plane symmetry|horizontal|across] [--height Z]\n"
@@ -297,10 +337,11 @@ int hs_cmd_field(int argc, char **argv)
         double L = extent(m, pl.a1);
         W = kind == PLANE_ACROSS ? 3.0 : 1.4 * L + 2;
         H = kind == PLANE_ACROSS ? 3.0 : 0.5 * W;
+        if (kind == PLANE_SYMMETRY && sc.wall.enabled && pl.c[2] < H / 2) pl.c[2] = H / 2; /* from the wall up */
     }
     if (!nx) {
-        nx = kind == PLANE_ACROSS ? 120 : 200;
-        ny = kind == PLANE_ACROSS ? 120 : 100;
+        nx = kind == PLANE_ACROSS ? 240 : 400;
+        ny = kind == PLANE_ACROSS ? 240 : 200;
     }
     const int n = nx * ny;
     x = malloc(sizeof(double) * 3 * (size_t)n);
@@ -358,6 +399,10 @@ int hs_cmd_field(int argc, char **argv)
     /* VTK: OUT.vti (image data: origin pl.c - W/2 a1 - H/2 a2, spacing W/(nx-1), H/(ny-1),
      * direction a1, a2, a1 x a2; the point arrays u, speed and mask) is to be written here,
      * through vtk.h when it is merged (issue 20, item 4). */
+#ifdef HS_HAVE_PLOT
+    snprintf(path, sizeof path, "%s.png", base);
+    if ((rc = write_png(path, kind, &pl, W, H, nx, ny, smp.t, u, mask))) goto end;
+#endif
     fprintf(stderr,
             "hookswim: %s.csv: %d x %d points on the %s plane at t = %g tau%s, %d masked, largest speed %.4g abar/tau; "
             "evaluated in %.2f s on %d threads (%d nodes)\n",
