@@ -50,7 +50,7 @@ if(HS_RENDER)
   set_tests_properties(render_e2e PROPERTIES LABELS "e2e;render" SKIP_RETURN_CODE 77 TIMEOUT 300)
   # hookswim field (it reads runs through the movie layer): planes, masks, bad input
   add_test(NAME field_e2e COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/field_e2e.sh $<TARGET_FILE:hookswim>)
-  set_tests_properties(field_e2e PROPERTIES LABELS e2e TIMEOUT 120)
+  set_tests_properties(field_e2e PROPERTIES LABELS e2e TIMEOUT 300)
   # runaway counts refused, a signal stops a long feed, render.* keys only, PNG bombs,
   # imgdiff's failures (issue 17); every command under a timeout
   add_test(NAME media_limits COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/media_limits.sh $<TARGET_FILE:hookswim>)

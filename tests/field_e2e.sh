@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # End to end: `hookswim field DIR` on a tiny run (300 nodes, 2 steps), free and above the
-# wall: OUT.csv has NX x NY rows of 8 finite columns, the swimmer's inside masked (1) and,
+# wall, and `field --steady`: OUT.csv has NX x NY rows of 8 finite columns, the swimmer's inside masked (1) and,
 # above the wall, the points below it (2) and u = 0 on it; the three planes; OUT.ini
 # reads back as a scene; bad input exits 2 naming the option and writes nothing.
 # Usage: field_e2e.sh HOOKSWIM
@@ -65,6 +65,10 @@ assert len(r)==100 and all(abs(float(x['z']))==0 and float(x['speed'])<1e-12 and
     ok "wall: --plane horizontal --height 0: u = 0 on the wall (100 points, < 1e-12)" ||
     bad "wall: u on the wall: $(cat field.err)"
 
+"$exe" field --steady --set mesh.nodes=300 --resolution 20,10 -o field_free/steady 2>field.err &&
+    c=$(check field_free/steady.csv 200) && grep -q "^; at the steady state" field_free/steady.ini &&
+    ok "--steady (300 nodes): 20 x 10 rows (masks $c): $(cat field.err)" || bad "--steady: $(cat field.err)"
+
 # bad input: exit 2, the option named, nothing written
 bad_input() { # name text args...
     local name=$1 text=$2
@@ -86,6 +90,11 @@ bad_input "height on the symmetry plane" "--height sets the horizontal plane's h
 r=$("$exe" field field_wall --plane horizontal --height -1 -o field_wall/bad 2>&1)
 [ $? -eq 2 ] && grep -qF "below the wall" <<<"$r" && [ ! -e field_wall/bad.csv ] &&
     ok "height below the wall: exit 2 ($r)" || bad "height below the wall: '$r'"
+bad_input "--time with --steady" "--steady has no time" --steady --time 1
+bad_input "--set with a run" "--set goes with --steady" --set hook.length=1
+r=$("$exe" field --steady --set wall.enabled=1 -o field_free/bad 2>&1)
+[ $? -eq 2 ] && grep -qF "steady states are the free swimmer's" <<<"$r" && [ ! -e field_free/bad.csv ] &&
+    ok "--steady above the wall: exit 2" || bad "--steady above the wall: '$r'"
 r=$("$exe" field no_such_run 2>&1)
 [ $? -eq 2 ] && grep -qF "no_such_run" <<<"$r" && ok "a missing run directory: exit 2" || bad "missing DIR: '$r'"
 "$exe" --dry-run field not_yet_run --plane across --resolution 8,8 2>/dev/null &&

@@ -1,5 +1,6 @@
 /* cmd_field.c - `hookswim field DIR`: the fluid velocity on a plane around a saved run's
- * swimmer at one time.
+ * swimmer at one time; `hookswim field --steady [SCENE]`: around the free swimmer's steady
+ * state (hs_steady_find; the rigid hook at phi = 0), in its body frame.
  *
  * The swimmer comes from DIR/scene.ini, its state at time T from DIR/trajectory.csv (the
  * row at T, or between two rows the state interpolated as movies do, movie.h); one solve
@@ -15,13 +16,14 @@
  * lab frame, abar and abar/tau; mask as flow.h, 0 in the fluid; rows with x fastest),
  * OUT.ini (the resolved scene, the field's parameters in its first comment lines) and,
  * with PLplot, OUT.png (speed in colour with its bar, arrows of the in-plane flow, the
- * swimmer's section in grey).  OUT defaults to DIR/field. */
+ * swimmer's section in grey).  OUT defaults to DIR/field (./field with --steady). */
 #include "cli.h"
 
 #include "hookswim/fileio.h"
 #include "hookswim/flow.h"
 #include "hookswim/movie.h"
 #include "hookswim/parallel.h"
+#include "hookswim/steady.h"
 #include "hookswim/vec3.h"
 #ifdef HS_HAVE_PLOT
 #include "hookswim/plot_map.h"
@@ -170,8 +172,10 @@ static int write_png(const char *path, int kind, const plane *pl, double W, doub
     static const char *const XL[] = {"along e#uB#d (ā)", "along e#uB#d (ā)", "horizontal, normal to e#uT#d (ā)"};
     static const char *const YL[] = {"z (ā)", "across e#uB#d (ā)", "normal to both (ā)"};
     char title[160];
-    snprintf(title, sizeof title, "|u| in the %s, t = %.4g τ̄",
-             kind == PLANE_ACROSS ? "plane across the flagellum" : kind == PLANE_SYMMETRY ? "symmetry plane" : "horizontal plane", t);
+    char at[48] = ", the steady state";
+    if (isfinite(t)) snprintf(at, sizeof at, ", t = %.4g τ̄", t);
+    snprintf(title, sizeof title, "|u| in the %s%s",
+             kind == PLANE_ACROSS ? "plane across the flagellum" : kind == PLANE_SYMMETRY ? "symmetry plane" : "horizontal plane", at);
     double y0 = kind == PLANE_SYMMETRY ? pl->c[2] : 0; /* the side view in heights above z = 0 */
     hs_plot_map m = {.nx = nx, .ny = ny, .x0 = -W / 2, .x1 = W / 2, .y0 = y0 - H / 2, .y1 = y0 + H / 2,
                      .value = sp, .mask = mask, .vx = vx, .vy = vy, .log_scale = 1,
@@ -189,28 +193,109 @@ static int write_png(const char *path, int kind, const plane *pl, double W, doub
 #endif
 
 static const char usage_field[] =
-    "usage: hookswim field DIR [--time T] [--plane symmetry|horizontal|across] [--height Z]\n"
-    "                          [--size W,H] [--resolution NX,NY] [-o OUT]";
+    "usage: hookswim field DIR [--time T] | --steady [SCENE] [--set K=V]... [--plane symmetry|horizontal|across]\n"
+    "                      [--height Z] [--size W,H] [--resolution NX,NY] [-o OUT]";
+
+/* The state of the run in dir at time_s (NULL: its last row) into *smp, its scene into
+ * *sc, what it is into when.  *dry: checked for --dry-run, nothing more to do. */
+static int run_state(const char *dir, const char *time_s, hs_scene *sc, hs_movie_sample *smp, char *when, size_t wn,
+                     int *dry)
+{
+    double T = NAN;
+    if (time_s) {
+        char *end;
+        T = strtod(time_s, &end);
+        if (end == time_s || *end || !isfinite(T)) return hs_cli_bad("field: --time: expected a time in tau, got", time_s);
+    }
+    struct stat sb;
+    if (stat(dir, &sb) || !S_ISDIR(sb.st_mode)) {
+        if (hs_cli_dry_run) return *dry = 1, 0; /* a run an earlier command would make */
+        fprintf(stderr, "hookswim: field %s: %s\n", dir, stat(dir, &sb) ? strerror(errno) : "not a directory");
+        return HS_EXIT_INPUT;
+    }
+    char scene_path[4096], csv_path[4096];
+    snprintf(scene_path, sizeof scene_path, "%s/scene.ini", dir);
+    snprintf(csv_path, sizeof csv_path, "%s/trajectory.csv", dir);
+    hs_error err;
+    if (hs_scene_load(sc, scene_path, NULL, 0, &err)) {
+        fprintf(stderr, "hookswim: %s\n", err.msg);
+        return err.status == HS_EINPUT ? HS_EXIT_INPUT : HS_EXIT_COMPUTE;
+    }
+    hs_csv tr = {0};
+    const int NC = HS_MOVIE_COLUMNS;
+    int rc = hs_cli_read_csv(csv_path, hs_movie_columns, NC, HS_CSV_FINITE | HS_CSV_INCREASING, &tr);
+    if (rc) return rc;
+    double t_first = tr.v[0], t_last = tr.v[(size_t)NC * (tr.rows - 1)];
+    if (!time_s) T = t_last;
+    if (T < t_first - 1e-9 || T > t_last + 1e-9) {
+        fprintf(stderr, "hookswim: field: --time %s: outside the run's times [%g, %g] tau (%s)\n", time_s, t_first,
+                t_last, csv_path);
+        rc = HS_EXIT_INPUT;
+    } else if (hs_cli_dry_run) {
+        *dry = 1;
+    } else { /* the state at T: its row, or interpolated between the two about it */
+        long k = 0;
+        while (k + 1 < tr.rows && tr.v[(size_t)NC * (k + 1)] <= T + 1e-9) k++;
+        hs_movie_sample sa, sb2;
+        hs_movie_sample_from_row(tr.v + (size_t)NC * k, &sa);
+        int between = k + 1 < tr.rows && fabs(sa.t - T) > 1e-9;
+        if (between) {
+            hs_movie_sample_from_row(tr.v + (size_t)NC * (k + 1), &sb2);
+            hs_movie_interpolate(&sa, &sb2, T, smp);
+        } else {
+            *smp = sa;
+        }
+        snprintf(when, wn, "t = %.9g tau (%s %s)", smp->t, between ? "interpolated between two rows of" : "a row of",
+                 csv_path);
+    }
+    free(tr.v);
+    return rc;
+}
+
+/* The free swimmer's steady state (the elastic hook's by hs_steady_find; the rigid hook at
+ * phi = 0) in its body frame: x^B at the origin, e^B = x. */
+static int steady_state(const hs_scene *sc, hs_dynamics *d, hs_movie_sample *smp, char *when, size_t wn)
+{
+    memset(smp, 0, sizeof *smp);
+    hs_m3_identity(smp->Q);
+    smp->h.m[2] = -sc->swimmer.motor_torque;
+    if (sc->swimmer.hook_model == HS_HOOK_RIGID) {
+        snprintf(when, wn, "the rigid hook's swimmer (body frame)");
+        return 0;
+    }
+    hs_steady res;
+    hs_error err;
+    int newton = 0;
+    if (hs_steady_find(d, &sc->swimmer, &res, &newton, &err)) return hs_cli_fail(sc, &err);
+    smp->h = res.h;
+    snprintf(when, wn, "the steady state (body frame; k^H = %g, psi* = %.4f, Lambda = %.3g)", sc->swimmer.hook_stiffness,
+             res.psi_star, res.Lambda);
+    return 0;
+}
 
 int hs_cmd_field(int argc, char **argv)
 {
-    const char *dir = NULL, *time_s = NULL, *out = NULL;
-    int kind = PLANE_SYMMETRY, has_height = 0, has_size = 0, nx = 0, ny = 0;
+    const char *dir = NULL, *time_s = NULL, *out = NULL, *sets[HS_MAX_SETS];
+    int kind = PLANE_SYMMETRY, has_height = 0, has_size = 0, nx = 0, ny = 0, steady = 0, n_sets = 0;
     double height = 0, W = 0, H = 0;
     for (int i = 2; i < argc; i++) {
         const char *a = argv[i], *eq = strchr(a, '='), *v;
         size_t name_len = a[0] == '-' && eq ? (size_t)(eq - a) : strlen(a);
-        static const char *const OPTS[] = {"--time", "--plane", "--height", "--size", "--resolution", "-o"};
+        static const char *const OPTS[] = {"--time", "--plane", "--height", "--size", "--resolution", "-o", "--set"};
         int opt = -1;
-        for (int k = 0; k < 6; k++)
+        for (int k = 0; k < 7; k++)
             if (strlen(OPTS[k]) == name_len && !strncmp(a, OPTS[k], name_len)) opt = k;
+        if (!strcmp(a, "--steady")) {
+            steady = 1;
+            continue;
+        }
         if (opt < 0) {
             if (a[0] == '-' && a[1]) return hs_cli_bad("field: unknown option", a);
-            if (dir) return hs_cli_bad("field takes one run directory; extra argument", a);
+            if (dir) return hs_cli_bad("field takes one run directory (or with --steady one scene); extra argument", a);
             dir = a;
             continue;
         }
-        v = eq ? eq + 1 : i + 1 < argc ? argv[++i] : NULL;
+        v = eq && opt != 6 ? eq + 1 : i + 1 < argc ? argv[++i] : NULL;
         if (!v || !*v) return hs_cli_bad("field: this option needs a value:", OPTS[opt]);
         char *end;
         double x, y;
@@ -246,85 +331,70 @@ int hs_cmd_field(int argc, char **argv)
             nx = (int)x;
             ny = (int)y;
             break;
-        default:
+        case 5:
             out = v;
+            break;
+        default:
+            if (n_sets == HS_MAX_SETS) return hs_cli_bad("field: too many --set options", NULL);
+            sets[n_sets++] = v;
         }
     }
-    if (!dir) return hs_cli_bad(usage_field, NULL);
+    if (!dir && !steady) return hs_cli_bad(usage_field, NULL);
     if (has_height && kind != PLANE_HORIZONTAL)
         return hs_cli_bad("field: --height sets the horizontal plane's height (--plane horizontal); the plane is",
                           PLANES[kind]);
-    double T = NAN;
-    if (time_s) {
-        char *end;
-        T = strtod(time_s, &end);
-        if (end == time_s || *end || !isfinite(T)) return hs_cli_bad("field: --time: expected a time in tau, got", time_s);
-    }
-    char base[4096];
+    if (steady && time_s) return hs_cli_bad("field: --time is a run's (DIR); --steady has no time, got --time", time_s);
+    if (!steady && n_sets)
+        return hs_cli_bad("field: --set goes with --steady (a run's physics is its DIR/scene.ini); got --set", sets[0]);
+    char base[4096], path[4200], when[4400] = "";
     if (out) {
         size_t l = strlen(out);
         snprintf(base, sizeof base, "%.*s", (int)(l > 4 && !strcmp(out + l - 4, ".csv") ? l - 4 : l), out);
     } else {
-        snprintf(base, sizeof base, "%s/field", dir);
+        snprintf(base, sizeof base, "%s/field", steady ? "." : dir);
     }
-    struct stat sb;
-    if (stat(dir, &sb) || !S_ISDIR(sb.st_mode)) {
-        if (hs_cli_dry_run) return 0; /* a run an earlier command would make */
-        fprintf(stderr, "hookswim: field %s: %s\n", dir, stat(dir, &sb) ? strerror(errno) : "not a directory");
-        return HS_EXIT_INPUT;
-    }
-    char scene_path[4096], csv_path[4096], path[4200];
-    snprintf(scene_path, sizeof scene_path, "%s/scene.ini", dir);
-    snprintf(csv_path, sizeof csv_path, "%s/trajectory.csv", dir);
     hs_scene sc;
     hs_error err;
-    if (hs_scene_load(&sc, scene_path, NULL, 0, &err)) {
-        fprintf(stderr, "hookswim: %s\n", err.msg);
-        return err.status == HS_EINPUT ? HS_EXIT_INPUT : HS_EXIT_COMPUTE;
+    hs_movie_sample smp;
+    int dry = 0, rc;
+    if (steady) {
+        if (hs_scene_load(&sc, dir, sets, n_sets, &err)) {
+            fprintf(stderr, "hookswim: %s\n", err.msg);
+            return err.status == HS_EINPUT ? HS_EXIT_INPUT : HS_EXIT_COMPUTE;
+        }
+        if (sc.wall.enabled) {
+            fprintf(stderr, "hookswim: field --steady: %s has wall.enabled = 1; steady states are the free swimmer's "
+                            "(--set wall.enabled=0, or a run's DIR above the wall)\n", sc.source);
+            return HS_EXIT_INPUT;
+        }
+        dry = hs_cli_dry_run;
+        rc = 0;
+    } else {
+        rc = run_state(dir, time_s, &sc, &smp, when, sizeof when, &dry);
     }
+    if (rc || dry) return rc;
     if (kind == PLANE_HORIZONTAL && has_height && sc.wall.enabled && height < 0) {
         fprintf(stderr, "hookswim: field: --height %g: below the wall z = 0 (%s has wall.enabled = 1)\n", height,
-                scene_path);
+                sc.source);
         return HS_EXIT_INPUT;
     }
-    hs_csv tr = {0};
     hs_swimmer *s = NULL;
     hs_dynamics *d = NULL;
     hs_flow *f = NULL;
     double *x = NULL, *u = NULL;
     unsigned char *mask = NULL;
     char *scene_text = NULL;
-    int rc = hs_cli_read_csv(csv_path, hs_movie_columns, HS_MOVIE_COLUMNS, HS_CSV_FINITE | HS_CSV_INCREASING, &tr);
-    if (rc) goto end;
-    const int NC = HS_MOVIE_COLUMNS;
-    double t_first = tr.v[0], t_last = tr.v[(size_t)NC * (tr.rows - 1)];
-    if (!time_s) T = t_last;
-    if (T < t_first - 1e-9 || T > t_last + 1e-9) {
-        fprintf(stderr, "hookswim: field: --time %s: outside the run's times [%g, %g] tau (%s)\n", time_s, t_first,
-                t_last, csv_path);
-        rc = HS_EXIT_INPUT;
-        goto end;
-    }
-    if (hs_cli_dry_run) goto end;
-    /* the state at T: its row, or interpolated between the two about it */
-    long k = 0;
-    while (k + 1 < tr.rows && tr.v[(size_t)NC * (k + 1)] <= T + 1e-9) k++;
-    hs_movie_sample smp, sa, sb2;
-    hs_movie_sample_from_row(tr.v + (size_t)NC * k, &sa);
-    int interpolated = k + 1 < tr.rows && fabs(sa.t - T) > 1e-9;
-    if (interpolated) {
-        hs_movie_sample_from_row(tr.v + (size_t)NC * (k + 1), &sb2);
-        hs_movie_interpolate(&sa, &sb2, T, &smp);
-    } else {
-        smp = sa;
-    }
     hs_bem_opts bo = hs_bem_opts_default();
     bo.layer = sc.quad;
     bo.wall = sc.wall.enabled;
     hs_rates r;
     hs_hook_pose pose;
-    if (hs_swimmer_create(&sc.swimmer, &s, &err) || hs_dynamics_create(s, &bo, &d, &err) ||
-        hs_flow_of_state(d, &smp.h, smp.x, smp.Q, &f, &r, &err) || hs_dynamics_pose(d, &smp.h, &pose, NULL, &err)) {
+    if (hs_swimmer_create(&sc.swimmer, &s, &err) || hs_dynamics_create(s, &bo, &d, &err)) {
+        rc = hs_cli_fail(&sc, &err);
+        goto end;
+    }
+    if (steady && (rc = steady_state(&sc, d, &smp, when, sizeof when))) goto end;
+    if (hs_flow_of_state(d, &smp.h, smp.x, smp.Q, &f, &r, &err) || hs_dynamics_pose(d, &smp.h, &pose, NULL, &err)) {
         rc = hs_cli_fail(&sc, &err);
         goto end;
     }
@@ -373,12 +443,12 @@ int hs_cmd_field(int argc, char **argv)
     /* the outputs: CSV, the resolved scene, (VTK), the picture */
     snprintf(path, sizeof path, "%s.csv", base);
     if ((rc = write_csv(path, n, x, u, mask))) goto end;
-    char head[1024];
+    char head[5600];
     int hl = snprintf(head, sizeof head,
-                      "; hookswim field: %s plane at t = %.9g tau (%s), %d x %d points over %.6g x %.6g abar\n"
+                      "; hookswim field: %s plane, %d x %d points over %.6g x %.6g abar\n; at %.180s\n"
                       "; centre (%.6g, %.6g, %.6g), axes (%.6g, %.6g, %.6g) and (%.6g, %.6g, %.6g)\n",
-                      PLANES[kind], smp.t, interpolated ? "between two rows" : "a row of trajectory.csv", nx, ny, W, H,
-                      pl.c[0], pl.c[1], pl.c[2], pl.a1[0], pl.a1[1], pl.a1[2], pl.a2[0], pl.a2[1], pl.a2[2]);
+                      PLANES[kind], nx, ny, W, H, when, pl.c[0], pl.c[1], pl.c[2], pl.a1[0], pl.a1[1], pl.a1[2],
+                      pl.a2[0], pl.a2[1], pl.a2[2]);
     char *text = hs_cli_scene_text(&sc);
     if (text && (scene_text = malloc((size_t)hl + strlen(text) + 1))) {
         memcpy(scene_text, head, (size_t)hl);
@@ -401,13 +471,12 @@ int hs_cmd_field(int argc, char **argv)
      * through vtk.h when it is merged (issue 20, item 4). */
 #ifdef HS_HAVE_PLOT
     snprintf(path, sizeof path, "%s.png", base);
-    if ((rc = write_png(path, kind, &pl, W, H, nx, ny, smp.t, u, mask))) goto end;
+    if ((rc = write_png(path, kind, &pl, W, H, nx, ny, steady ? NAN : smp.t, u, mask))) goto end;
 #endif
     fprintf(stderr,
-            "hookswim: %s.csv: %d x %d points on the %s plane at t = %g tau%s, %d masked, largest speed %.4g abar/tau; "
+            "hookswim: %s.csv: %d x %d points on the %s plane at %s, %d masked, largest speed %.4g abar/tau; "
             "evaluated in %.2f s on %d threads (%d nodes)\n",
-            base, nx, ny, PLANES[kind], smp.t, interpolated ? " (interpolated)" : "", masked, vmax, seconds,
-            hs_parallel_threads(), m->n_nodes);
+            base, nx, ny, PLANES[kind], when, masked, vmax, seconds, hs_parallel_threads(), m->n_nodes);
 end:
     free(scene_text);
     free(x);
@@ -416,6 +485,5 @@ end:
     hs_flow_free(f);
     hs_dynamics_free(d);
     hs_swimmer_free(s);
-    free(tr.v);
     return rc;
 }

@@ -38,6 +38,21 @@ static const char usage[] =
     "        simulating: DIR/movie.mp4, or with --frame the still at time T (tau);\n"
     "        --set takes render.* keys only (another physics is another run);\n"
     "        interrupted (SIGINT/SIGTERM) it keeps the frames so far, exit 130/143\n"
+    ;
+static const char usage_more[] = /* (a string literal stays within C's 4095 characters) */
+    "  field DIR [--time T] | --steady [SCENE] [--set K=V]...\n"
+    "        [--plane symmetry|horizontal|across] [--height Z] [--size W,H]\n"
+    "        [--resolution NX,NY] [-o OUT]\n"
+    "        the fluid velocity on a plane around a saved run's swimmer at time T\n"
+    "        (tau; default the last row), or with --steady around the free swimmer's\n"
+    "        steady state (body frame): symmetry (default), the vertical plane through\n"
+    "        the body's axis; horizontal, z = Z (default the height of x^B); across,\n"
+    "        normal to the flagellum's axis through its middle; W x H abar (default\n"
+    "        1.4 times the swimmer's length plus 2, by half that; across 3 x 3),\n"
+    "        NX x NY points (400 x 200; across 240 x 240): OUT.csv (x,y,z,ux,uy,uz,\n"
+    "        speed,mask; abar, abar/tau; mask 0 fluid, 1 inside the swimmer, 2 below\n"
+    "        the wall), OUT.ini (the resolved scene), OUT.png (with PLplot); OUT\n"
+    "        defaults to DIR/field (./field with --steady)\n"
     "  resistance [SCENE] [--set K=V]... [--height H]\n"
     "        6x6 resistance matrix of the scene's cell body about its centre, body axis\n"
     "        along x (JSON); --height H puts a no-slip wall at z = 0, centre at z = H\n"
@@ -103,12 +118,14 @@ int main(int argc, char **argv)
     }
     if (argc < 2) {
         fputs(usage, stderr);
+        fputs(usage_more, stderr);
         fputs(usage_options, stderr);
         return HS_EXIT_INPUT;
     }
     const char *cmd = argv[1];
     if (!strcmp(cmd, "-h") || !strcmp(cmd, "--help") || !strcmp(cmd, "help")) {
         fputs(usage, stdout);
+        fputs(usage_more, stdout);
         fputs(usage_options, stdout);
         return 0;
     }
