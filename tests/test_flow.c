@@ -73,7 +73,7 @@ static int shell(double r, double *x)
 static void free_sphere(void)
 {
     const double c[3] = {0, 0, 0}, U[3] = {0.3, -0.5, 0.8}, Om[3] = {-0.4, 0.7, 0.2}, zero[3] = {0, 0, 0};
-    const double radii[] = {1.05, 1.1, 1.5, 2, 4, 10, 50};
+    const double radii[] = {1.001, 1.01, 1.05, 1.1, 1.5, 2, 4, 10, 50}; /* 1e-3 asked from 1.05 on; nearer: the near-singular rules */
     hs_error err;
     for (int kind = 0; kind < 2; kind++) {
         hs_mesh m = {0};
