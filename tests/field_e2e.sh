@@ -69,6 +69,10 @@ assert len(r)==100 and all(abs(float(x['z']))==0 and float(x['speed'])<1e-12 and
     c=$(check field_free/steady.csv 200) && grep -q "^; at the steady state" field_free/steady.ini &&
     ok "--steady (300 nodes): 20 x 10 rows (masks $c): $(cat field.err)" || bad "--steady: $(cat field.err)"
 
+"$exe" field field_wall --box --resolution 6,5,4 -o field_wall/box 2>field.err &&
+    c=$(check field_wall/box.csv 120) && [ ! -e field_wall/box.png ] &&
+    ok "--box 6,5,4 above the wall: 120 rows (masks $c), no picture" || bad "--box: $(cat field.err)"
+
 # bad input: exit 2, the option named, nothing written
 bad_input() { # name text args...
     local name=$1 text=$2
@@ -90,6 +94,8 @@ bad_input "height on the symmetry plane" "--height sets the horizontal plane's h
 r=$("$exe" field field_wall --plane horizontal --height -1 -o field_wall/bad 2>&1)
 [ $? -eq 2 ] && grep -qF "below the wall" <<<"$r" && [ ! -e field_wall/bad.csv ] &&
     ok "height below the wall: exit 2 ($r)" || bad "height below the wall: '$r'"
+bad_input "a box with two numbers" "--box takes --size W,D,H" --box --size 3,3
+bad_input "--box and --plane" "--box or --plane, not both" --box --plane across
 bad_input "--time with --steady" "--steady has no time" --steady --time 1
 bad_input "--set with a run" "--set goes with --steady" --set hook.length=1
 r=$("$exe" field --steady --set wall.enabled=1 -o field_free/bad 2>&1)

@@ -9,7 +9,8 @@
  *   symmetry    the vertical plane through the body's axis (e^B and the lab's z): the side
  *               view, the wall (when there is one) along its bottom;
  *   horizontal  the plane z = Z (--height, default the height of x^B);
- *   across      the plane through the flagellum's middle normal to its axis e^T.
+ *   across      the plane through the flagellum's middle normal to its axis e^T;
+ * or (--box) a box of NX x NY x NZ points along the swimmer, across it and up (CSV only).
  * The grid's first axis runs along the swimmer (e^B's horizontal part; for across, the
  * horizontal normal to e^T), the second up the plane, centred on the swimmer.  Outputs,
  * each whole or not at all (fileio.h, plot.h): OUT.csv (x, y, z, ux, uy, uz, speed, mask:
@@ -37,8 +38,8 @@
 #include <sys/stat.h>
 #include <time.h>
 
-enum { PLANE_SYMMETRY, PLANE_HORIZONTAL, PLANE_ACROSS };
-static const char *const PLANES[] = {"symmetry", "horizontal", "across"};
+enum { PLANE_SYMMETRY, PLANE_HORIZONTAL, PLANE_ACROSS, BOX };
+static const char *const PLANES[] = {"symmetry", "horizontal", "across", "box"};
 enum { MAX_SIDE = 4096, MAX_POINTS = 4 * 1024 * 1024 };
 
 static double wall_now(void)
@@ -48,20 +49,25 @@ static double wall_now(void)
     return t.tv_sec + 1e-9 * t.tv_nsec;
 }
 
-/* "A,B" as two positive finite numbers. */
-static int parse_pair(const char *v, double *a, double *b)
+/* "A,B" or "A,B,C": how many positive finite numbers (2 or 3), or -1. */
+static int parse_list(const char *v, double out[3])
 {
-    char *end;
-    *a = strtod(v, &end);
-    if (end == v || *end != ',') return -1;
-    const char *w = end + 1;
-    *b = strtod(w, &end);
-    return end == w || *end || !isfinite(*a) || !isfinite(*b) || !(*a > 0) || !(*b > 0) ? -1 : 0;
+    int n = 0;
+    for (const char *p = v;; p++) {
+        char *end;
+        out[n] = strtod(p, &end);
+        if (end == p || !isfinite(out[n]) || !(out[n] > 0)) return -1;
+        n++;
+        if (!*end) return n >= 2 ? n : -1;
+        if (*end != ',' || n == 3) return -1;
+        p = end;
+    }
 }
 
-/* The plane: origin c (the window's centre), axes a1, a2 (unit, orthogonal), lab frame. */
+/* The plane: origin c (the window's centre), axes a1, a2 (unit, orthogonal), lab frame;
+ * a box's third axis a3. */
 typedef struct plane {
-    double c[3], a1[3], a2[3];
+    double c[3], a1[3], a2[3], a3[3];
 } plane;
 
 /* A unit horizontal vector along v (v's part normal to z), or fallback when v is vertical. */
@@ -101,7 +107,12 @@ static void make_plane(int kind, const hs_movie_sample *smp, const hs_mesh *m, c
         return;
     }
     horizontal_along(eB, ex, pl->a1);
-    if (kind == PLANE_SYMMETRY) {
+    if (kind == BOX) { /* along the swimmer, across it (horizontal), up */
+        hs_v3_cross(pl->a3, ez, pl->a1);
+        hs_v3_copy(pl->a2, pl->a3);
+        hs_v3_copy(pl->a3, ez);
+        hs_v3_copy(pl->c, mid);
+    } else if (kind == PLANE_SYMMETRY) {
         double n[3], d[3];
         hs_v3_cross(n, pl->a1, ez);
         hs_v3_copy(pl->a2, ez);
@@ -194,7 +205,8 @@ static int write_png(const char *path, int kind, const plane *pl, double W, doub
 
 static const char usage_field[] =
     "usage: hookswim field DIR [--time T] | --steady [SCENE] [--set K=V]... [--plane symmetry|horizontal|across]\n"
-    "                      [--height Z] [--size W,H] [--resolution NX,NY] [-o OUT]";
+    "                      [--height Z] [--size W,H] [--resolution NX,NY] [-o OUT]\n"
+    "       hookswim field ... --box [--size W,D,H] [--resolution NX,NY,NZ] [-o OUT]";
 
 /* The state of the run in dir at time_s (NULL: its last row) into *smp, its scene into
  * *sc, what it is into when.  *dry: checked for --dry-run, nothing more to do. */
@@ -276,8 +288,9 @@ static int steady_state(const hs_scene *sc, hs_dynamics *d, hs_movie_sample *smp
 int hs_cmd_field(int argc, char **argv)
 {
     const char *dir = NULL, *time_s = NULL, *out = NULL, *sets[HS_MAX_SETS];
-    int kind = PLANE_SYMMETRY, has_height = 0, has_size = 0, nx = 0, ny = 0, steady = 0, n_sets = 0;
-    double height = 0, W = 0, H = 0;
+    int kind = PLANE_SYMMETRY, has_height = 0, n_size = 0, n_res = 0, nx = 0, ny = 0, nz = 1, steady = 0, n_sets = 0;
+    int box = 0, has_plane = 0;
+    double height = 0, W = 0, H = 0, D = 0, size[3], res[3];
     for (int i = 2; i < argc; i++) {
         const char *a = argv[i], *eq = strchr(a, '='), *v;
         size_t name_len = a[0] == '-' && eq ? (size_t)(eq - a) : strlen(a);
@@ -285,8 +298,8 @@ int hs_cmd_field(int argc, char **argv)
         int opt = -1;
         for (int k = 0; k < 7; k++)
             if (strlen(OPTS[k]) == name_len && !strncmp(a, OPTS[k], name_len)) opt = k;
-        if (!strcmp(a, "--steady")) {
-            steady = 1;
+        if (!strcmp(a, "--steady") || !strcmp(a, "--box")) {
+            *(a[2] == 's' ? &steady : &box) = 1;
             continue;
         }
         if (opt < 0) {
@@ -298,7 +311,6 @@ int hs_cmd_field(int argc, char **argv)
         v = eq && opt != 6 ? eq + 1 : i + 1 < argc ? argv[++i] : NULL;
         if (!v || !*v) return hs_cli_bad("field: this option needs a value:", OPTS[opt]);
         char *end;
-        double x, y;
         switch (opt) {
         case 0:
             time_s = v;
@@ -308,6 +320,7 @@ int hs_cmd_field(int argc, char **argv)
             for (int k = 0; k < 3; k++)
                 if (!strcmp(v, PLANES[k])) kind = k;
             if (kind < 0) return hs_cli_bad("field: --plane: expected symmetry, horizontal or across, got", v);
+            has_plane = 1;
             break;
         case 2:
             height = strtod(v, &end);
@@ -316,20 +329,24 @@ int hs_cmd_field(int argc, char **argv)
             has_height = 1;
             break;
         case 3:
-            if (parse_pair(v, &W, &H) || W > 1e6 || H > 1e6)
-                return hs_cli_bad("field: --size: expected W,H, the plane's width and height in abar (positive), got", v);
-            has_size = 1;
+            n_size = parse_list(v, size);
+            if (n_size < 0 || fmax(size[0], fmax(size[1], n_size > 2 ? size[2] : 0)) > 1e6)
+                return hs_cli_bad("field: --size: expected W,H (a plane) or W,D,H (--box), lengths in abar (positive), got",
+                                  v);
             break;
         case 4:
-            if (parse_pair(v, &x, &y) || x != floor(x) || y != floor(y) || x < 2 || y < 2 || x > MAX_SIDE ||
-                y > MAX_SIDE || x * y > MAX_POINTS) {
-                char what[160];
-                snprintf(what, sizeof what, "field: --resolution: expected NX,NY, whole numbers of points from 2 to %d "
-                                            "(at most %d in all), got", MAX_SIDE, MAX_POINTS);
+            n_res = parse_list(v, res);
+            double total = 1;
+            for (int k = 0; k < n_res; k++) {
+                if (res[k] != floor(res[k]) || res[k] < 2 || res[k] > MAX_SIDE) n_res = -1;
+                total *= n_res > 0 ? res[k] : 1;
+            }
+            if (n_res < 0 || total > MAX_POINTS) {
+                char what[200];
+                snprintf(what, sizeof what, "field: --resolution: expected NX,NY (a plane) or NX,NY,NZ (--box), whole "
+                                            "numbers of points from 2 to %d (at most %d in all), got", MAX_SIDE, MAX_POINTS);
                 return hs_cli_bad(what, v);
             }
-            nx = (int)x;
-            ny = (int)y;
             break;
         case 5:
             out = v;
@@ -340,6 +357,23 @@ int hs_cmd_field(int argc, char **argv)
         }
     }
     if (!dir && !steady) return hs_cli_bad(usage_field, NULL);
+    if (box && has_plane) return hs_cli_bad("field: --box or --plane, not both; the plane asked is", PLANES[kind]);
+    if (box) kind = BOX;
+    const int dims = box ? 3 : 2;
+    if ((n_size && n_size != dims) || (n_res && n_res != dims))
+        return hs_cli_bad(box ? "field: --box takes --size W,D,H and --resolution NX,NY,NZ (three numbers each)"
+                              : "field: a plane takes --size W,H and --resolution NX,NY (two numbers each; W,D,H with --box)",
+                          NULL);
+    if (n_size) {
+        W = size[0];
+        H = size[1];
+        D = box ? size[2] : 0;
+    }
+    if (n_res) {
+        nx = (int)res[0];
+        ny = (int)res[1];
+        nz = box ? (int)res[2] : 1;
+    }
     if (has_height && kind != PLANE_HORIZONTAL)
         return hs_cli_bad("field: --height sets the horizontal plane's height (--plane horizontal); the plane is",
                           PLANES[kind]);
@@ -403,17 +437,20 @@ int hs_cmd_field(int argc, char **argv)
     plane pl;
     if (!has_height) height = smp.x[2];
     make_plane(kind, &smp, m, &pose, height, &pl);
-    if (!has_size) {
+    if (!n_size) {
         double L = extent(m, pl.a1);
         W = kind == PLANE_ACROSS ? 3.0 : 1.4 * L + 2;
         H = kind == PLANE_ACROSS ? 3.0 : 0.5 * W;
-        if (kind == PLANE_SYMMETRY && sc.wall.enabled && pl.c[2] < H / 2) pl.c[2] = H / 2; /* from the wall up */
+        D = 0.5 * W;
+        double up = kind == BOX ? D : H; /* the side view and the box: from the wall up */
+        if ((kind == PLANE_SYMMETRY || kind == BOX) && sc.wall.enabled && pl.c[2] < up / 2) pl.c[2] = up / 2;
     }
     if (!nx) {
-        nx = kind == PLANE_ACROSS ? 240 : 400;
-        ny = kind == PLANE_ACROSS ? 240 : 200;
+        nx = kind == PLANE_ACROSS ? 240 : kind == BOX ? 100 : 400;
+        ny = kind == PLANE_ACROSS ? 240 : kind == BOX ? 50 : 200;
+        nz = kind == BOX ? 50 : 1;
     }
-    const int n = nx * ny;
+    const int n = nx * ny * nz;
     x = malloc(sizeof(double) * 3 * (size_t)n);
     u = malloc(sizeof(double) * 3 * (size_t)n);
     mask = malloc((size_t)n);
@@ -422,13 +459,15 @@ int hs_cmd_field(int argc, char **argv)
         rc = HS_EXIT_COMPUTE;
         goto end;
     }
-    for (int j = 0; j < ny; j++)
-        for (int i = 0; i < nx; i++) {
-            double *p = x + 3 * ((size_t)nx * j + i);
-            hs_v3_copy(p, pl.c);
-            hs_v3_axpy(p, W * ((double)i / (nx - 1) - 0.5), pl.a1);
-            hs_v3_axpy(p, H * ((double)j / (ny - 1) - 0.5), pl.a2);
-        }
+    for (int k = 0; k < nz; k++)
+        for (int j = 0; j < ny; j++)
+            for (int i = 0; i < nx; i++) {
+                double *p = x + 3 * ((size_t)nx * ny * k + (size_t)nx * j + i);
+                hs_v3_copy(p, pl.c);
+                hs_v3_axpy(p, W * ((double)i / (nx - 1) - 0.5), pl.a1);
+                hs_v3_axpy(p, H * ((double)j / (ny - 1) - 0.5), pl.a2);
+                if (nz > 1) hs_v3_axpy(p, D * ((double)k / (nz - 1) - 0.5), pl.a3);
+            }
     double t0 = wall_now();
     if (hs_flow_eval(f, n, x, u, mask, &err)) {
         rc = hs_cli_fail(&sc, &err);
@@ -443,12 +482,14 @@ int hs_cmd_field(int argc, char **argv)
     /* the outputs: CSV, the resolved scene, (VTK), the picture */
     snprintf(path, sizeof path, "%s.csv", base);
     if ((rc = write_csv(path, n, x, u, mask))) goto end;
-    char head[5600];
+    char head[5600], dims_s[96];
+    if (kind == BOX) snprintf(dims_s, sizeof dims_s, "%d x %d x %d points over %.6g x %.6g x %.6g abar", nx, ny, nz, W, H, D);
+    else snprintf(dims_s, sizeof dims_s, "%d x %d points over %.6g x %.6g abar", nx, ny, W, H);
     int hl = snprintf(head, sizeof head,
-                      "; hookswim field: %s plane, %d x %d points over %.6g x %.6g abar\n; at %.180s\n"
-                      "; centre (%.6g, %.6g, %.6g), axes (%.6g, %.6g, %.6g) and (%.6g, %.6g, %.6g)\n",
-                      PLANES[kind], nx, ny, W, H, when, pl.c[0], pl.c[1], pl.c[2], pl.a1[0], pl.a1[1], pl.a1[2],
-                      pl.a2[0], pl.a2[1], pl.a2[2]);
+                      "; hookswim field: %s%s, %s\n; at %.180s\n"
+                      "; centre (%.6g, %.6g, %.6g), axes (%.6g, %.6g, %.6g) and (%.6g, %.6g, %.6g)%s\n",
+                      PLANES[kind], kind == BOX ? "" : " plane", dims_s, when, pl.c[0], pl.c[1], pl.c[2], pl.a1[0],
+                      pl.a1[1], pl.a1[2], pl.a2[0], pl.a2[1], pl.a2[2], kind == BOX ? " and up" : "");
     char *text = hs_cli_scene_text(&sc);
     if (text && (scene_text = malloc((size_t)hl + strlen(text) + 1))) {
         memcpy(scene_text, head, (size_t)hl);
@@ -466,17 +507,19 @@ int hs_cmd_field(int argc, char **argv)
         rc = HS_EXIT_COMPUTE;
         goto end;
     }
-    /* VTK: OUT.vti (image data: origin pl.c - W/2 a1 - H/2 a2, spacing W/(nx-1), H/(ny-1),
-     * direction a1, a2, a1 x a2; the point arrays u, speed and mask) is to be written here,
-     * through vtk.h when it is merged (issue 20, item 4). */
+    /* VTK: OUT.vti (image data: origin pl.c - W/2 a1 - H/2 a2 (- D/2 a3 for the box),
+     * spacing W/(nx-1), H/(ny-1) (, D/(nz-1)), direction a1, a2, a1 x a2 (= a3 for the box),
+     * extent nx x ny x nz with x fastest as in the CSV; the point arrays u, speed and mask)
+     * is to be written here, through vtk.h when it is merged (issue 20, item 4). */
 #ifdef HS_HAVE_PLOT
     snprintf(path, sizeof path, "%s.png", base);
-    if ((rc = write_png(path, kind, &pl, W, H, nx, ny, steady ? NAN : smp.t, u, mask))) goto end;
+    if (kind != BOX && (rc = write_png(path, kind, &pl, W, H, nx, ny, steady ? NAN : smp.t, u, mask))) goto end;
 #endif
     fprintf(stderr,
-            "hookswim: %s.csv: %d x %d points on the %s plane at %s, %d masked, largest speed %.4g abar/tau; "
+            "hookswim: %s.csv: %s %s %s at %s, %d masked, largest speed %.4g abar/tau; "
             "evaluated in %.2f s on %d threads (%d nodes)\n",
-            base, nx, ny, PLANES[kind], when, masked, vmax, seconds, hs_parallel_threads(), m->n_nodes);
+            base, dims_s, kind == BOX ? "in the" : "on the", kind == BOX ? "box" : PLANES[kind], when, masked, vmax,
+            seconds, hs_parallel_threads(), m->n_nodes);
 end:
     free(scene_text);
     free(x);
