@@ -60,7 +60,8 @@ typedef struct hs_flow hs_flow;
 /* The flow of tractions q (3 per node of m) on mesh m, with a wall at z = 0 when wall
  * is nonzero (then every node must be above it: HS_EWALL otherwise); lo: the element
  * quadrature (NULL: hs_layer_opts_default(), the BEM's).  Copies what it needs of m and
- * q; freed with hs_flow_free.  u comes in the units of q / (8 pi mu) times a length. */
+ * q; freed with hs_flow_free.  u is in the units of the BEM's velocities for tractions q
+ * (bem.h: force per area over 8 pi mu, times a length). */
 hs_status hs_flow_create(const hs_mesh *m, const double *q, int wall, const hs_layer_opts *lo,
                          hs_flow **out, hs_error *err);
 void hs_flow_free(hs_flow *f);
