@@ -49,11 +49,12 @@ add_library(hookswim_core STATIC
   src/core/dynamics.c
   src/core/steady.c
   src/core/stepper.c
-  src/core/outcome.c)
+  src/core/outcome.c
+  src/core/flow.c)
 target_include_directories(hookswim_core PUBLIC include)
 # the quadrature's kernel loops vectorise only when sqrt need not set errno (results
 # are the same: sqrt is correctly rounded either way)
-set_source_files_properties(src/core/layer.c PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+set_source_files_properties(src/core/layer.c src/core/flow.c PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 target_link_libraries(hookswim_core PUBLIC PkgConfig::LAPACKE PkgConfig::OPENBLAS Threads::Threads
                       ${CMAKE_DL_LIBS} m)
 
@@ -140,7 +141,7 @@ if(HS_RENDER)
   # encoding).  Joins the core to the renderer and media; the core does not know it.
   add_library(hookswim_movie STATIC src/movie/movie.c)
   target_link_libraries(hookswim_movie PUBLIC hookswim_render hookswim_media hookswim_core)
-  target_sources(hookswim PRIVATE src/cli/cmd_render.c src/cli/cmd_imgdiff.c)
+  target_sources(hookswim PRIVATE src/cli/cmd_render.c src/cli/cmd_imgdiff.c src/cli/cmd_field.c)
   target_link_libraries(hookswim PRIVATE hookswim_movie)
   target_compile_definitions(hookswim PRIVATE HS_HAVE_RENDER)
 endif()
@@ -150,7 +151,7 @@ option(HS_PLOT "Build the plots (PLplot, libplplot-dev plplot-driver-cairo)" ON)
 if(HS_PLOT)
   pkg_check_modules(PLPLOT IMPORTED_TARGET plplot)
   if(PLPLOT_FOUND)
-    add_library(hookswim_plot STATIC src/plot/plot.c src/plot/plot_cells.c)
+    add_library(hookswim_plot STATIC src/plot/plot.c src/plot/plot_cells.c src/plot/plot_map.c)
     target_link_libraries(hookswim_plot PUBLIC hookswim_core PkgConfig::PLPLOT m)
     # the paper's figures: drive the core (sweeps, studies) and plot
     add_library(hookswim_figure STATIC src/figure/figure.c src/figure/fig_study.c src/figure/fig_steady.c

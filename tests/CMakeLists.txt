@@ -37,6 +37,7 @@ endif()
 add_test(NAME export_vtk COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/export_vtk.sh $<TARGET_FILE:hookswim>
          "${HS_VTK_PYTHON}" ${CMAKE_CURRENT_SOURCE_DIR})
 set_tests_properties(export_vtk PROPERTIES LABELS e2e SKIP_RETURN_CODE 77 TIMEOUT 300)
+hs_test(test_flow physics hookswim_core)
 
 add_test(NAME cli_errors COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_errors.sh $<TARGET_FILE:hookswim>
          ${CMAKE_CURRENT_SOURCE_DIR}/data)
@@ -70,6 +71,9 @@ if(HS_RENDER)
   # run with render.movie, render DIR, --frame, bad input, SIGINT (ffprobe counts frames)
   add_test(NAME render_e2e COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/render_e2e.sh $<TARGET_FILE:hookswim>)
   set_tests_properties(render_e2e PROPERTIES LABELS "e2e;render" SKIP_RETURN_CODE 77 TIMEOUT 300)
+  # hookswim field (it reads runs through the movie layer): planes, masks, bad input
+  add_test(NAME field_e2e COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/field_e2e.sh $<TARGET_FILE:hookswim>)
+  set_tests_properties(field_e2e PROPERTIES LABELS e2e TIMEOUT 300)
   # runaway counts refused, a signal stops a long feed, render.* keys only, PNG bombs,
   # imgdiff's failures (issue 17); every command under a timeout
   add_test(NAME media_limits COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/media_limits.sh $<TARGET_FILE:hookswim>)
@@ -111,6 +115,7 @@ if(TARGET hookswim_plot)
   target_link_libraries(test_plot PRIVATE hookswim_plot hookswim_media)
   add_test(NAME test_plot COMMAND test_plot ${CMAKE_CURRENT_SOURCE_DIR}/regress)
   set_tests_properties(test_plot PROPERTIES LABELS "plot;regress")
+  hs_test(test_plot_map plot hookswim_plot hookswim_media)
   add_test(NAME figure_quick COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/figure_quick.sh $<TARGET_FILE:hookswim>)
   set_tests_properties(figure_quick PROPERTIES LABELS "plot;e2e" TIMEOUT 600)
 endif()

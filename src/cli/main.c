@@ -48,6 +48,21 @@ static const char usage[] =
     ;
 /* (in parts: ISO C asks compilers for string literals of up to 4095 characters only) */
 static const char usage_more[] =
+    "  field DIR [--time T] | --steady [SCENE] [--set K=V]...\n"
+    "        [--plane symmetry|horizontal|across] [--height Z] [--size W,H]\n"
+    "        [--resolution NX,NY] [-o OUT]\n"
+    "        the fluid velocity on a plane around a saved run's swimmer at time T\n"
+    "        (tau; default the last row), or with --steady around the free swimmer's\n"
+    "        steady state (body frame): symmetry (default), the vertical plane through\n"
+    "        the body's axis; horizontal, z = Z (default the height of x^B); across,\n"
+    "        normal to the flagellum's axis through its middle; W x H abar (default\n"
+    "        1.4 times the swimmer's length plus 2, by half that; across 3 x 3),\n"
+    "        NX x NY points (400 x 200; across 240 x 240): OUT.csv (x,y,z,ux,uy,uz,\n"
+    "        speed,mask; abar, abar/tau; mask 0 fluid, 1 inside the swimmer, 2 below\n"
+    "        the wall), OUT.ini (the resolved scene), OUT.png (with PLplot); OUT\n"
+    "        defaults to DIR/field (./field with --steady); --box: a box of points\n"
+    "        instead, --size W,D,H along the swimmer, across and up (default W by W/2\n"
+    "        by W/2), --resolution NX,NY,NZ (100,50,50), OUT.csv and OUT.ini only\n"
     "  resistance [SCENE] [--set K=V]... [--height H]\n"
     "        6x6 resistance matrix of the scene's cell body about its centre, body axis\n"
     "        along x (JSON); --height H puts a no-slip wall at z = 0, centre at z = H\n"
@@ -152,7 +167,9 @@ int main(int argc, char **argv)
 #ifdef HS_HAVE_RENDER
     if (!strcmp(cmd, "render")) return hs_cmd_render(argc, argv);
     if (!strcmp(cmd, "imgdiff")) return hs_cmd_imgdiff(argc, argv);
+    if (!strcmp(cmd, "field")) return hs_cmd_field(argc, argv);
 #else
+    if (!strcmp(cmd, "field")) return hs_cli_bad("field: built without the movie layer (-DHS_RENDER=OFF)", NULL);
     if (!strcmp(cmd, "imgdiff")) return hs_cli_bad("imgdiff: built without the media layer (-DHS_RENDER=OFF)", NULL);
     if (!strcmp(cmd, "render")) return hs_cli_bad("render: built without the renderer (-DHS_RENDER=OFF)", NULL);
 #endif
