@@ -45,6 +45,11 @@ assert d[:8]==b'\x89PNG\r\n\x1a\n'
 w,h=struct.unpack('>II',d[16:24]); assert w==1200 and 300<h<1200, (w,h)" &&
         ok "field.png: a PNG 1200 wide" || bad "field.png missing or not a PNG"
 fi
+# OUT.vti: the same points as VTK image data, the plane's axes as its Direction, the arrays named
+head -c 400 field_free/field.vti | grep -q '<ImageData WholeExtent="0 39 0 19 0 0" Origin=' &&
+    head -c 400 field_free/field.vti | grep -q 'Direction="' &&
+    grep -a -c 'Name="velocity" NumberOfComponents="3"\|Name="speed"\|Name="mask"' field_free/field.vti | grep -q '^3$' &&
+    ok "field.vti: image data 40 x 20 with its Direction, velocity, speed, mask" || bad "field.vti: $(head -c 300 field_free/field.vti)"
 "$exe" --dry-run steady field_free/field.ini >/dev/null 2>&1 && grep -q '^; hookswim field: symmetry plane' field_free/field.ini &&
     ok "field.ini: the resolved scene (it loads), the field's parameters first" || bad "field.ini does not load as a scene"
 for plane in horizontal across; do

@@ -9,6 +9,7 @@
 #include "test_util.h"
 
 #include <stdint.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -171,13 +172,26 @@ static void test_image(void)
     const hs_vtk_array a[2] = {{"velocity", 3, v, HS_VTK_FLOAT32}, {"speed", 1, s, HS_VTK_FLOAT64}};
     const double origin[3] = {-1, 0.25, 2}, spacing[3] = {0.5, 0.1, 1};
     hs_error err;
-    hs_status st = hs_vtk_write_image("test_vtk.vti", 2, 3, 1, origin, spacing, a, 2, &err);
+    hs_status st = hs_vtk_write_image("test_vtk.vti", 2, 3, 1, origin, spacing, NULL, a, 2, &err);
     hs_test(st == HS_OK, "image written (%s)", st ? err.msg : "ok");
     parsed f;
     hs_test(parse("test_vtk.vti", &f), "vti: XML header and raw appended data");
     hs_test(strstr(f.text, "<ImageData WholeExtent=\"0 1 0 2 0 0\" Origin=\"-1 0.25 2\" Spacing=\"0.5 "
-                           "0.10000000000000001 1\">\n<Piece Extent=\"0 1 0 2 0 0\">") != NULL,
-            "vti: extent 0 1 0 2 0 0, origin and spacing to 17 digits");
+                           "0.10000000000000001 1\" Direction=\"1 0 0 0 1 0 0 0 1\">\n<Piece Extent=\"0 1 0 2 0 0\">") != NULL,
+            "vti: extent 0 1 0 2 0 0, origin and spacing to 17 digits, the axes x, y, z");
+    {   /* a tilted plane: the axes' matrix as VTK's Direction (columns e0, e1, e2), and
+         * axes that are not orthonormal refused */
+        const double c = cos(0.3), sn = sin(0.3), ax[9] = {c, 0, sn, 0, 1, 0, -sn, 0, c}, skew[9] = {1, 0, 0, 1, 1, 0, 0, 0, 1};
+        hs_status s2 = hs_vtk_write_image("test_vtk_tilt.vti", 2, 3, 1, origin, spacing, ax, a, 2, &err);
+        parsed g;
+        char want[256];
+        snprintf(want, sizeof want, "Direction=\"%.17g 0 %.17g 0 1 0 %.17g 0 %.17g\"", c, -sn, sn, c);
+        int ok = s2 == HS_OK && parse("test_vtk_tilt.vti", &g);
+        hs_test(ok && strstr(g.text, want) != NULL, "vti: a tilted plane's axes as its Direction (%s)", want);
+        if (ok) free(g.text);
+        s2 = hs_vtk_write_image("test_vtk_bad.vti", 2, 3, 1, origin, spacing, skew, a, 2, &err);
+        hs_test(s2 == HS_EINPUT, "vti: skew axes refused: %s", err.msg);
+    }
     float v32[18];
     for (int i = 0; i < 18; i++) v32[i] = (float)v[i];
     hs_test(block_is(&f, offset_of(&f, "<DataArray type=\"Float32\" Name=\"velocity\"", 3), v32, sizeof v32),
@@ -186,7 +200,7 @@ static void test_image(void)
             "vti: speed Float64 at 6 points");
     free(f.text);
     const double zero[3] = {0.5, 0, 1};
-    st = hs_vtk_write_image("test_vtk_bad.vti", 2, 3, 1, origin, zero, a, 2, &err);
+    st = hs_vtk_write_image("test_vtk_bad.vti", 2, 3, 1, origin, zero, NULL, a, 2, &err);
     hs_test(st == HS_EINPUT && access("test_vtk_bad.vti", F_OK) != 0, "a zero spacing refused: %s", err.msg);
 }
 

@@ -58,10 +58,14 @@ typedef struct hs_vtk_polydata {
 hs_status hs_vtk_write_polydata(const char *path, const hs_vtk_polydata *p, hs_error *err);
 
 /* Writes an nx x ny x nz grid of points (each >= 1; a plane has nz = 1) at
- * origin + (i, j, k) spacing, i fastest, with n point-data arrays of nx ny nz points
- * each, to path (.vti).  Errors as hs_vtk_write_polydata's; a spacing must be > 0. */
+ * origin + i s0 e0 + j s1 e1 + k s2 e2, i fastest, with n point-data arrays of nx ny nz
+ * points each, to path (.vti).  e0, e1, e2 are the axes of `axes` (rows of 9 numbers,
+ * orthonormal; written as VTK's Direction, the matrix whose columns they are), or x, y, z
+ * when axes is NULL: a plane at any angle (a swimmer's symmetry plane) stays image data.
+ * Errors as hs_vtk_write_polydata's; a spacing must be > 0, the axes orthonormal to 1e-9. */
 hs_status hs_vtk_write_image(const char *path, int nx, int ny, int nz, const double origin[3],
-                             const double spacing[3], const hs_vtk_array *arrays, int n, hs_error *err);
+                             const double spacing[3], const double axes[9], const hs_vtk_array *arrays, int n,
+                             hs_error *err);
 
 /* One data set of a collection: the file (relative to the .pvd's folder, as ParaView
  * resolves it), its time and its part (data sets of one time with different parts are

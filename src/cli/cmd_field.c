@@ -26,6 +26,7 @@
 #include "hookswim/parallel.h"
 #include "hookswim/steady.h"
 #include "hookswim/vec3.h"
+#include "hookswim/vtk.h"
 #ifdef HS_HAVE_PLOT
 #include "hookswim/plot_map.h"
 #endif
@@ -507,10 +508,31 @@ int hs_cmd_field(int argc, char **argv)
         rc = HS_EXIT_COMPUTE;
         goto end;
     }
-    /* VTK: OUT.vti (image data: origin pl.c - W/2 a1 - H/2 a2 (- D/2 a3 for the box),
-     * spacing W/(nx-1), H/(ny-1) (, D/(nz-1)), direction a1, a2, a1 x a2 (= a3 for the box),
-     * extent nx x ny x nz with x fastest as in the CSV; the point arrays u, speed and mask)
-     * is to be written here, through vtk.h when it is merged (issue 20, item 4). */
+    /* OUT.vti: the same points as VTK image data (vtk.h) for ParaView: origin at the grid's
+     * first point, spacing along a1, a2 (and a3 for the box), those axes as its Direction */
+    {
+        double e[9], org[3], sp[3] = {W / (nx - 1), H / (ny - 1), nz > 1 ? D / (nz - 1) : 1}, a3[3];
+        if (kind == BOX) hs_v3_copy(a3, pl.a3);
+        else hs_v3_cross(a3, pl.a1, pl.a2);
+        for (int a = 0; a < 3; a++) {
+            e[a] = pl.a1[a], e[3 + a] = pl.a2[a], e[6 + a] = a3[a];
+            org[a] = pl.c[a] - 0.5 * W * pl.a1[a] - 0.5 * H * pl.a2[a] - (nz > 1 ? 0.5 * D * a3[a] : 0);
+        }
+        double *speed = malloc(sizeof(double) * (size_t)n), *mk = malloc(sizeof(double) * (size_t)n);
+        hs_status vst = speed && mk ? HS_OK : hs_error_set(&err, HS_ENOMEM, "field: out of memory for %d points", n);
+        for (int i = 0; !vst && i < n; i++) speed[i] = hs_v3_norm(u + 3 * i), mk[i] = mask[i];
+        const hs_vtk_array va[3] = {{"velocity", 3, u, HS_VTK_FLOAT64}, {"speed", 1, speed, HS_VTK_FLOAT64},
+                                    {"mask", 1, mk, HS_VTK_INT32}};
+        snprintf(path, sizeof path, "%s.vti", base);
+        if (!vst) vst = hs_vtk_write_image(path, nx, ny, nz, org, sp, e, va, 3, &err);
+        free(speed);
+        free(mk);
+        if (vst) {
+            fprintf(stderr, "hookswim: %s\n", err.msg);
+            rc = HS_EXIT_COMPUTE;
+            goto end;
+        }
+    }
 #ifdef HS_HAVE_PLOT
     snprintf(path, sizeof path, "%s.png", base);
     if (kind != BOX && (rc = write_png(path, kind, &pl, W, H, nx, ny, steady ? NAN : smp.t, u, mask))) goto end;

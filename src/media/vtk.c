@@ -231,8 +231,18 @@ hs_status hs_vtk_write_polydata(const char *path, const hs_vtk_polydata *p, hs_e
 }
 
 hs_status hs_vtk_write_image(const char *path, int nx, int ny, int nz, const double origin[3],
-                             const double spacing[3], const hs_vtk_array *a, int n, hs_error *err)
+                             const double spacing[3], const double axes[9], const hs_vtk_array *a, int n,
+                             hs_error *err)
 {
+    static const double id[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    const double *e = axes ? axes : id;
+    for (int r = 0; r < 3; r++)
+        for (int c = 0; c < 3; c++) {
+            double dot = e[3 * r] * e[3 * c] + e[3 * r + 1] * e[3 * c + 1] + e[3 * r + 2] * e[3 * c + 2];
+            if (!(fabs(dot - (r == c)) <= 1e-9))
+                return hs_error_set(err, HS_EINPUT, "%s: the grid's axes are not orthonormal (e%d . e%d = %g)", path,
+                                    r, c, dot);
+        }
     if (nx < 1 || ny < 1 || nz < 1)
         return hs_error_set(err, HS_EINPUT, "%s: grid %d x %d x %d: expected at least 1 point each way", path, nx,
                             ny, nz);
@@ -247,8 +257,9 @@ hs_status hs_vtk_write_image(const char *path, int nx, int ny, int nz, const dou
     header(&f, "ImageData");
     char ext[96];
     snprintf(ext, sizeof ext, "0 %d 0 %d 0 %d", nx - 1, ny - 1, nz - 1);
-    putf(&f.xml, "<ImageData WholeExtent=\"%s\" Origin=\"%.17g %.17g %.17g\" Spacing=\"%.17g %.17g %.17g\">\n",
-         ext, origin[0], origin[1], origin[2], spacing[0], spacing[1], spacing[2]);
+    putf(&f.xml, "<ImageData WholeExtent=\"%s\" Origin=\"%.17g %.17g %.17g\" Spacing=\"%.17g %.17g %.17g\" "
+         "Direction=\"%.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\">\n", ext, origin[0], origin[1], origin[2],
+         spacing[0], spacing[1], spacing[2], e[0], e[3], e[6], e[1], e[4], e[7], e[2], e[5], e[8]);
     putf(&f.xml, "<Piece Extent=\"%s\">\n", ext);
     if ((st = arrays(&f, "PointData", a, n, (size_t)nx * (size_t)ny * (size_t)nz, err))) {
         free(f.xml.p);
