@@ -76,7 +76,8 @@ check(all([float(d.get("timestep")) for d in by_part[p]] == times for p in parts
 
 sides, rings = 12, 17
 reader = vtk.vtkXMLPolyDataReader()
-worst_body = worst_rigid = worst_flag = 0.0
+worst_body = worst_rigid = worst_flag = worst_force = worst_torque = 0.0
+FORCE_TOL = 0.02  # 5 times the largest measured (4e-3 at 300 nodes)
 for k, (d, i) in enumerate(zip(by_part[0], want)):
     reader.SetFileName(os.path.join(out, d.get("file")))
     reader.Update()
@@ -93,7 +94,7 @@ for k, (d, i) in enumerate(zip(by_part[0], want)):
         pd.GetCellData().GetArray("part")
     if k == 0:
         names = sorted(pd.GetPointData().GetArrayName(j) for j in range(pd.GetPointData().GetNumberOfArrays()))
-        check(names == ["part", "velocity"], "point data arrays %s" % names)
+        check(names == ["part", "traction", "velocity"], "point data arrays %s" % names)
         check(vel_a.GetNumberOfComponents() == 3 and vel_a.GetDataTypeAsString() == "double",
               "velocity: 3 components, %s" % vel_a.GetDataTypeAsString())
         check(part_a.GetNumberOfComponents() == 1 and part_a.GetDataTypeAsString() == "int",
@@ -102,6 +103,30 @@ for k, (d, i) in enumerate(zip(by_part[0], want)):
     vel = tuples(vel_a)
     part = [int(p[0]) for p in tuples(part_a)]
     cpart = [int(p[0]) for p in tuples(cpart_a)]
+    # the traction: finite at the BEM nodes, NaN on the hook; the swimmer is force-free, so
+    # its integral over the surfaces (flat triangles, the mean of their corners) nearly
+    # vanishes against the integral of its size
+    q = tuples(pd.GetPointData().GetArray("traction"))
+    finite = all(all(math.isfinite(c) for c in q[j]) for j in range(len(part)) if part[j] != 2)
+    nan_hook = all(all(math.isnan(c) for c in q[j]) for j in range(len(part)) if part[j] == 2)
+    F, size, T, size_t = (0.0, 0.0, 0.0), 0.0, (0.0, 0.0, 0.0), 0.0
+    ids = vtk.vtkIdList()
+    for c in range(pd.GetNumberOfCells()):
+        if cpart[c] == 2:
+            continue
+        pd.GetCellPoints(c, ids)
+        v = [ids.GetId(a) for a in range(3)]
+        area = 0.5 * norm(cross(sub(pts[v[1]], pts[v[0]]), sub(pts[v[2]], pts[v[0]])))
+        mean = tuple(sum(q[a][b] for a in v) / 3 for b in range(3))
+        F = add(F, tuple(area * m for m in mean))
+        size += area * norm(mean)
+        r_c = sub(tuple(sum(pts[a][b] for a in v) / 3 for b in range(3)), xB)
+        T = add(T, tuple(area * m for m in cross(r_c, mean)))
+        size_t += area * norm(r_c) * norm(mean)
+    worst_force = max(worst_force, norm(F) / size)
+    worst_torque = max(worst_torque, norm(T) / size_t)
+    if k == 0:
+        check(finite and nan_hook, "traction: finite at the %d BEM nodes, NaN on the hook's points" % sum(1 for p in part if p != 2))
     nb, nf, nh = part.count(0), part.count(1), part.count(2)
     counts_ok = (nb + nf == nodes and nh == rings * sides + 2 and pd.GetNumberOfPoints() == nodes + nh and
                  cpart.count(0) == 2 * (nb - 2) and cpart.count(1) == 2 * (nf - 2) and
@@ -125,6 +150,9 @@ for k, (d, i) in enumerate(zip(by_part[0], want)):
     for a, b in zip(fl[::7], fl[3::7]):  # a rigid motion keeps distances: (u_a - u_b).(x_a - x_b) = 0
         dx, du = sub(pts[a], pts[b]), sub(vel[a], vel[b])
         worst_flag = max(worst_flag, abs(dot(du, dx)) / (norm(du) * norm(dx) + 1e-300))
+check(worst_force < FORCE_TOL and worst_torque < FORCE_TOL,
+      "traction: the net force and torque on the swimmer, |int q dS| / int |q| dS and |int r x q dS| / "
+      "int |r| |q| dS, at most %.2e and %.2e (force- and torque-free; flat triangles)" % (worst_force, worst_torque))
 check(worst_body < 1e-12, "body points: velocity = U + Omega x (x - x^B) of the row, worst %.2e of |U| + 3|Omega|"
       % worst_body)
 check(worst_flag < 1e-6, "flagellum velocity a rigid motion: worst |du.dx|/(|du||dx|) = %.2e" % worst_flag)

@@ -10,8 +10,9 @@
  * each curved 6-node element split into 4 flat triangles through its nodes; then the
  * hook as a tube of HS_EXPORT_HOOK_SIDES points round each of up to HS_EXPORT_HOOK_RINGS
  * rings along the centreline of hs_dynamics_pose, closed by a fan at each end.  Point
- * data: "velocity" (3, abar/tau), "part" (0 body, 1 flagellum, 2 hook); cell data
- * "part".
+ * data: "velocity" (3, abar/tau), "part" (0 body, 1 flagellum, 2 hook), and where the
+ * caller gives it "traction" (3: the force per area the surface exerts on the fluid,
+ * hs_dynamics_tractions, tau^M/abar^3; NAN on the hook); cell data "part".
  *
  * Velocity.  Body: U + Omega x (x - x^B), U and Omega from the trajectory row (lab frame,
  * the stepper's rates at that state).  Flagellum: the rate of its placed position,
@@ -80,9 +81,11 @@ hs_status hs_export_surfaces(hs_export *x, const hs_export_state *s, const doubl
 hs_status hs_export_feed(hs_export *x, const hs_export_state *s, hs_error *err);
 
 /* Writes the surfaces at s to surface_vtp and the path so far, ending at s's x^B, to
- * path_vtp (either may be NULL). */
-hs_status hs_export_write(hs_export *x, const hs_export_state *s, const char *surface_vtp, const char *path_vtp,
-                          hs_error *err);
+ * path_vtp (either may be NULL).  traction (3 per BEM node, lab frame, the order of
+ * hs_dynamics' mesh; NULL: none) becomes the point data "traction", NAN on the hook's
+ * points (the model's hook has no surface of the BEM). */
+hs_status hs_export_write(hs_export *x, const hs_export_state *s, const double *traction, const char *surface_vtp,
+                          const char *path_vtp, hs_error *err);
 
 /* The wall z = 0 as a square (two triangles) of half-width `half` about (cx, cy), with
  * the surfaces' arrays (velocity 0, part 3), to path. */

@@ -1,4 +1,4 @@
-/* cmd_export.c - `hookswim export DIR [--every K] [-o OUT] [--progress]`: a saved run as a
+/* cmd_export.c - `hookswim export DIR [--every K] [-o OUT] [--no-traction] [--progress]`: a saved run as a
  * VTK time series for ParaView.
  *
  * Reads DIR/scene.ini and DIR/trajectory.csv (the columns of export.h, by name) and writes
@@ -6,8 +6,9 @@
  *   run.pvd            the collection ParaView opens: at each exported time, part 0 the
  *                      surfaces, part 1 the path, part 2 the wall (above a wall), as blocks
  *                      of one multiblock data set
- *   swimmer_NNNNN.vtp  body, flagellum and hook tube, lab frame, point data velocity and
- *                      part (export.h); one file a time rather than a multiblock of one
+ *   swimmer_NNNNN.vtp  body, flagellum and hook tube, lab frame, point data velocity,
+ *                      part and traction (one solve of the BEM system a frame, unless
+ *                      --no-traction) (export.h); one file a time rather than a multiblock of one
  *                      file per part: one data set to colour, clip and threshold (on part),
  *                      and one file per time to write whole
  *   path_NNNNN.vtp     the path of x^B up to that time (point data t)
@@ -141,10 +142,11 @@ static int install(const char *tmp, const char *out)
     return 0;
 }
 
-/* --every K, -o OUT: taken out of argv before the shared parser. */
+/* --every K, -o OUT, --no-traction: taken out of argv before the shared parser. */
 typedef struct export_args {
     long every;
     const char *out;
+    int no_traction;
 } export_args;
 
 static int take_args(int argc, char **argv, char **rest, int *n_rest, int cap, export_args *x)
@@ -152,6 +154,7 @@ static int take_args(int argc, char **argv, char **rest, int *n_rest, int cap, e
     *n_rest = 0;
     x->every = 1;
     x->out = NULL;
+    x->no_traction = 0;
     for (int i = 0; i < argc; i++) {
         const char *s = argv[i];
         if (i >= 2 && (!strcmp(s, "--every") || !strncmp(s, "--every=", 8))) {
@@ -165,6 +168,8 @@ static int take_args(int argc, char **argv, char **rest, int *n_rest, int cap, e
             const char *v = s[1] == '-' && s[5] == '=' ? s + 6 : i + 1 < argc ? argv[++i] : NULL;
             if (!v || !*v) return hs_cli_bad("export -o needs a directory", NULL);
             x->out = v;
+        } else if (i >= 2 && !strcmp(s, "--no-traction")) {
+            x->no_traction = 1;
         } else if (*n_rest < cap) {
             rest[(*n_rest)++] = argv[i];
         } else {
@@ -175,11 +180,12 @@ static int take_args(int argc, char **argv, char **rest, int *n_rest, int cap, e
 }
 
 /* The files of the export in tmp; 0 or an exit status (message printed). */
-static int write_export(const hs_scene *sc, const hs_csv *tr, long every, const char *tmp, const char *out,
-                        int show)
+static int write_export(const hs_scene *sc, const hs_csv *tr, long every, int traction, const char *tmp,
+                        const char *out, int show)
 {
     hs_swimmer *s = NULL;
-    hs_dynamics *d = NULL;
+    hs_dynamics *d = NULL, *full = NULL; /* full: the BEM system, for the tractions */
+    double *q = NULL;
     hs_export *x = NULL;
     hs_vtk_entry *e = NULL;
     char(*names)[32] = NULL;
@@ -199,6 +205,23 @@ static int write_export(const hs_scene *sc, const hs_csv *tr, long every, const 
         hs_export_create(d, &x, &err)) {
         rc = hs_cli_fail(sc, &err);
         goto end;
+    }
+    if (traction) { /* one solve of the whole system a frame (dynamics.h: hs_dynamics_tractions) */
+        hs_bem_opts bo = hs_bem_opts_default();
+        bo.layer = sc->quad;
+        bo.wall = wall;
+        int points, tris, bem;
+        hs_export_counts(x, &points, &tris, &bem);
+        if (!(q = malloc(sizeof(double) * 3 * (size_t)bem))) {
+            fprintf(stderr, "hookswim: export: out of memory for the traction\n");
+            rc = HS_EXIT_COMPUTE;
+            goto end;
+        }
+        if (hs_dynamics_create(s, &bo, &full, &err)) {
+            rc = hs_cli_fail(sc, &err);
+            goto end;
+        }
+        hs_dynamics_set_solver(full, (hs_solver)sc->solver.method);
     }
     double t0 = seconds(), last = 0, lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
     long done = 0;
@@ -226,7 +249,12 @@ static int write_export(const hs_scene *sc, const hs_csv *tr, long every, const 
         snprintf(names[2 * done + 1], sizeof names[0], "path_%05ld.vtp", done);
         snprintf(sv, sizeof sv, "%s/%s", tmp, names[2 * done]);
         snprintf(pv, sizeof pv, "%s/%s", tmp, names[2 * done + 1]);
-        if (hs_export_write(x, &st, sv, pv, &err)) {
+        if (full && ((wall && hs_dynamics_set_wall_pose(full, st.x, st.Q, &st.h, &err)) ||
+                     hs_dynamics_tractions(full, &st.h, st.x, st.Q, q, NULL, NULL, &err))) {
+            rc = hs_cli_fail(sc, &err);
+            goto end;
+        }
+        if (hs_export_write(x, &st, q, sv, pv, &err)) {
             rc = hs_cli_fail(sc, &err);
             goto end;
         }
@@ -278,6 +306,8 @@ static int write_export(const hs_scene *sc, const hs_csv *tr, long every, const 
             tris, mb, spent, spent / (double)done);
 end:
     hs_export_free(x);
+    hs_dynamics_free(full);
+    free(q);
     hs_dynamics_free(d);
     hs_swimmer_free(s);
     free(e);
@@ -341,7 +371,7 @@ int hs_cmd_export(int argc, char **argv)
     sa.sa_handler = on_signal;
     sigaction(SIGINT, &sa, &old_int);
     sigaction(SIGTERM, &sa, &old_term);
-    rc = write_export(&sc, &tr, ea.every, tmp, out, a.progress || isatty(STDERR_FILENO));
+    rc = write_export(&sc, &tr, ea.every, !ea.no_traction, tmp, out, a.progress || isatty(STDERR_FILENO));
     if (!rc) rc = install(tmp, out);
     sigaction(SIGINT, &old_int, NULL);
     sigaction(SIGTERM, &old_term, NULL);

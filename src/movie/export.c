@@ -296,23 +296,30 @@ hs_status hs_export_surfaces(hs_export *x, const hs_export_state *s, const doubl
     return HS_OK;
 }
 
-static hs_status write_surfaces(hs_export *x, const hs_export_state *s, const char *vtp, hs_error *err)
+static hs_status write_surfaces(hs_export *x, const hs_export_state *s, const double *traction, const char *vtp,
+                                hs_error *err)
 {
     hs_status st = hs_export_surfaces(x, s, NULL, NULL, err);
     if (st) return st;
-    hs_vtk_array pd[2] = {{"velocity", 3, x->vel, HS_VTK_FLOAT64}, {"part", 1, x->part, HS_VTK_INT32}};
+    hs_vtk_array pd[3] = {{"velocity", 3, x->vel, HS_VTK_FLOAT64}, {"part", 1, x->part, HS_VTK_INT32},
+                          {"traction", 3, NULL, HS_VTK_FLOAT64}};
     int n_pd = 2;
-    /* TRACTION (issue 20): the surface traction goes here as a third point-data array,
-     * {"traction", 3, q, HS_VTK_FLOAT64}, q 3 per point: the first x->nb + x->nf points are
-     * hs_dynamics' BEM nodes in its own order (body, then flagellum), so the traction of
-     * hs_dynamics_tractions at this state (which needs the full hs_dynamics_create, with
-     * hs_dynamics_set_wall_pose above a wall, not the pose-only one) is copied into them
-     * as it comes; the hook points, which carry no traction in the model, get NAN.  Only
-     * n_pd and this array change: the file format and the test read any number of arrays. */
+    double *q = NULL;
+    if (traction) { /* the BEM nodes are the first points, in hs_dynamics' order; the hook none */
+        if (!(q = malloc(sizeof(double) * 3 * (size_t)x->n_points)))
+            return hs_error_set(err, HS_ENOMEM, "export: out of memory for the traction");
+        const int nq = 3 * (x->nb + x->nf);
+        memcpy(q, traction, sizeof(double) * (size_t)nq);
+        for (int i = nq; i < 3 * x->n_points; i++) q[i] = NAN;
+        pd[2].data = q;
+        n_pd = 3;
+    }
     const hs_vtk_array cd[1] = {{"part", 1, x->cpart, HS_VTK_INT32}};
     const hs_vtk_polydata p = {.n_points = x->n_points, .points = x->pts, .n_tris = x->n_tris, .tris = x->tris,
                                .point_data = pd, .n_point_data = n_pd, .cell_data = cd, .n_cell_data = 1};
-    return hs_vtk_write_polydata(vtp, &p, err);
+    st = hs_vtk_write_polydata(vtp, &p, err);
+    free(q);
+    return st;
 }
 
 static hs_status write_path(hs_export *x, const hs_export_state *s, const char *vtp, hs_error *err)
@@ -334,10 +341,10 @@ static hs_status write_path(hs_export *x, const hs_export_state *s, const char *
     return st;
 }
 
-hs_status hs_export_write(hs_export *x, const hs_export_state *s, const char *surface_vtp, const char *path_vtp,
-                          hs_error *err)
+hs_status hs_export_write(hs_export *x, const hs_export_state *s, const double *traction, const char *surface_vtp,
+                          const char *path_vtp, hs_error *err)
 {
-    hs_status st = surface_vtp ? write_surfaces(x, s, surface_vtp, err) : HS_OK;
+    hs_status st = surface_vtp ? write_surfaces(x, s, traction, surface_vtp, err) : HS_OK;
     if (!st && path_vtp) st = write_path(x, s, path_vtp, err);
     return st;
 }
