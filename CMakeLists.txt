@@ -117,7 +117,8 @@ if(HS_RENDER)
   endif()
   # shaders/*.vert|frag -> one generated C file of arrays, rebuilt when a shader changes
   set(HS_SHADERS ${PROJECT_SOURCE_DIR}/shaders/scene.vert ${PROJECT_SOURCE_DIR}/shaders/scene.frag
-                 ${PROJECT_SOURCE_DIR}/shaders/wall.vert ${PROJECT_SOURCE_DIR}/shaders/wall.frag)
+                 ${PROJECT_SOURCE_DIR}/shaders/wall.vert ${PROJECT_SOURCE_DIR}/shaders/wall.frag
+                 ${PROJECT_SOURCE_DIR}/shaders/flow.vert ${PROJECT_SOURCE_DIR}/shaders/flow.frag)
   string(REPLACE ";" "," HS_SHADER_LIST "${HS_SHADERS}") # a list would split into arguments
   add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/generated/shaders.c
     COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_BINARY_DIR}/generated/shaders.c "-DFILES=${HS_SHADER_LIST}"
@@ -139,7 +140,7 @@ if(HS_RENDER)
 
   # Movies and stills of a run: states in, frames out (pose, interpolation, drawing,
   # encoding).  Joins the core to the renderer and media; the core does not know it.
-  add_library(hookswim_movie STATIC src/movie/movie.c)
+  add_library(hookswim_movie STATIC src/movie/movie.c src/movie/flow_plane.c)
   target_link_libraries(hookswim_movie PUBLIC hookswim_render hookswim_media hookswim_core)
   target_sources(hookswim PRIVATE src/cli/cmd_render.c src/cli/cmd_imgdiff.c src/cli/cmd_field.c)
   target_link_libraries(hookswim PRIVATE hookswim_movie)

@@ -99,9 +99,9 @@ static void copy_file(const char *from, const char *to, const char *replace_with
 
 static void broken_shader(void)
 {
-    const char *names[4] = {"scene.vert", "scene.frag", "wall.vert", "wall.frag"};
+    const char *names[6] = {"scene.vert", "scene.frag", "wall.vert", "wall.frag", "flow.vert", "flow.frag"};
     mkdir("broken_shaders", 0777);
-    for (int i = 0; i < 4; i++) {
+    for (int i = 0; i < 6; i++) {
         char from[1024], to[256];
         snprintf(from, sizeof from, "%s/%s", HS_SHADER_SRC_DIR, names[i]);
         snprintf(to, sizeof to, "broken_shaders/%s", names[i]);

@@ -96,7 +96,20 @@ typedef struct hs_movie_opts {
     double png_every;        /* tau-bar; used with still_dir */
     const char *still_path;  /* one still at still_time into this PNG, or NULL */
     double still_time;       /* tau-bar */
+    int flow;                /* HS_MOVIE_FLOW_OFF, or _PLANE: each frame shows the flow speed |u| on
+                              * the swimmer's symmetry plane (flow_plane.h, as `hookswim field`'s
+                              * default), solved from that frame's state (hs_flow_of_state) on
+                              * flow_resolution x flow_resolution / 2 points, translucent, viridis on
+                              * a log scale over three decades below the first frame's largest
+                              * speed (kept for the whole movie, so colours compare across frames),
+                              * points inside the swimmer left out, a colour bar in abar/tau */
+    int flow_resolution;     /* points along the plane; 0: 64 */
+    hs_dynamics *flow_dynamics; /* with flow: the full BEM dynamics of the swimmer (hs_dynamics_create
+                              * with the scene's hs_bem_opts: quadrature, wall), built once for the
+                              * movie; borrowed, must outlive it (d may stay pose-only) */
 } hs_movie_opts;
+
+enum { HS_MOVIE_FLOW_OFF = 0, HS_MOVIE_FLOW_PLANE = 1 };
 
 typedef struct hs_movie hs_movie;
 
@@ -146,6 +159,9 @@ long hs_movie_frame_total(const hs_movie_opts *o, double t);
  * frames over, and the flush at close), writing PNGs. */
 typedef struct hs_movie_times {
     double draw, encode, png;
+    double flow_solve, flow_eval; /* within draw (render.flow): the BEM solve for the tractions and
+                                   * the plane's points; frames with the flow: flow_frames */
+    long flow_frames;
 } hs_movie_times;
 hs_movie_times hs_movie_timings(const hs_movie *m);
 

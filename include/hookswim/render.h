@@ -54,6 +54,17 @@ typedef struct hs_render_frame {
     double psi;            /* rad: the angle psi of the paper */
     double height;         /* h, abar: height above the wall */
     double abar_um;        /* micrometres per abar, for the scale bar; 0: abar only */
+    /* a translucent plane coloured by a scalar (the flow speed of render.flow): flow_nx x
+     * flow_ny grid points (>= 2 each; 3 doubles each, i fastest) and their values; a NAN
+     * value is transparent (the cells about it fade out towards it).  Viridis from flow_lo to
+     * flow_hi (log10 of both with flow_log; values outside clamped), opacity flow_alpha
+     * (0: 0.8), unlit; a colour bar at the bottom right labelled flow_label (NULL: none).
+     * flow_nx = 0: no plane.  Drawn in the main view, not in the close-up. */
+    const double *flow_pts, *flow_value;
+    int flow_nx, flow_ny;
+    double flow_lo, flow_hi, flow_alpha;
+    int flow_log;
+    const char *flow_label;
 } hs_render_frame;
 
 typedef enum hs_camera_mode {
@@ -146,6 +157,10 @@ typedef struct hs_render_times {
     double geometry, draw, resolve, readback;
 } hs_render_times;
 hs_render_times hs_render_last_times(const hs_render *r);
+
+/* Viridis (matplotlib's, at five stops, linear between them) at s in [0, 1] (clamped):
+ * sRGB 0..1, dark blue at 0, yellow at 1. */
+void hs_render_viridis(double s, float rgb[3]);
 
 /* The GL context (its back end and renderer strings). */
 const hs_gl_context *hs_render_context(const hs_render *r);

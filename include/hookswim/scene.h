@@ -82,6 +82,8 @@ typedef struct hs_scene {
         int trail, inset, scale_bar; /* 0/1: the fading path, the close-up, the scale bar */
         double abar_um;        /* micrometres per abar (scale bar); 0: unknown */
         double drop_every;     /* tau-bar between drop-lines to the wall; 0: none */
+        int flow;              /* movie.h's HS_MOVIE_FLOW_*: off, plane */
+        int flow_resolution;   /* the flow plane's points along the swimmer (half as many up) */
         /* sRGB colours, components 0..1; the defaults are the renderer's */
         double color_background[3], color_body[3], color_flagellum[3], color_hook[3];
         double color_path[3], color_wall[3], color_text[3];

@@ -107,6 +107,10 @@ int hs_cmd_imgdiff(int argc, char **argv);
  * gl, path, overlay, axes, drop-lines, colours into *style, which mo->style points to);
  * the outputs (paths, t_end, stills) left empty. */
 void hs_cli_movie_opts(const hs_scene *sc, hs_movie_opts *mo, hs_render_style *style);
+
+/* With render.flow: the full BEM dynamics the movie solves each frame's flow with (the
+ * scene's quadrature and wall), into *out (hs_dynamics_free); without, *out = NULL. */
+hs_status hs_cli_flow_dynamics(const hs_scene *sc, const hs_swimmer *s, hs_dynamics **out, hs_error *err);
 #endif
 
 #endif

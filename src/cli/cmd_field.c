@@ -22,6 +22,7 @@
 
 #include "hookswim/fileio.h"
 #include "hookswim/flow.h"
+#include "hookswim/flow_plane.h"
 #include "hookswim/movie.h"
 #include "hookswim/parallel.h"
 #include "hookswim/steady.h"
@@ -39,7 +40,8 @@
 #include <sys/stat.h>
 #include <time.h>
 
-enum { PLANE_SYMMETRY, PLANE_HORIZONTAL, PLANE_ACROSS, BOX };
+enum { PLANE_SYMMETRY = HS_FLOW_PLANE_SYMMETRY, PLANE_HORIZONTAL = HS_FLOW_PLANE_HORIZONTAL,
+       PLANE_ACROSS = HS_FLOW_PLANE_ACROSS, BOX = HS_FLOW_PLANE_BOX };
 static const char *const PLANES[] = {"symmetry", "horizontal", "across", "box"};
 enum { MAX_SIDE = 4096, MAX_POINTS = 4 * 1024 * 1024 };
 
@@ -63,79 +65,6 @@ static int parse_list(const char *v, double out[3])
         if (*end != ',' || n == 3) return -1;
         p = end;
     }
-}
-
-/* The plane: origin c (the window's centre), axes a1, a2 (unit, orthogonal), lab frame;
- * a box's third axis a3. */
-typedef struct plane {
-    double c[3], a1[3], a2[3], a3[3];
-} plane;
-
-/* A unit horizontal vector along v (v's part normal to z), or fallback when v is vertical. */
-static void horizontal_along(const double v[3], const double fallback[3], double out[3])
-{
-    hs_v3_set(out, v[0], v[1], 0);
-    if (hs_v3_normalize(out) < 1e-9) hs_v3_copy(out, fallback);
-}
-
-static void make_plane(int kind, const hs_movie_sample *smp, const hs_mesh *m, const hs_hook_pose *pose,
-                       double height, plane *pl)
-{
-    const double ez[3] = {0, 0, 1}, ex[3] = {1, 0, 0};
-    double eB[3] = {smp->Q[0], smp->Q[3], smp->Q[6]}, eP[3] = {smp->Q[1], smp->Q[4], smp->Q[7]};
-    double lo[3], hi[3], mid[3], eT[3], flag[3] = {0, 0, 0};
-    int nf = 0;
-    for (int a = 0; a < 3; a++) lo[a] = hi[a] = m->x[a];
-    for (int i = 0; i < m->n_nodes; i++) {
-        for (int a = 0; a < 3; a++) {
-            lo[a] = fmin(lo[a], m->x[3 * i + a]);
-            hi[a] = fmax(hi[a], m->x[3 * i + a]);
-        }
-        if (m->node_part[i] == 1) {
-            hs_v3_add(flag, flag, m->x + 3 * i);
-            nf++;
-        }
-    }
-    for (int a = 0; a < 3; a++) mid[a] = 0.5 * (lo[a] + hi[a]);
-    if (kind == PLANE_ACROSS) {
-        hs_m3_apply(eT, smp->Q, pose->eT);
-        hs_v3_scale(pl->c, 1.0 / (nf > 0 ? nf : 1), flag); /* the flagellum's nodes' mean: on its axis */
-        double h[3];
-        hs_v3_cross(h, ez, eT);
-        if (hs_v3_normalize(h) < 1e-9) hs_v3_copy(h, eP);
-        hs_v3_copy(pl->a1, h);
-        hs_v3_cross(pl->a2, eT, h);
-        return;
-    }
-    horizontal_along(eB, ex, pl->a1);
-    if (kind == BOX) { /* along the swimmer, across it (horizontal), up */
-        hs_v3_cross(pl->a3, ez, pl->a1);
-        hs_v3_copy(pl->a2, pl->a3);
-        hs_v3_copy(pl->a3, ez);
-        hs_v3_copy(pl->c, mid);
-    } else if (kind == PLANE_SYMMETRY) {
-        double n[3], d[3];
-        hs_v3_cross(n, pl->a1, ez);
-        hs_v3_copy(pl->a2, ez);
-        hs_v3_sub(d, mid, smp->x); /* the swimmer's middle, moved into the plane through x^B */
-        hs_v3_copy(pl->c, mid);
-        hs_v3_axpy(pl->c, -hs_v3_dot(d, n), n);
-    } else {
-        hs_v3_cross(pl->a2, ez, pl->a1);
-        hs_v3_set(pl->c, mid[0], mid[1], height);
-    }
-}
-
-/* The extent of the swimmer's nodes along a (for the default window). */
-static double extent(const hs_mesh *m, const double a[3])
-{
-    double lo = INFINITY, hi = -INFINITY;
-    for (int i = 0; i < m->n_nodes; i++) {
-        double s = hs_v3_dot(m->x + 3 * i, a);
-        lo = fmin(lo, s);
-        hi = fmax(hi, s);
-    }
-    return hi - lo;
 }
 
 /* The CSV of the points, whole into path. */
@@ -168,7 +97,7 @@ static int write_csv(const char *path, int n, const double *x, const double *u, 
 #ifdef HS_HAVE_PLOT
 /* OUT.png: the speed (log scale, at most three decades below the largest), arrows of the flow in
  * the plane, the swimmer's section and what lies below the wall in grey. */
-static int write_png(const char *path, int kind, const plane *pl, double W, double H, int nx, int ny, double t,
+static int write_png(const char *path, int kind, const hs_flow_plane *pl, double W, double H, int nx, int ny, double t,
                      const double *u, const unsigned char *mask)
 {
     const size_t n = (size_t)nx * ny;
@@ -435,17 +364,11 @@ int hs_cmd_field(int argc, char **argv)
     }
     /* the plane and its grid */
     const hs_mesh *m = hs_flow_mesh(f);
-    plane pl;
+    hs_flow_plane pl;
     if (!has_height) height = smp.x[2];
-    make_plane(kind, &smp, m, &pose, height, &pl);
-    if (!n_size) {
-        double L = extent(m, pl.a1);
-        W = kind == PLANE_ACROSS ? 3.0 : 1.4 * L + 2;
-        H = kind == PLANE_ACROSS ? 3.0 : 0.5 * W;
-        D = 0.5 * W;
-        double up = kind == BOX ? D : H; /* the side view and the box: from the wall up */
-        if ((kind == PLANE_SYMMETRY || kind == BOX) && sc.wall.enabled && pl.c[2] < up / 2) pl.c[2] = up / 2;
-    }
+    hs_flow_plane_make((hs_flow_plane_kind)kind, &smp, m, &pose, height, sc.wall.enabled && !n_size, &pl);
+    if (n_size) pl.W = W, pl.H = H, pl.D = D;
+    W = pl.W, H = pl.H, D = pl.D;
     if (!nx) {
         nx = kind == PLANE_ACROSS ? 240 : kind == BOX ? 100 : 400;
         ny = kind == PLANE_ACROSS ? 240 : kind == BOX ? 50 : 200;
@@ -460,15 +383,7 @@ int hs_cmd_field(int argc, char **argv)
         rc = HS_EXIT_COMPUTE;
         goto end;
     }
-    for (int k = 0; k < nz; k++)
-        for (int j = 0; j < ny; j++)
-            for (int i = 0; i < nx; i++) {
-                double *p = x + 3 * ((size_t)nx * ny * k + (size_t)nx * j + i);
-                hs_v3_copy(p, pl.c);
-                hs_v3_axpy(p, W * ((double)i / (nx - 1) - 0.5), pl.a1);
-                hs_v3_axpy(p, H * ((double)j / (ny - 1) - 0.5), pl.a2);
-                if (nz > 1) hs_v3_axpy(p, D * ((double)k / (nz - 1) - 0.5), pl.a3);
-            }
+    hs_flow_plane_points(&pl, nx, ny, nz, x);
     double t0 = wall_now();
     if (hs_flow_eval(f, n, x, u, mask, &err)) {
         rc = hs_cli_fail(&sc, &err);

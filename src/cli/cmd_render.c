@@ -56,6 +56,18 @@ void hs_cli_movie_opts(const hs_scene *sc, hs_movie_opts *mo, hs_render_style *s
     mo->no_scale_bar = !sc->render.scale_bar;
     mo->abar_um = sc->render.abar_um;
     mo->wall = sc->wall.enabled;
+    mo->flow = sc->render.flow;
+    mo->flow_resolution = sc->render.flow_resolution;
+}
+
+hs_status hs_cli_flow_dynamics(const hs_scene *sc, const hs_swimmer *s, hs_dynamics **out, hs_error *err)
+{
+    *out = NULL;
+    if (!sc->render.flow) return HS_OK;
+    hs_bem_opts bo = hs_bem_opts_default();
+    bo.layer = sc->quad;
+    bo.wall = sc->wall.enabled;
+    return hs_dynamics_create(s, &bo, out, err);
 }
 
 static volatile sig_atomic_t stop_signal;
@@ -156,7 +168,7 @@ int hs_cmd_render(int argc, char **argv)
     }
     traj tr = {0};
     hs_swimmer *s = NULL;
-    hs_dynamics *d = NULL;
+    hs_dynamics *d = NULL, *dflow = NULL;
     hs_movie *m = NULL;
     int lock_fd = -1;
     if ((rc = hs_cli_read_csv(csv_path, hs_movie_columns, NEED, HS_CSV_FINITE | HS_CSV_INCREASING, &tr))) goto end;
@@ -174,7 +186,8 @@ int hs_cmd_render(int argc, char **argv)
         goto end;
     }
     if (hs_cli_dry_run) goto end; /* rc = 0: checked, nothing drawn or written */
-    if (hs_swimmer_create(&sc.swimmer, &s, &err) || hs_dynamics_create_pose_only(s, &d, &err)) {
+    if (hs_swimmer_create(&sc.swimmer, &s, &err) || hs_dynamics_create_pose_only(s, &d, &err) ||
+        hs_cli_flow_dynamics(&sc, s, &dflow, &err)) {
         rc = hs_cli_fail(&sc, &err);
         goto end;
     }
@@ -182,6 +195,7 @@ int hs_cmd_render(int argc, char **argv)
     hs_render_style style;
     hs_cli_movie_opts(&sc, &mo, &style);
     mo.cancel = &stop_signal; /* a signal stops a long feed between two frames */
+    mo.flow_dynamics = dflow;
     char frames[4096];
     if (frame_t) {
         mo.still_path = frame_out;
@@ -269,6 +283,7 @@ end:
     hs_movie_close(m, 0, NULL);
     hs_lock_release(lock_fd);
     hs_dynamics_free(d);
+    hs_dynamics_free(dflow);
     hs_swimmer_free(s);
     free(tr.v);
     return rc;

@@ -55,8 +55,8 @@ typedef struct run_cli {
 
 #ifdef HS_HAVE_RENDER
 /* Opens the movie (DIR/movie.mp4) and stills (DIR/frames/) the render.* keys ask for. */
-static hs_status open_movie(const hs_scene *sc, const char *dir, const hs_dynamics *d, hs_movie **m,
-                            hs_error *err)
+static hs_status open_movie(const hs_scene *sc, const char *dir, const hs_dynamics *d, hs_dynamics *flow_d,
+                            hs_movie **m, hs_error *err)
 {
     char mp4[4096], frames[4096];
     snprintf(mp4, sizeof mp4, "%s/movie.mp4", dir);
@@ -67,6 +67,7 @@ static hs_status open_movie(const hs_scene *sc, const char *dir, const hs_dynami
     mo.t_end = sc->time.duration;
     mo.cancel = &stop_requested; /* SIGINT/SIGTERM stop a long feed of frames between two frames */
     mo.movie_path = sc->render.movie ? mp4 : NULL;
+    mo.flow_dynamics = flow_d;
     if (sc->render.png_every > 0) {
         mo.still_dir = frames; /* created once the options have passed */
         mo.png_every = sc->render.png_every;
@@ -396,10 +397,10 @@ int hs_cmd_run(int argc, char **argv)
      * with a pose-only dynamics of its own.  A resumed run does not continue the movie
      * (an MP4 cannot be appended to): `hookswim render DIR` redraws the whole run. */
     hs_swimmer *ms = NULL;
-    hs_dynamics *pose_d = NULL;
+    hs_dynamics *pose_d = NULL, *flow_d = NULL; /* flow_d: render.flow's own BEM system */
     if (!a.resume && (sc.render.movie || sc.render.png_every > 0)) {
         if (hs_swimmer_create(&sc.swimmer, &ms, &err) || hs_dynamics_create_pose_only(ms, &pose_d, &err) ||
-            open_movie(&sc, dir, pose_d, &cli.movie, &err)) {
+            hs_cli_flow_dynamics(&sc, ms, &flow_d, &err) || open_movie(&sc, dir, pose_d, flow_d, &cli.movie, &err)) {
             rc = hs_cli_fail(&sc, &err);
             goto end;
         }
@@ -419,6 +420,7 @@ int hs_cmd_run(int argc, char **argv)
 end:
     hs_movie_close(cli.movie, 0, NULL); /* only on the early failures: NULL after a run */
     hs_dynamics_free(pose_d);
+    hs_dynamics_free(flow_d);
     hs_swimmer_free(ms);
 #endif
     hs_lock_release(lock_fd);

@@ -1,6 +1,8 @@
 /* movie.c - states to frames: interpolation, the frame's geometry, MP4 and PNG output. */
 #include "hookswim/movie.h"
 
+#include "hookswim/flow.h"
+#include "hookswim/flow_plane.h"
 #include "hookswim/helix.h"
 #include "hookswim/png.h"
 #include "hookswim/swimmer.h"
@@ -53,6 +55,10 @@ struct hs_movie {
     long dir_stills;         /* stills written into still_dir */
     int still_done;
     hs_movie_times times;
+    int flow_nx, flow_ny;    /* render.flow: the plane's grid */
+    double *flow_pts, *flow_u, *flow_value; /* its points (lab), velocities, speeds (NAN: masked) */
+    unsigned char *flow_mask;
+    double flow_lo, flow_hi; /* the colour range, set by the first frame with the flow */
 };
 
 static double now(void)
@@ -279,6 +285,26 @@ hs_status hs_movie_create(const hs_movie_opts *o, const hs_dynamics *d, hs_movie
     m->hook_body = malloc(sizeof(double) * 3 * (size_t)m->n_hook);
     m->cap_path = 1024;
     m->path = malloc(sizeof(double) * 3 * (size_t)m->cap_path);
+    if (o->flow) {
+        if (o->flow != HS_MOVIE_FLOW_PLANE || !o->flow_dynamics || o->flow_resolution < 0 ||
+            o->flow_resolution > 1024 || (o->flow_resolution > 0 && o->flow_resolution < 4)) {
+            st = hs_error_set(err, HS_EINPUT, "movie: flow = %d, flow_resolution = %d%s: expected the plane (1) with "
+                              "the full dynamics, 4 to 1024 points", o->flow, o->flow_resolution,
+                              o->flow_dynamics ? "" : ", no dynamics");
+            goto fail;
+        }
+        m->flow_nx = o->flow_resolution > 0 ? o->flow_resolution : 64;
+        m->flow_ny = m->flow_nx / 2;
+        size_t n = (size_t)m->flow_nx * m->flow_ny;
+        m->flow_pts = malloc(sizeof(double) * 3 * n);
+        m->flow_u = malloc(sizeof(double) * 3 * n);
+        m->flow_value = malloc(sizeof(double) * n);
+        m->flow_mask = malloc(n);
+        if (!m->flow_pts || !m->flow_u || !m->flow_value || !m->flow_mask) {
+            st = hs_error_set(err, HS_ENOMEM, "movie: out of memory for the flow plane");
+            goto fail;
+        }
+    }
     if (!m->rgba || !m->flag || !m->hook || !m->hook_body || !m->path) {
         st = hs_error_set(err, HS_ENOMEM, "movie: out of memory for %dx%d frames", o->width, o->height);
         goto fail;
@@ -337,6 +363,10 @@ hs_status hs_movie_close(hs_movie *m, int keep, hs_error *err)
     free(m->hook_body);
     free(m->path);
     free(m->drops);
+    free(m->flow_pts);
+    free(m->flow_u);
+    free(m->flow_value);
+    free(m->flow_mask);
     free(m);
     return st;
 }
@@ -414,6 +444,42 @@ static hs_status drops_until(hs_movie *m, const hs_movie_sample *a, const hs_mov
     return HS_OK;
 }
 
+/* The flow speed of state s on its symmetry plane into the frame (render.flow = plane). */
+static hs_status flow_plane(hs_movie *m, const hs_movie_sample *s, const hs_hook_pose *pose, hs_render_frame *f,
+                            hs_error *err)
+{
+    double t0 = now();
+    hs_flow *fl = NULL;
+    hs_status st = hs_flow_of_state(m->o.flow_dynamics, &s->h, s->x, s->Q, &fl, NULL, err);
+    if (st) return st;
+    hs_flow_plane pl;
+    hs_flow_plane_make(HS_FLOW_PLANE_SYMMETRY, s, hs_flow_mesh(fl), pose, 0, m->o.wall, &pl);
+    const int n = m->flow_nx * m->flow_ny;
+    hs_flow_plane_points(&pl, m->flow_nx, m->flow_ny, 1, m->flow_pts);
+    double t1 = now();
+    st = hs_flow_eval(fl, n, m->flow_pts, m->flow_u, m->flow_mask, err);
+    hs_flow_free(fl);
+    m->times.flow_solve += t1 - t0;
+    m->times.flow_eval += now() - t1;
+    if (st) return st;
+    double vmax = 0;
+    for (int i = 0; i < n; i++) {
+        m->flow_value[i] = m->flow_mask[i] == HS_FLOW_FLUID ? hs_v3_norm(m->flow_u + 3 * i) : NAN;
+        if (m->flow_mask[i] == HS_FLOW_FLUID) vmax = fmax(vmax, m->flow_value[i]);
+    }
+    if (!(m->flow_hi > 0) && vmax > 0) { /* the first frame's range, kept */
+        m->flow_hi = vmax;
+        m->flow_lo = 1e-3 * vmax;
+    }
+    m->times.flow_frames++;
+    if (!(m->flow_hi > 0)) return HS_OK; /* no flow yet (a swimmer at rest): no plane */
+    f->flow_pts = m->flow_pts, f->flow_value = m->flow_value; /* the grid, */
+    f->flow_nx = m->flow_nx, f->flow_ny = m->flow_ny;
+    f->flow_lo = m->flow_lo, f->flow_hi = m->flow_hi, f->flow_log = 1; /* its colours */
+    f->flow_label = "|u| (\xc4\x81/\xcf\x84\xcc\x84)";
+    return HS_OK;
+}
+
 /* Draws state s into m->rgba. */
 static hs_status draw(hs_movie *m, const hs_movie_sample *s, hs_error *err)
 {
@@ -469,6 +535,7 @@ static hs_status draw(hs_movie *m, const hs_movie_sample *s, hs_error *err)
     f.psi = pose.psi;
     f.height = m->o.wall ? s->x[2] : NAN; /* NAN: unbounded fluid */
     f.abar_um = m->o.abar_um;
+    if (m->o.flow && (st = flow_plane(m, s, &pose, &f, err))) return st;
     if (!m->cam_fixed) {
         /* the first frame sets the distance (no zoom pumping as the flagellum turns), and
          * for the fixed camera the whole view */

@@ -27,14 +27,18 @@ struct hs_render {
     hs_gl_context *ctx;
     hs_gl gl;
     GLuint fbo_ms, rb_colour_ms, rb_depth_ms, fbo_res, rb_colour_res;
-    GLuint prog_scene, prog_wall;
+    GLuint prog_scene, prog_wall, prog_flow;
+    GLint uf_view_proj;
     struct {
         GLint view_proj, key, shadow, lift, colour, eye, fill, shininess, shadow_alpha;
     } us;
     struct {
         GLint view_proj, wall, grid, background, centre, fade, spacing, key;
     } uw;
-    GLuint vao, vbo, ibo, wall_vao, wall_vbo;
+    GLuint vao, vbo, ibo, wall_vao, wall_vbo, flow_vao, flow_vbo, flow_ibo;
+    float *flow_vert; /* the flow plane: VERT_FLOATS a vertex, position and sRGB colour with opacity */
+    GLuint *flow_idx;
+    size_t cap_flow_vert, cap_flow_idx, n_flow_idx;
     float *vert; /* VERT_FLOATS a vertex: position, normal (world), opacity */
     size_t n_vert, cap_vert;
     GLuint *idx;
@@ -706,6 +710,8 @@ static hs_status create_gl(hs_render *r, hs_error *err)
     if ((st = framebuffers(r, err))) return st;
     if ((st = program(r, "scene.vert", "scene.frag", &r->prog_scene, err))) return st;
     if ((st = program(r, "wall.vert", "wall.frag", &r->prog_wall, err))) return st;
+    if ((st = program(r, "flow.vert", "flow.frag", &r->prog_flow, err))) return st;
+    r->uf_view_proj = g->GetUniformLocation(r->prog_flow, "u_view_proj");
     GLuint p = r->prog_scene;
     r->us.view_proj = g->GetUniformLocation(p, "u_view_proj");
     r->us.key = g->GetUniformLocation(p, "u_key");
@@ -738,6 +744,17 @@ static hs_status create_gl(hs_render *r, hs_error *err)
     g->GenBuffers(1, &r->wall_vbo);
     g->BindBuffer(GL_ARRAY_BUFFER, r->wall_vbo);
     attribs(r);
+    g->GenVertexArrays(1, &r->flow_vao); /* position and colour: VERT_FLOATS too */
+    g->BindVertexArray(r->flow_vao);
+    g->GenBuffers(1, &r->flow_vbo);
+    g->GenBuffers(1, &r->flow_ibo);
+    g->BindBuffer(GL_ARRAY_BUFFER, r->flow_vbo);
+    g->BindBuffer(GL_ELEMENT_ARRAY_BUFFER, r->flow_ibo);
+    const GLsizei stride = VERT_FLOATS * sizeof(float);
+    g->VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride, (const void *)0);
+    g->EnableVertexAttribArray(0);
+    g->VertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, stride, (const void *)(3 * sizeof(float)));
+    g->EnableVertexAttribArray(1);
     g->BindVertexArray(0);
     return gl_check(r, "creating the renderer", err);
 }
@@ -794,14 +811,16 @@ void hs_render_free(hs_render *r)
         hs_gl_fp_enter(&fg);
         hs_gl *g = &r->gl;
         if (hs_gl_context_make_current(r->ctx, NULL) == HS_OK && g->DeleteBuffers) {
-            GLuint bufs[3] = {r->vbo, r->ibo, r->wall_vbo}, vaos[2] = {r->vao, r->wall_vao};
+            GLuint bufs[5] = {r->vbo, r->ibo, r->wall_vbo, r->flow_vbo, r->flow_ibo},
+                   vaos[3] = {r->vao, r->wall_vao, r->flow_vao};
             GLuint rbs[3] = {r->rb_colour_ms, r->rb_depth_ms, r->rb_colour_res}, fbos[2] = {r->fbo_ms, r->fbo_res};
-            g->DeleteBuffers(3, bufs);
-            g->DeleteVertexArrays(2, vaos);
+            g->DeleteBuffers(5, bufs);
+            g->DeleteVertexArrays(3, vaos);
             g->DeleteRenderbuffers(3, rbs);
             g->DeleteFramebuffers(2, fbos);
             if (r->prog_scene) g->DeleteProgram(r->prog_scene);
             if (r->prog_wall) g->DeleteProgram(r->prog_wall);
+            if (r->prog_flow) g->DeleteProgram(r->prog_flow);
         }
         hs_gl_fp_leave(&fg);
         hs_gl_context_free(r->ctx);
@@ -809,6 +828,8 @@ void hs_render_free(hs_render *r)
     hs_text_free(r->text);
     free(r->vert);
     free(r->idx);
+    free(r->flow_vert);
+    free(r->flow_idx);
     free(r->readback);
     free(r);
 }
@@ -1026,6 +1047,118 @@ static void scale_bar(hs_render *r, uint8_t *rgba, int x, int y, double ppa, int
     hs_text_draw(r->text, rgba, r->o.width, r->o.height, x + len + tick, y, label, rgb);
 }
 
+void hs_render_viridis(double s, float rgb[3])
+{
+    static const float V[5][3] = {{0.267f, 0.005f, 0.329f}, {0.229f, 0.322f, 0.546f}, {0.128f, 0.567f, 0.551f},
+                                  {0.369f, 0.789f, 0.383f}, {0.993f, 0.906f, 0.144f}}; /* plot_map.c's stops */
+    s = isfinite(s) ? fmin(1, fmax(0, s)) : 0;
+    int k = s >= 1 ? 3 : (int)(4 * s);
+    float w = (float)(4 * s - k);
+    for (int c = 0; c < 3; c++) rgb[c] = (1 - w) * V[k][c] + w * V[k + 1][c];
+}
+
+/* Where value v falls in the frame's flow colour range, 0..1. */
+static double flow_scale(const hs_render_frame *f, double v)
+{
+    double lo = f->flow_lo, hi = f->flow_hi;
+    if (f->flow_log) {
+        lo = log10(lo), hi = log10(hi), v = v > 0 ? log10(v) : lo;
+    }
+    return hi > lo ? (v - lo) / (hi - lo) : 1;
+}
+
+/* The flow plane's vertices (coloured; NAN values transparent) and triangles. */
+static int add_flow(hs_render *r, const hs_render_frame *f)
+{
+    r->n_flow_idx = 0;
+    if (f->flow_nx < 2) return 0;
+    const size_t nx = (size_t)f->flow_nx, ny = (size_t)f->flow_ny, nv = nx * ny, ni = 6 * (nx - 1) * (ny - 1);
+    if (nv > r->cap_flow_vert) {
+        float *v = realloc(r->flow_vert, sizeof *v * VERT_FLOATS * nv);
+        if (!v) return 1;
+        r->flow_vert = v, r->cap_flow_vert = nv;
+    }
+    if (ni > r->cap_flow_idx) {
+        GLuint *q = realloc(r->flow_idx, sizeof *q * ni);
+        if (!q) return 1;
+        r->flow_idx = q, r->cap_flow_idx = ni;
+    }
+    const float alpha = (float)(f->flow_alpha > 0 ? f->flow_alpha : 0.8);
+    for (size_t i = 0; i < nv; i++) {
+        float *v = r->flow_vert + VERT_FLOATS * i, rgb[3];
+        hs_render_viridis(flow_scale(f, f->flow_value[i]), rgb);
+        for (int a = 0; a < 3; a++) v[a] = (float)f->flow_pts[3 * i + a], v[3 + a] = rgb[a];
+        v[6] = isfinite(f->flow_value[i]) ? alpha : 0;
+    }
+    /* a masked point: transparent, in its drawn neighbours' mean colour, so that the cells
+     * about it fade out towards it rather than towards another colour */
+    for (size_t j = 0; j < ny; j++)
+        for (size_t i = 0; i < nx; i++) {
+            if (isfinite(f->flow_value[j * nx + i])) continue;
+            float sum[3] = {0, 0, 0};
+            int k = 0;
+            for (size_t jj = j ? j - 1 : 0; jj <= j + 1 && jj < ny; jj++)
+                for (size_t ii = i ? i - 1 : 0; ii <= i + 1 && ii < nx; ii++) {
+                    if (!isfinite(f->flow_value[jj * nx + ii])) continue;
+                    for (int a = 0; a < 3; a++) sum[a] += r->flow_vert[VERT_FLOATS * (jj * nx + ii) + 3 + a];
+                    k++;
+                }
+            for (int a = 0; a < 3 && k; a++) r->flow_vert[VERT_FLOATS * (j * nx + i) + 3 + a] = sum[a] / k;
+        }
+    for (size_t j = 0; j + 1 < ny; j++)
+        for (size_t i = 0; i + 1 < nx; i++) {
+            const GLuint c[6] = {(GLuint)(j * nx + i), (GLuint)(j * nx + i + 1), (GLuint)((j + 1) * nx + i + 1),
+                                 (GLuint)(j * nx + i), (GLuint)((j + 1) * nx + i + 1), (GLuint)((j + 1) * nx + i)};
+            for (int k = 0; k < 6; k++) r->flow_idx[r->n_flow_idx++] = c[k];
+        }
+    return 0;
+}
+
+/* The flow plane over the drawn scene: translucent, behind what is in front of it (depth
+ * test, no depth writes: one flat layer, each pixel blended once). */
+static void draw_flow(hs_render *r, const GLfloat vp[16])
+{
+    if (!r->n_flow_idx) return;
+    hs_gl *g = &r->gl;
+    g->UseProgram(r->prog_flow);
+    g->UniformMatrix4fv(r->uf_view_proj, 1, GL_FALSE, vp);
+    g->BindVertexArray(r->flow_vao);
+    g->Enable(GL_DEPTH_TEST);
+    g->DepthFunc(GL_LESS);
+    g->DepthMask(GL_FALSE);
+    g->Enable(GL_BLEND);
+    g->BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    g->DrawElements(GL_TRIANGLES, (GLsizei)r->n_flow_idx, GL_UNSIGNED_INT, (const void *)0);
+    g->Disable(GL_BLEND);
+    g->DepthMask(GL_TRUE);
+    g->BindVertexArray(0);
+}
+
+/* The flow plane's colour bar at the bottom right: viridis from flow_lo to flow_hi, the two
+ * ends' values and the label above it. */
+static void flow_bar(hs_render *r, const hs_render_frame *f, uint8_t *rgba, const uint8_t ink[3])
+{
+    if (!r->text || f->flow_nx < 2 || !f->flow_label) return;
+    const int W = r->o.width, H = r->o.height, lh = hs_text_line_height(r->text);
+    const int w = W / 4, h = lh / 2 > 6 ? lh / 2 : 6, x = W - w - lh, y = H - lh - h, b = 1;
+    fill_rect(rgba, W, H, x - b, y - b, w + 2 * b, h + 2 * b, ink);
+    for (int i = 0; i < w; i++) {
+        float c[3];
+        hs_render_viridis((i + 0.5) / w, c);
+        const uint8_t px[3] = {(uint8_t)lroundf(255 * c[0]), (uint8_t)lroundf(255 * c[1]), (uint8_t)lroundf(255 * c[2])};
+        fill_rect(rgba, W, H, x + i, y, 1, h, px);
+    }
+    char lo[32], hi[32];
+    snprintf(lo, sizeof lo, "%.2g", f->flow_lo);
+    snprintf(hi, sizeof hi, "%.2g", f->flow_hi);
+    hs_text_draw(r->text, rgba, W, H, x, y + h + lh * 3 / 4, lo, ink);
+    int adv = hs_text_draw(r->text, rgba, W, H, W, H, hi, ink); /* off the image: its width */
+    hs_text_draw(r->text, rgba, W, H, x + w - adv, y + h + lh * 3 / 4, hi, ink);
+    char lab[160];
+    snprintf(lab, sizeof lab, "%s%s", f->flow_label, f->flow_log ? " (log scale)" : "");
+    hs_text_draw(r->text, rgba, W, H, x, y - lh / 3, lab, ink);
+}
+
 /* Pixels per abar at distance d in a view h pixels high. */
 static double pixels_per_abar(double h, double d, double fov) { return 0.5 * h / (d * tan(0.5 * fov * M_PI / 180)); }
 
@@ -1040,6 +1173,13 @@ hs_status hs_render_draw(hs_render *r, const hs_render_frame *f, const hs_camera
                             "render: bad frame (body semi-axes %g, %g; %d flagellum, %d hook, %d path "
                             "points): expected positive semi-axes and point arrays for the counts",
                             f->body_a, f->body_b, f->n_flag, f->n_hook, f->n_path);
+    if (f->flow_nx != 0 &&
+        (f->flow_nx < 2 || f->flow_ny < 2 || (double)f->flow_nx * f->flow_ny > 1 << 22 || !f->flow_pts ||
+         !f->flow_value || !(f->flow_hi > f->flow_lo) || (f->flow_log && !(f->flow_lo > 0)) || !isfinite(f->flow_hi)))
+        return hs_error_set(err, HS_EINPUT,
+                            "render: bad flow plane (%d x %d points, range %g to %g%s): expected 2 or more points "
+                            "each way, their arrays, and a range lo < hi (lo > 0 on a log scale)",
+                            f->flow_nx, f->flow_ny, f->flow_lo, f->flow_hi, f->flow_log ? ", log" : "");
     hs_fp_guard fg;
     hs_gl_fp_enter(&fg);
     hs_status st = hs_gl_context_make_current(r->ctx, err);
@@ -1089,6 +1229,7 @@ hs_status hs_render_draw(hs_render *r, const hs_render_frame *f, const hs_camera
         if (p[2] > 2 * r2) bad = add_tube(r, seg, 2, r2, thin, &q);
     }
     P.drops.count = r->n_idx - P.drops.first;
+    bad = bad || add_flow(r, f);
     double ar = 1.25 * s->path_radius;
     bad = bad || add_arrow(r, f->axes_origin, f->axis_body, f->axis_length, ar, thin, &P.eb) ||
           add_arrow(r, f->axes_origin, f->axis_tail, f->axis_length, 1.6 * ar, thin, &P.et); /* thicker: it
@@ -1148,6 +1289,16 @@ hs_status hs_render_draw(hs_render *r, const hs_render_frame *f, const hs_camera
     g->DepthMask(GL_TRUE);
     g->Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
     draw_view(r, f, &V, &S, vp, eye, tgt, d_main, key, fill, 1);
+    if (r->n_flow_idx) {
+        g->BindBuffer(GL_ARRAY_BUFFER, r->flow_vbo);
+        g->BufferData(GL_ARRAY_BUFFER, (GLsizeiptr)((size_t)f->flow_nx * f->flow_ny * VERT_FLOATS * sizeof(float)),
+                      r->flow_vert, GL_STREAM_DRAW);
+        g->BindVertexArray(r->flow_vao);
+        g->BufferData(GL_ELEMENT_ARRAY_BUFFER, (GLsizeiptr)(r->n_flow_idx * sizeof(GLuint)), r->flow_idx,
+                      GL_STREAM_DRAW);
+        g->BindVertexArray(0);
+        draw_flow(r, vp);
+    }
 
     /* the close-up, drawn over its corner of the frame */
     if (have_inset) {
@@ -1209,6 +1360,7 @@ hs_status hs_render_draw(hs_render *r, const hs_render_frame *f, const hs_camera
                   r->o.width / 6, f->abar_um, extra, ink);
     }
     if (r->text) overlay(r, f, rgba);
+    flow_bar(r, f, rgba, ink);
     r->times = (hs_render_times){t1 - t0, t2 - t1, t3 - t2, now() - t3};
 end:
     hs_gl_fp_leave(&fg);

@@ -207,6 +207,14 @@ static const key keys[] = {
     {"render.drop_every", K_DOUBLE, RD(drop_every), 0, 1e6, 0, NULL, "tau",
      "with a wall: vertical drop-lines from the path of x^B to the wall at t = 0, T, 2T, ... "
      "(as in Fig. 10); 0: none"},
+    {"render.flow", K_ENUM, RD(flow), 0, 0, 0, "off|plane", "-",
+     "plane: each frame shows the flow speed |u| (abar/tau) on the swimmer's symmetry plane (as hookswim "
+     "field --plane symmetry), translucent, viridis on a log scale over three decades below the first "
+     "frame's largest speed, with a colour bar; one BEM solve and the plane's points a frame (see "
+     "src/render/README.md for the cost)"},
+    {"render.flow_resolution", K_INT, RD(flow_resolution), 4, 1024, 0, NULL, "points",
+     "with render.flow = plane: points of the plane along the swimmer (half as many up); the cost of a "
+     "frame grows with their number"},
     {"render.color_background", K_VEC3, RD(color_background), 0, 1, 0, NULL, "sRGB",
      "background colour: three numbers, red, green, blue"},
     {"render.color_body", K_VEC3, RD(color_body), 0, 1, 0, NULL, "sRGB", "cell body colour"},
@@ -270,6 +278,8 @@ void hs_scene_default(hs_scene *sc)
     sc->render.scale_bar = 1;
     sc->render.abar_um = 0;
     sc->render.drop_every = 0;
+    sc->render.flow = 0;
+    sc->render.flow_resolution = 64;
     /* the renderer's house colours (hs_render_opts_default; test_movie checks they agree) */
     static const double colors[7][3] = {{0.72, 0.78, 0.85}, {0.90, 0.56, 0.26}, {0.16, 0.42, 0.82},
                                         {0.82, 0.18, 0.30}, {0.20, 0.58, 0.32}, {0.88, 0.89, 0.90},
