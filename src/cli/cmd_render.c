@@ -263,6 +263,12 @@ int hs_cmd_render(int argc, char **argv)
     m = NULL;
     mt.encode += wall_now() - tc; /* the encoder's flush */
     wall += wall_now() - tc;
+    if (!st && !cst && mt.flow_frames > 0) /* render.flow: what the flow cost a frame */
+        fprintf(stderr, "hookswim: render.flow: %ld frames, %.3f s a frame (the BEM solve %.3f s, %d x %d points "
+                        "%.3f s, the rest of the drawing %.3f s)\n", mt.flow_frames,
+                (mt.flow_solve + mt.flow_eval) / mt.flow_frames, mt.flow_solve / mt.flow_frames,
+                sc.render.flow_resolution, sc.render.flow_resolution / 2, mt.flow_eval / mt.flow_frames,
+                (mt.draw - mt.flow_solve - mt.flow_eval) / mt.flow_frames);
     if (st) {
         rc = hs_cli_fail(&sc, &err);
     } else if (cst) {
