@@ -2,7 +2,8 @@
 # End to end: `hookswim field DIR` on a tiny run (300 nodes, 2 steps), free and above the
 # wall, and `field --steady`: OUT.csv has NX x NY rows of 8 finite columns, the swimmer's inside masked (1) and,
 # above the wall, the points below it (2) and u = 0 on it; the three planes; OUT.ini
-# reads back as a scene; bad input exits 2 naming the option and writes nothing.
+# reads back as a scene; bad input exits 2 naming the option and writes nothing; render.flow
+# = plane in a still of render and of run (it shows, and the two agree).
 # Usage: field_e2e.sh HOOKSWIM
 set -u
 exe=$1
@@ -91,6 +92,28 @@ bad_input() { # name text args...
         bad "$name: exit $rc, stderr '$(cat field.err)' (expected '$text'), stdout '$out'"
     fi
 }
+# render.flow = plane (issue 20): a still with the flow differs from one without, render prints
+# the flow's cost; hookswim run's stills with the flow are render's (the same state, the same
+# plane), and differ from the stills without it
+if "$exe" --version | grep -q "renderer: .*yes"; then
+    px=(--set render.width=320 --set render.height=180)
+    "$exe" render field_wall --frame 0.01 field_wall/plain.png "${px[@]}" 2>field.err &&
+        "$exe" render field_wall --frame 0.01 field_wall/flow.png "${px[@]}" --set render.flow=plane 2>field.err &&
+        grep -q "render.flow: 1 frames, .* s a frame (the BEM solve" field.err &&
+        ! "$exe" imgdiff field_wall/plain.png field_wall/flow.png >/dev/null 2>&1 &&
+        ok "render --frame with render.flow=plane: the still differs from the one without ($(grep render.flow field.err))" ||
+        bad "render.flow still: $(cat field.err)"
+    rm -rf field_flow_run
+    "$exe" run "${tiny[@]}" --set wall.enabled=1 --set initial.height=1.5 --set render.png_every=0.01 \
+        --set render.flow=plane --set render.flow_resolution=32 "${px[@]}" --out field_flow_run 2>field.err &&
+        "$exe" render field_flow_run --frame 0 field_flow_run/r0.png "${px[@]}" --set render.flow=off 2>/dev/null &&
+        "$exe" render field_flow_run --frame 0 field_flow_run/f0.png "${px[@]}" --set render.flow=plane \
+            --set render.flow_resolution=32 2>field.err &&
+        "$exe" imgdiff field_flow_run/frames/still_00000.png field_flow_run/f0.png >/dev/null 2>&1 &&
+        ! "$exe" imgdiff field_flow_run/frames/still_00000.png field_flow_run/r0.png >/dev/null 2>&1 &&
+        ok "run with render.flow=plane: its still at t = 0 is render's with the flow, not the one without" ||
+        bad "run with render.flow: $(cat field.err)"
+fi
 bad_input "unknown plane" "--plane: expected symmetry, horizontal or across, got: sideways" --plane sideways
 bad_input "resolution of 1" "--resolution: expected NX,NY" --resolution 1,5
 bad_input "size not a pair" "--size: expected W,H" --size 4

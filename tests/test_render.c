@@ -271,6 +271,91 @@ static void features(const test_scene *s)
     free(plain);
 }
 
+/* The flow plane (render.flow, issue 20): a vertical plane along the swimmer's axis, its value
+ * rising along x from 0.1 to 10 on a log scale, a hole of NAN values in one corner.  Drawn, it
+ * changes the pixels where it projects and (beyond its edges' 2 px) nowhere else but the
+ * colour bar's corner; a faster point is brighter (viridis' yellow end) than a slower one; the
+ * hole shows what lies behind the plane; a bad plane is refused. */
+static double luma(const uint8_t *p) { return 0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2]; }
+
+static void flow_plane(const test_scene *s)
+{
+    enum { NX = 48, NY = 16 };
+    static double pts[3 * NX * NY], val[NX * NY];
+    const double x0 = -7, x1 = 5, z0 = 0.2, z1 = 3.2; /* the swimmer: x^B at the origin, 1.6 up, along -x */
+    for (int j = 0; j < NY; j++)
+        for (int i = 0; i < NX; i++) {
+            double *p = pts + 3 * (j * NX + i);
+            p[0] = x0 + (x1 - x0) * i / (NX - 1), p[1] = 0, p[2] = z0 + (z1 - z0) * j / (NY - 1);
+            val[j * NX + i] = pow(10, -1 + 2.0 * i / (NX - 1));
+            if (i >= 2 && i < 8 && j >= NY - 7 && j < NY - 1) val[j * NX + i] = NAN; /* the hole, top left */
+        }
+    hs_render_opts o = hs_render_opts_default(W, H);
+    o.inset = 0;
+    hs_render *r = NULL;
+    hs_error err = {0};
+    uint8_t *off = malloc(4 * W * H), *on = malloc(4 * W * H);
+    hs_render_frame f = s->frame;
+    int ok = !hs_render_create(&o, &r, &err) && !hs_render_draw(r, &f, NULL, off, &err);
+    f.flow_pts = pts, f.flow_value = val, f.flow_nx = NX, f.flow_ny = NY;
+    f.flow_lo = 0.01, f.flow_hi = 10, f.flow_log = 1, f.flow_label = "|u| (a/t)";
+    ok = ok && !hs_render_draw(r, &f, NULL, on, &err);
+    hs_test(ok, "flow plane: draws%s%s", ok ? "" : ": ", ok ? "" : err.msg);
+    if (!ok) goto end;
+    hs_png_write("render_flow.png", on, W, H, 4, 0, 1, NULL);
+    /* the plane's outline in the image (a convex quadrilateral: its corners projected) */
+    double c[4][2], q[3];
+    const int corner[4] = {0, NX - 1, NX * NY - 1, NX * (NY - 1)};
+    for (int k = 0; k < 4; k++) hs_render_project(r, &f, NULL, pts + 3 * corner[k], c[k]);
+    long inside = 0, inside_diff = 0, outside_diff = 0, bar_diff = 0;
+    for (int y = 0; y < H; y++)
+        for (int x = 0; x < W; x++) {
+            double cx = 0, cy = 0;
+            for (int k = 0; k < 4; k++) cx += c[k][0] / 4, cy += c[k][1] / 4;
+            double din = INFINITY; /* the distance to the outline, positive inside */
+            for (int k = 0; k < 4; k++) {
+                const double *a = c[k], *b = c[(k + 1) % 4];
+                double ex = b[0] - a[0], ey = b[1] - a[1], L = hypot(ex, ey);
+                double side = (ex * (cy - a[1]) - ey * (cx - a[0])) > 0 ? 1 : -1;
+                din = fmin(din, side * (ex * (y + 0.5 - a[1]) - ey * (x + 0.5 - a[0])) / L);
+            }
+            const int differ = memcmp(on + 4 * (y * W + x), off + 4 * (y * W + x), 3) != 0;
+            const int in_bar = x >= W - W / 4 - 40 && y >= H - 3 * H / 20 - 10;
+            if (in_bar) bar_diff += differ;
+            else if (din > 2) inside++, inside_diff += differ;
+            else if (din < -2) outside_diff += differ;
+        }
+    hs_test(inside > 2000 && inside_diff > 0.75 * inside, "flow plane: %ld of the %ld pixels inside its outline change "
+            "(the swimmer in front of it and the hole apart)",
+            inside_diff, inside);
+    hs_test(outside_diff == 0, "flow plane: %ld pixels change beyond 2 px of its outline (the colour bar's corner "
+            "apart)", outside_diff);
+    hs_test(bar_diff > 100, "flow plane: its colour bar: %ld pixels of the bottom-right corner change", bar_diff);
+    /* slow (0.4) and fast (5) points near the top, clear of the swimmer and the hole */
+    double ps[2], pf[2];
+    const double slow[3] = {x0 + (x1 - x0) * 0.3, 0, 3.0}, fast[3] = {x0 + (x1 - x0) * 0.85, 0, 3.0};
+    hs_render_project(r, &f, NULL, slow, ps);
+    hs_render_project(r, &f, NULL, fast, pf);
+    const uint8_t *as = on + 4 * ((int)ps[1] * W + (int)ps[0]), *af = on + 4 * ((int)pf[1] * W + (int)pf[0]);
+    hs_test(luma(af) > luma(as) + 30 && af[0] > af[2] && as[2] > as[0],
+            "flow plane: the faster point is the brighter, yellow end (%d,%d,%d) of viridis, the slower the darker, "
+            "blue (%d,%d,%d)", af[0], af[1], af[2], as[0], as[1], as[2]);
+    /* the hole: its middle as without the plane */
+    hs_v3_copy(q, pts + 3 * ((NY - 4) * NX + 5));
+    hs_render_project(r, &f, NULL, q, ps);
+    const int hi = 4 * ((int)ps[1] * W + (int)ps[0]);
+    hs_test(!memcmp(on + hi, off + hi, 3), "flow plane: a masked (NAN) point is transparent (%d,%d,%d as without "
+            "the plane: %d,%d,%d)", on[hi], on[hi + 1], on[hi + 2], off[hi], off[hi + 1], off[hi + 2]);
+    f.flow_lo = 0; /* a log scale needs lo > 0 */
+    hs_status st = hs_render_draw(r, &f, NULL, on, &err);
+    hs_test(st == HS_EINPUT && strstr(err.msg, "bad flow plane"), "flow plane: a log range from 0 is refused (%s)",
+            err.msg);
+end:
+    hs_render_free(r);
+    free(off);
+    free(on);
+}
+
 /* The faces left out (behind their own silhouettes, and the shadow's as the light sees
  * it) change no pixel: each view drawn with and without them, at two sizes, from several
  * cameras (one close to the body, one from below the body's height, one inside the body,
@@ -352,6 +437,7 @@ int main(void)
     cameras(&s);
     axes(&s);
     features(&s);
+    flow_plane(&s);
     hidden_faces();
     free(a);
     free(b);
