@@ -129,8 +129,10 @@ if "$exe" --version | grep -q "renderer: .*yes"; then
         "$exe" render "$tmp/r1" --set render.fps=10 --set hook.stiffness=3
     check "render --set says what to do instead" 2 "run a new run: hookswim run $tmp/r1/scene.ini --set body.aspect=5" \
         "$exe" render "$tmp/r1" --frame 0.01 "$tmp/never.png" --set body.aspect=5
-    # issue 20: the flow's keys (render.flow = off | plane; wall is not built yet)
-    check "render.flow = wall (not built)" 2 "render.flow = 'wall': expected one of off|plane" \
+    # issue 20: the flow's keys (render.flow = off | plane | wall)
+    check "render.flow = sideways" 2 "render.flow = 'sideways': expected one of off|plane|wall" \
+        "$exe" render "$tmp/r1" --frame 0.01 "$tmp/never.png" --set render.flow=sideways
+    check "render.flow = wall without the wall" 2 "render.flow = wall needs wall.enabled = 1" \
         "$exe" render "$tmp/r1" --frame 0.01 "$tmp/never.png" --set render.flow=wall
     check "render.flow_resolution below 4" 2 "render.flow_resolution = 2: expected an integer in [4, 1024]" \
         "$exe" render "$tmp/r1" --frame 0.01 "$tmp/never.png" --set render.flow=plane --set render.flow_resolution=2

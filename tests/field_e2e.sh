@@ -103,6 +103,11 @@ if "$exe" --version | grep -q "renderer: .*yes"; then
         ! "$exe" imgdiff field_wall/plain.png field_wall/flow.png >/dev/null 2>&1 &&
         ok "render --frame with render.flow=plane: the still differs from the one without ($(grep render.flow field.err))" ||
         bad "render.flow still: $(cat field.err)"
+    "$exe" render field_wall --frame 0.01 field_wall/flow_wall.png "${px[@]}" --set render.flow=wall 2>field.err &&
+        ! "$exe" imgdiff field_wall/plain.png field_wall/flow_wall.png >/dev/null 2>&1 &&
+        ! "$exe" imgdiff field_wall/flow.png field_wall/flow_wall.png >/dev/null 2>&1 &&
+        ok "render --frame with render.flow=wall: the near-wall speed, another still than the plain and the plane's" ||
+        bad "render.flow=wall still: $(cat field.err)"
     rm -rf field_flow_run
     "$exe" run "${tiny[@]}" --set wall.enabled=1 --set initial.height=1.5 --set render.png_every=0.01 \
         --set render.flow=plane --set render.flow_resolution=32 "${px[@]}" --out field_flow_run 2>field.err &&

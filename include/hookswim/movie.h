@@ -96,20 +96,24 @@ typedef struct hs_movie_opts {
     double png_every;        /* tau-bar; used with still_dir */
     const char *still_path;  /* one still at still_time into this PNG, or NULL */
     double still_time;       /* tau-bar */
-    int flow;                /* HS_MOVIE_FLOW_OFF, or _PLANE: each frame shows the flow speed |u| on
-                              * the swimmer's symmetry plane (flow_plane.h, as `hookswim field`'s
-                              * default), solved from that frame's state (hs_flow_of_state) on
-                              * flow_resolution x flow_resolution / 2 points, translucent, viridis on
-                              * a log scale over three decades below the first frame's largest
-                              * speed (kept for the whole movie, so colours compare across frames),
-                              * points inside the swimmer left out, a colour bar in abar/tau */
-    int flow_resolution;     /* points along the plane; 0: 64 */
+    int flow;                /* HS_MOVIE_FLOW_OFF, _PLANE or _WALL (below): each frame shows the flow
+                              * speed |u| on the swimmer's symmetry plane (_PLANE; flow_plane.h, as
+                              * `hookswim field`'s default) or near the wall (_WALL), solved from that
+                              * frame's state (hs_flow_of_state) on flow_resolution x
+                              * flow_resolution / 2 points, translucent, viridis on a log scale over
+                              * three decades below the first frame's largest speed (kept for the
+                              * whole movie, so colours compare across frames), points inside the
+                              * swimmer left out, a colour bar in abar/tau */
+    int flow_resolution;     /* points along the plane; 0: 64 (across it: half as many) */
     hs_dynamics *flow_dynamics; /* with flow: the full BEM dynamics of the swimmer (hs_dynamics_create
                               * with the scene's hs_bem_opts: quadrature, wall), built once for the
                               * movie; borrowed, must outlive it (d may stay pose-only) */
 } hs_movie_opts;
 
-enum { HS_MOVIE_FLOW_OFF = 0, HS_MOVIE_FLOW_PLANE = 1 };
+/* _WALL (with wall): the speed at HS_MOVIE_FLOW_WALL_HEIGHT above the wall, on the horizontal
+ * plane there under the swimmer (flow_plane.h's horizontal window), drawn as the wall's colour */
+enum { HS_MOVIE_FLOW_OFF = 0, HS_MOVIE_FLOW_PLANE = 1, HS_MOVIE_FLOW_WALL = 2 };
+#define HS_MOVIE_FLOW_WALL_HEIGHT 0.05 /* abar */
 
 typedef struct hs_movie hs_movie;
 

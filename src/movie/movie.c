@@ -286,10 +286,11 @@ hs_status hs_movie_create(const hs_movie_opts *o, const hs_dynamics *d, hs_movie
     m->cap_path = 1024;
     m->path = malloc(sizeof(double) * 3 * (size_t)m->cap_path);
     if (o->flow) {
-        if (o->flow != HS_MOVIE_FLOW_PLANE || !o->flow_dynamics || o->flow_resolution < 0 ||
+        if ((o->flow != HS_MOVIE_FLOW_PLANE && (o->flow != HS_MOVIE_FLOW_WALL || !o->wall)) || !o->flow_dynamics ||
+            o->flow_resolution < 0 ||
             o->flow_resolution > 1024 || (o->flow_resolution > 0 && o->flow_resolution < 4)) {
-            st = hs_error_set(err, HS_EINPUT, "movie: flow = %d, flow_resolution = %d%s: expected the plane (1) with "
-                              "the full dynamics, 4 to 1024 points", o->flow, o->flow_resolution,
+            st = hs_error_set(err, HS_EINPUT, "movie: flow = %d, flow_resolution = %d%s: expected the plane (1), or "
+                              "above a wall the wall (2), with the full dynamics, 4 to 1024 points", o->flow, o->flow_resolution,
                               o->flow_dynamics ? "" : ", no dynamics");
             goto fail;
         }
@@ -453,7 +454,9 @@ static hs_status flow_plane(hs_movie *m, const hs_movie_sample *s, const hs_hook
     hs_status st = hs_flow_of_state(m->o.flow_dynamics, &s->h, s->x, s->Q, &fl, NULL, err);
     if (st) return st;
     hs_flow_plane pl;
-    hs_flow_plane_make(HS_FLOW_PLANE_SYMMETRY, s, hs_flow_mesh(fl), pose, 0, m->o.wall, &pl);
+    const int at_wall = m->o.flow == HS_MOVIE_FLOW_WALL;
+    hs_flow_plane_make(at_wall ? HS_FLOW_PLANE_HORIZONTAL : HS_FLOW_PLANE_SYMMETRY, s, hs_flow_mesh(fl), pose,
+                       HS_MOVIE_FLOW_WALL_HEIGHT, m->o.wall, &pl);
     const int n = m->flow_nx * m->flow_ny;
     hs_flow_plane_points(&pl, m->flow_nx, m->flow_ny, 1, m->flow_pts);
     double t1 = now();
@@ -476,7 +479,8 @@ static hs_status flow_plane(hs_movie *m, const hs_movie_sample *s, const hs_hook
     f->flow_pts = m->flow_pts, f->flow_value = m->flow_value; /* the grid, */
     f->flow_nx = m->flow_nx, f->flow_ny = m->flow_ny;
     f->flow_lo = m->flow_lo, f->flow_hi = m->flow_hi, f->flow_log = 1; /* its colours */
-    f->flow_label = "|u| (\xc4\x81/\xcf\x84\xcc\x84)";
+    f->flow_label = at_wall ? "|u| at z = 0.05 \xc4\x81 (\xc4\x81/\xcf\x84\xcc\x84)"
+                            : "|u| (\xc4\x81/\xcf\x84\xcc\x84)";
     return HS_OK;
 }
 

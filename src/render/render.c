@@ -1156,7 +1156,8 @@ static void flow_bar(hs_render *r, const hs_render_frame *f, uint8_t *rgba, cons
     hs_text_draw(r->text, rgba, W, H, x + w - adv, y + h + lh * 3 / 4, hi, ink);
     char lab[160];
     snprintf(lab, sizeof lab, "%s%s", f->flow_label, f->flow_log ? " (log scale)" : "");
-    hs_text_draw(r->text, rgba, W, H, x, y - lh / 3, lab, ink);
+    const int la = hs_text_draw(r->text, rgba, W, H, W, H, lab, ink), lx = x + la > W - lh / 2 ? W - lh / 2 - la : x;
+    hs_text_draw(r->text, rgba, W, H, lx > 0 ? lx : 0, y - lh / 3, lab, ink); /* kept in the frame */
 }
 
 /* Pixels per abar at distance d in a view h pixels high. */

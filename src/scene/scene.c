@@ -207,11 +207,12 @@ static const key keys[] = {
     {"render.drop_every", K_DOUBLE, RD(drop_every), 0, 1e6, 0, NULL, "tau",
      "with a wall: vertical drop-lines from the path of x^B to the wall at t = 0, T, 2T, ... "
      "(as in Fig. 10); 0: none"},
-    {"render.flow", K_ENUM, RD(flow), 0, 0, 0, "off|plane", "-",
+    {"render.flow", K_ENUM, RD(flow), 0, 0, 0, "off|plane|wall", "-",
      "plane: each frame shows the flow speed |u| (abar/tau) on the swimmer's symmetry plane (as hookswim "
      "field --plane symmetry), translucent, viridis on a log scale over three decades below the first "
-     "frame's largest speed, with a colour bar; one BEM solve and the plane's points a frame (see "
-     "src/render/README.md for the cost)"},
+     "frame's largest speed, with a colour bar; wall (with wall.enabled): the speed 0.05 abar above the "
+     "wall as the wall's colour under the swimmer (field --plane horizontal --height 0.05); one BEM solve "
+     "and the plane's points a frame (see src/render/README.md for the cost)"},
     {"render.flow_resolution", K_INT, RD(flow_resolution), 4, 1024, 0, NULL, "points",
      "with render.flow = plane: points of the plane along the swimmer (half as many up); the cost of a "
      "frame grows with their number"},
@@ -507,6 +508,9 @@ hs_status hs_scene_load(hs_scene *sc, const char *path, const char *const *sets,
         st = hs_error_set(err, HS_EINPUT, "%s: time.adaptive = 1 needs time.scheme = bdf2", sc->source);
     else if (sc->time.adaptive && !(sc->time.rtol + sc->time.atol > 0))
         st = hs_error_set(err, HS_EINPUT, "%s: time.adaptive = 1 needs time.rtol or time.atol > 0", sc->source);
+    else if (sc->render.flow == 2 && !sc->wall.enabled)
+        st = hs_error_set(err, HS_EINPUT, "%s: render.flow = wall needs wall.enabled = 1 (the speed near the wall; "
+                          "render.flow = plane shows the free swimmer's flow)", sc->source);
 end:
     free(r.e);
     return st;
