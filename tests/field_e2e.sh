@@ -108,6 +108,14 @@ if "$exe" --version | grep -q "renderer: .*yes"; then
         ! "$exe" imgdiff field_wall/flow.png field_wall/flow_wall.png >/dev/null 2>&1 &&
         ok "render --frame with render.flow=wall: the near-wall speed, another still than the plain and the plane's" ||
         bad "render.flow=wall still: $(cat field.err)"
+    # a frame with a node on the wall (the collision) is drawn without the flow, not a failure
+    rm -rf field_crash && cp -r field_wall field_crash && rm -f field_crash/run.lock
+    awk -F, -v OFS=, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "z") c = i } NR > 2 { $c = 0.3 } 1' \
+        field_wall/trajectory.csv >field_crash/trajectory.csv
+    "$exe" render field_crash "${px[@]}" --set render.flow=plane --set render.time_per_second=0.1 2>field.err &&
+        grep -q "frames drawn without the flow: a node of the swimmer on the wall" field.err &&
+        ok "render.flow through the collision: the frames with a node on the wall drawn without the flow" ||
+        bad "render.flow through the collision: $(cat field.err)"
     rm -rf field_flow_run
     "$exe" run "${tiny[@]}" --set wall.enabled=1 --set initial.height=1.5 --set render.png_every=0.01 \
         --set render.flow=plane --set render.flow_resolution=32 "${px[@]}" --out field_flow_run 2>field.err &&

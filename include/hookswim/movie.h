@@ -164,8 +164,10 @@ long hs_movie_frame_total(const hs_movie_opts *o, double t);
 typedef struct hs_movie_times {
     double draw, encode, png;
     double flow_solve, flow_eval; /* within draw (render.flow): the BEM solve for the tractions and
-                                   * the plane's points; frames with the flow: flow_frames */
-    long flow_frames;
+                                   * the plane's points; frames with the flow: flow_frames; frames
+                                   * drawn without it because a node touched the wall (the
+                                   * collision; hs_flow_of_state's HS_EWALL): flow_skipped */
+    long flow_frames, flow_skipped;
 } hs_movie_times;
 hs_movie_times hs_movie_timings(const hs_movie *m);
 

@@ -268,7 +268,10 @@ int hs_cmd_render(int argc, char **argv)
                         "%.3f s, the rest of the drawing %.3f s)\n", mt.flow_frames,
                 (mt.flow_solve + mt.flow_eval) / mt.flow_frames, mt.flow_solve / mt.flow_frames,
                 sc.render.flow_resolution, sc.render.flow_resolution / 2, mt.flow_eval / mt.flow_frames,
-                (mt.draw - mt.flow_solve - mt.flow_eval) / mt.flow_frames);
+                (mt.draw - mt.flow_solve - mt.flow_eval) / (mt.flow_frames + mt.flow_skipped));
+    if (!st && !cst && mt.flow_skipped > 0)
+        fprintf(stderr, "hookswim: render.flow: %ld frames drawn without the flow: a node of the swimmer on the wall "
+                        "(the collision)\n", mt.flow_skipped);
     if (st) {
         rc = hs_cli_fail(&sc, &err);
     } else if (cst) {

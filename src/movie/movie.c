@@ -452,6 +452,10 @@ static hs_status flow_plane(hs_movie *m, const hs_movie_sample *s, const hs_hook
     double t0 = now();
     hs_flow *fl = NULL;
     hs_status st = hs_flow_of_state(m->o.flow_dynamics, &s->h, s->x, s->Q, &fl, NULL, err);
+    if (st == HS_EWALL) { /* a frame at the collision, a node on the wall: drawn without the flow */
+        m->times.flow_skipped++;
+        return HS_OK;
+    }
     if (st) return st;
     hs_flow_plane pl;
     const int at_wall = m->o.flow == HS_MOVIE_FLOW_WALL;
