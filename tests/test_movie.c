@@ -15,6 +15,7 @@
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <stdint.h>
 #include <string.h>
 #include <sys/time.h>
 #include <time.h>
@@ -260,6 +261,17 @@ static void test_bounds(const hs_dynamics *d)
     expect_create(&q, d, NULL, "100000 stills");
     q = (hs_movie_opts){.width = 16, .height = 16, .t_end = 0.02, .wall = 1, .drop_every = 1e-300};
     expect_create(&q, d, "at most 100000 drop-lines", "drop_every 1e-300");
+    /* render.flow: the full dynamics is needed, the wall's speed needs the wall */
+    q = (hs_movie_opts){.width = 16, .height = 16, .flow = HS_MOVIE_FLOW_PLANE};
+    expect_create(&q, d, "no dynamics", "the flow plane without the full dynamics");
+    q.flow_dynamics = (hs_dynamics *)(uintptr_t)d; /* not used by create */
+    q.flow_resolution = 2;
+    expect_create(&q, d, "flow_resolution = 2", "a flow plane of 2 points");
+    q.flow_resolution = 0;
+    q.flow = HS_MOVIE_FLOW_WALL;
+    expect_create(&q, d, "above a wall the wall (2)", "the near-wall speed without the wall");
+    q.flow = 3;
+    expect_create(&q, d, "flow = 3", "flow = 3");
     remove(mp4);
 }
 
