@@ -207,6 +207,15 @@ static const key keys[] = {
     {"render.drop_every", K_DOUBLE, RD(drop_every), 0, 1e6, 0, NULL, "tau",
      "with a wall: vertical drop-lines from the path of x^B to the wall at t = 0, T, 2T, ... "
      "(as in Fig. 10); 0: none"},
+    {"render.flow", K_ENUM, RD(flow), 0, 0, 0, "off|plane|wall", "-",
+     "plane: each frame shows the flow speed |u| (abar/tau) on the swimmer's symmetry plane (as hookswim "
+     "field --plane symmetry), translucent, viridis on a log scale over three decades below the first "
+     "frame's largest speed, with a colour bar; wall (with wall.enabled): the speed 0.05 abar above the "
+     "wall as the wall's colour under the swimmer (field --plane horizontal --height 0.05); one BEM solve "
+     "and the plane's points a frame (see src/render/README.md for the cost)"},
+    {"render.flow_resolution", K_INT, RD(flow_resolution), 4, 1024, 0, NULL, "points",
+     "with render.flow = plane: points of the plane along the swimmer (half as many up); the cost of a "
+     "frame grows with their number"},
     {"render.color_background", K_VEC3, RD(color_background), 0, 1, 0, NULL, "sRGB",
      "background colour: three numbers, red, green, blue"},
     {"render.color_body", K_VEC3, RD(color_body), 0, 1, 0, NULL, "sRGB", "cell body colour"},
@@ -270,6 +279,8 @@ void hs_scene_default(hs_scene *sc)
     sc->render.scale_bar = 1;
     sc->render.abar_um = 0;
     sc->render.drop_every = 0;
+    sc->render.flow = 0;
+    sc->render.flow_resolution = 64;
     /* the renderer's house colours (hs_render_opts_default; test_movie checks they agree) */
     static const double colors[7][3] = {{0.72, 0.78, 0.85}, {0.90, 0.56, 0.26}, {0.16, 0.42, 0.82},
                                         {0.82, 0.18, 0.30}, {0.20, 0.58, 0.32}, {0.88, 0.89, 0.90},
@@ -497,6 +508,9 @@ hs_status hs_scene_load(hs_scene *sc, const char *path, const char *const *sets,
         st = hs_error_set(err, HS_EINPUT, "%s: time.adaptive = 1 needs time.scheme = bdf2", sc->source);
     else if (sc->time.adaptive && !(sc->time.rtol + sc->time.atol > 0))
         st = hs_error_set(err, HS_EINPUT, "%s: time.adaptive = 1 needs time.rtol or time.atol > 0", sc->source);
+    else if (sc->render.flow == 2 && !sc->wall.enabled)
+        st = hs_error_set(err, HS_EINPUT, "%s: render.flow = wall needs wall.enabled = 1 (the speed near the wall; "
+                          "render.flow = plane shows the free swimmer's flow)", sc->source);
 end:
     free(r.e);
     return st;
