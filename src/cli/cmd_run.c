@@ -27,12 +27,14 @@ static volatile sig_atomic_t stop_requested;
 
 static void on_signal(int sig) { stop_requested = sig; }
 
-static double wall_now(void)
+#ifdef HS_HAVE_RENDER
+static double wall_now(void) /* the movie's timings */
 {
     struct timespec t;
     clock_gettime(CLOCK_MONOTONIC, &t);
     return t.tv_sec + 1e-9 * t.tv_nsec;
 }
+#endif
 
 /* What the CLI adds to a run: the movie, the progress line. */
 typedef struct run_cli {
