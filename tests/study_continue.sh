@@ -85,7 +85,9 @@ out=$("$exe" study "$dir/bad" 2>&1); rc=$?
 [ $rc -eq 2 ] && echo "$out" | grep -q "study.ini:4: continue = 'sideways'" && ok "continue = sideways: exit 2: $out" \
   || bad "continue = sideways: exit $rc: $out"
 
-if command -v mpirun > /dev/null; then
+if [ -n "${LSAN_OPTIONS:-}" ]; then # the sanitizer build: Open MPI's own leaks would fail it (study_e2e is left out there)
+  echo "SKIP: MPI under LeakSanitizer (Open MPI leaks on its own); the other checks ran"
+elif command -v mpirun > /dev/null; then
   make_study "$dir/mpi" nearest "1, 0.9, 1.1"
   mpi_opts=(--oversubscribe)
   [ "$(id -u)" -eq 0 ] && mpi_opts+=(--allow-run-as-root)
