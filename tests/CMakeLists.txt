@@ -140,6 +140,9 @@ add_test(NAME readme_commands COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_co
          $<TARGET_FILE:hookswim> ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR})
 set_tests_properties(readme_commands PROPERTIES LABELS e2e)
 
+add_test(NAME study_continue COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/study_continue.sh $<TARGET_FILE:hookswim>)
+set_tests_properties(study_continue PROPERTIES LABELS e2e TIMEOUT 600)
+
 # ---- sanitizer build (HS_SANITIZE): LeakSanitizer suppressions for every test (keep last) ----
 # lsan.supp names only system libraries (Mesa's OSMesa, fontconfig, libltdl) whose own
 # leaks would fail any test that renders, plots or writes text; our code stays checked.
@@ -157,5 +160,3 @@ if(HS_SANITIZE)
     endif()
   endforeach()
 endif()
-add_test(NAME study_continue COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/study_continue.sh $<TARGET_FILE:hookswim>)
-set_tests_properties(study_continue PROPERTIES LABELS e2e TIMEOUT 600)
