@@ -167,14 +167,17 @@ int hs_dynamics_geometry_held(const hs_dynamics *d);
  * flagellum's blocks turned to where the flagellum is now (D P^-1 D^T, D turning each
  * flagellum node by R R_P^T), the first placing from zero, a later one (the same step's
  * corrected geometry: S changed by Newton's correction of the hook only) from the last
- * placing's answer.  Converged when GMRES's residual of every column is below 1e-12 of
- * |C| and the true residual |C - S X| below 1e-11; a solve that does not get there in
- * HS_GMRES_MAX iterations (or whose factors in single precision are singular) is done by
- * LU in double.  Measured (test_krylov, 548 nodes): 3 iterations, the rates as the direct
- * solve's to 2e-11 - 9e-11.  A factor from an earlier step as the preconditioner of the next needs 9-11
- * iterations, more than the factorisation costs, so every step factorises once. */
+ * placing's answer.  Converged when GMRES's residual of every column is below
+ * HS_GMRES_TOL of |C| and the true residual |C - S X| below 10 HS_GMRES_TOL; a solve that
+ * does not get there in HS_GMRES_MAX iterations (or whose factors in single precision are
+ * singular) is done by LU in double.  Measured (test_krylov, 548 nodes): 2 iterations a
+ * placing, the rates as the direct solve's to 1.4e-10 (3 iterations and 4e-11 at 1e-12,
+ * 5 % more time a step near the wall; at 1e-8 the rates differ by 2.4e-7).  A factor from
+ * an earlier step as the preconditioner of the next needs 9-11 iterations, more than the
+ * factorisation costs, so every step factorises once. */
 typedef enum hs_solver { HS_SOLVER_DIRECT = 0, HS_SOLVER_GMRES } hs_solver;
 #define HS_GMRES_MAX 30
+#define HS_GMRES_TOL 1e-10
 
 typedef struct hs_solver_stats {
     long solves;         /* held-geometry solves by GMRES */

@@ -875,7 +875,7 @@ static hs_status held_solve_krylov(hs_dynamics *d, const hs_hook_pose *p, double
         X0 = d->kg;
     }
     double *X = d->kz + 2 * blk;
-    if (d->have_P) it = gmres_columns(d, S, m, Rrel, C, X0, X, 1e-12); /* else singular in single precision */
+    if (d->have_P) it = gmres_columns(d, S, m, Rrel, C, X0, X, HS_GMRES_TOL); /* else singular in single precision */
     if (it >= 0) {
         memcpy(C, X, sizeof(double) * blk);
         d->stats.solves++;
