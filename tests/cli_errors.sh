@@ -24,6 +24,16 @@ check() { # name expected-status expected-text command...
 }
 check "unknown key" 2 "bad_unknown_key.ini:4: unknown key 'hook.lenght'" \
     "$exe" steady "$data/bad_unknown_key.ini"
+check "a misspelt key in a file: the key meant" 2 "bad_unknown_key.ini:4: unknown key 'hook.lenght' (did you mean 'hook.length'?" \
+    "$exe" steady "$data/bad_unknown_key.ini"
+check "a misspelt --set key: the key meant" 2 "--set: unknown key 'hook.stifness' (did you mean 'hook.stiffness'?" \
+    "$exe" steady --set hook.stifness=2
+check "two letters swapped: the key meant" 2 "unknown key 'time.tdt' (did you mean 'time.dt'?" \
+    "$exe" steady --set time.tdt=0.1
+check "a misspelt --sweep key: the key meant" 2 "--sweep: unknown key 'hook.stifnes' (did you mean 'hook.stiffness'?" \
+    "$exe" steady --sweep hook.stifnes=1:2:0.5
+check "nothing near: no guess" 2 "unknown key 'body.colour' (\`hookswim keys\` lists them all)" \
+    "$exe" steady --set body.colour=red
 check "non-number" 2 "bad_number.ini:4: flagellum.pitch = 'two': expected a number" \
     "$exe" steady "$data/bad_number.ini"
 check "negative length" 2 "bad_negative.ini:3: hook.length = -0.2: expected a number in (0, 10]" \

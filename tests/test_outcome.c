@@ -20,6 +20,7 @@ enum { SETTLING, DRIFT, STRAIGHT };
 typedef struct series {
     int kind;
     double drift;  /* dh/dt of DRIFT */
+    double radius; /* of the circle the path runs round (0: 12) */
 } series;
 
 static hs_outcome_sample sample(const series *z, double t)
@@ -44,8 +45,9 @@ static hs_outcome_sample sample(const series *z, double t)
         s.x = 0.6 * t; /* speed 1 along (3, 4)/5 */
         s.y = 0.8 * t;
     } else {
-        s.x = 12 * cos(t / 12); /* radius 12 at speed 1 */
-        s.y = 12 * sin(t / 12);
+        const double R = z->radius > 0 ? z->radius : 12; /* radius R (12) at speed 1 */
+        s.x = R * cos(t / R);
+        s.y = R * sin(t / R);
     }
     return s;
 }
@@ -70,7 +72,7 @@ static void test_settling(void)
     hs_outcome_opts op = hs_outcome_opts_default();
     hs_error err;
     hs_test(hs_outcome_init(&o, &op, &err) == HS_OK, "init with the defaults");
-    series z = {SETTLING, 0};
+    series z = {SETTLING, 0, 0};
     double dt = 0.005; /* not a divisor of the window: the boundaries fall between samples */
     hs_outcome_kind k = run(&o, &z, dt, 100, NULL);
     hs_outcome_summary s;
@@ -93,6 +95,7 @@ static void test_settling(void)
     hs_test_rel(s.period, WINDOW, 1e-9, "period = 2 pi/33 (boundaries interpolated)");
     hs_test_rel(s.orbit_radius, 12, 0.02, "orbit radius from the chords and their turning");
     hs_test(!s.orbit_straight, "orbit not straight");
+    hs_test(hs_outcome_has_orbit(&s), "accumulating: an orbit to measure");
     hs_test_rel(s.orbit_fit_radius, 12, 0.02, "orbit radius of the circle fit");
     hs_test(hypot(s.orbit_centre[0], s.orbit_centre[1]) < 0.05, "orbit centre (%.4f, %.4f) at the origin",
             s.orbit_centre[0], s.orbit_centre[1]);
@@ -136,13 +139,25 @@ static void test_drift(void)
     hs_outcome_opts op = hs_outcome_opts_default();
     hs_error err;
     int acc;
-    series z = {DRIFT, 0.002};
+    series z = {DRIFT, 0.002, 0};
     hs_outcome_init(&o, &op, &err);
     hs_outcome_kind k = run(&o, &z, 0.005, 100, &acc);
     hs_outcome_summary s;
     hs_outcome_summarize(&o, &s);
     hs_test(acc == 0 && k == HS_OUTCOME_UNDECIDED && s.t_decided == 100,
             "drift 0.002 abar/tau: %s at t = %g", hs_outcome_name(k), s.t_decided);
+    /* an orbit radius only where the path has come round: from the first chord's middle
+     * to the last one's, 18 of the 20 windows at speed 1, 0.29 rad on the circle of radius
+     * 12, 6.9 on one of radius 0.5 */
+    hs_test(!hs_outcome_has_orbit(&s) && fabs(s.orbit_turn - 18 * WINDOW / 12) < 0.01,
+            "undecided, turned %.3f rad: no orbit to measure", s.orbit_turn);
+    series zr = {DRIFT, 0.002, 0.5};
+    hs_outcome_init(&o, &op, &err);
+    k = run(&o, &zr, 0.005, 100, NULL);
+    hs_outcome_summarize(&o, &s);
+    hs_test(k == HS_OUTCOME_UNDECIDED && hs_outcome_has_orbit(&s) && fabs(s.orbit_turn) > 2 * M_PI &&
+                fabs(s.orbit_radius - 0.5) < 0.01,
+            "undecided, turned %.2f rad: an orbit, radius %.4f (0.5)", s.orbit_turn, s.orbit_radius);
 
     /* Sampled 40 times a window, so every window sees the same phases: the spreads of
      * h_mean, h_min and h_max over K windows are r (K-1) T, slope x span is r K T.  At
@@ -167,7 +182,7 @@ static void test_collide_escape(void)
     hs_outcome o;
     hs_outcome_opts op = hs_outcome_opts_default();
     hs_error err;
-    series z = {DRIFT, 0.002};
+    series z = {DRIFT, 0.002, 0};
     double dt = 0.01;
     hs_outcome_init(&o, &op, &err);
     long expect = -1, got = -1;
@@ -182,6 +197,8 @@ static void test_collide_escape(void)
     hs_outcome_summarize(&o, &sm);
     hs_test(expect > 0 && got == expect && sm.t_decided == expect * dt && sm.last.gap < op.collide_gap,
             "collided at sample %ld (t = %g, expected sample %ld)", got, sm.t_decided, expect);
+    hs_test(isfinite(sm.orbit_radius) && !hs_outcome_has_orbit(&sm),
+            "collided: the path's turning measured (radius %.3g) but no orbit to report", sm.orbit_radius);
 
     hs_outcome_init(&o, &op, &err);
     expect = got = -1;
@@ -211,7 +228,7 @@ static void test_straight(void)
     hs_outcome o;
     hs_outcome_opts op = hs_outcome_opts_default();
     hs_error err;
-    series z = {STRAIGHT, 0};
+    series z = {STRAIGHT, 0, 0};
     hs_outcome_init(&o, &op, &err);
     hs_outcome_kind k = run(&o, &z, 0.005, 100, NULL);
     hs_outcome_summary s;
@@ -280,7 +297,7 @@ static void test_options(void)
 
     /* ignored samples */
     hs_outcome_init(&o, &d, &err);
-    series z = {SETTLING, 0};
+    series z = {SETTLING, 0, 0};
     hs_outcome_sample s0 = sample(&z, 1), s1 = sample(&z, 0.5), s2 = sample(&z, 2);
     s2.psi = NAN;
     hs_outcome_feed(&o, &s0);
@@ -299,7 +316,7 @@ static void test_checkpoint(void)
     if (n > HS_OUTCOME_CAP * 16) return;
     hs_outcome_opts op = hs_outcome_opts_default();
     hs_error err;
-    series z = {SETTLING, 0};
+    series z = {SETTLING, 0, 0};
     const double dt = 0.005;
     /* cut mid-window at the start, during the transient, just before the verdict, after it */
     const long cuts[] = {0, 1, 1234, 3901, 5000};

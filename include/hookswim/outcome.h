@@ -36,6 +36,10 @@
  * both effects are negligible while a window turns little.  |Theta| <
  * HS_OUTCOME_STRAIGHT_TURN is a straight path: orbit_radius = INFINITY, orbit_straight.
  * The centre is a least-squares (Kasa) circle fit of the centroids.
+ * hs_outcome_has_orbit says whether that radius measures an orbit: the verdict
+ * accumulating, or undecided with the centroids turned by a full circle or more.  A run
+ * that collided or escaped, or is undecided on a path that has not yet come round, has a
+ * turning but no orbit (run_dir.h's summary.json then gives orbit_radius null).
  *
  * Units: times tau-bar, lengths abar, angles rad (the scene's units, swimmer.h).
  */
@@ -136,10 +140,14 @@ typedef struct hs_outcome_summary {
     /* the orbit of the x-y projection (see above); NAN with fewer than 3 windows, 0 if
      * the centroids do not move */
     double orbit_radius;   /* INFINITY when straight */
+    double orbit_turn;     /* Theta, rad (NAN with fewer than 3 windows) */
     int orbit_straight;
     double orbit_centre[2];   /* least-squares circle; NAN when straight or undefined */
     double orbit_fit_radius;  /* that circle's radius */
 } hs_outcome_summary;
+
+/* 1 when s's orbit_radius measures an orbit (see "Orbit" above), else 0. */
+int hs_outcome_has_orbit(const hs_outcome_summary *s);
 
 /* Checks opts (HS_EINPUT naming the bad option) and starts o empty. */
 hs_status hs_outcome_init(hs_outcome *o, const hs_outcome_opts *opts, hs_error *err);

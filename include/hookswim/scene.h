@@ -109,6 +109,17 @@ int hs_scene_write(const hs_scene *sc, FILE *f);
 /* 1 when name ("section.key") is a scene key, else 0. */
 int hs_scene_has_key(const char *name);
 
+/* For a name that is not a key: the key a user most likely meant, or NULL.  A key within
+ * a few edits of name (insertions, deletions, substitutions, swaps of neighbours: at most
+ * 1 for names up to 8 characters, 2 up to 16, 3 beyond), the nearest, the first of
+ * equals; failing that, the one key of another section with the same name after the dot
+ * (hook.height: initial.height). */
+const char *hs_scene_suggest_key(const char *name);
+
+/* " (did you mean 'KEY'? `hookswim keys` lists them all)", or without the question when
+ * there is no suggestion: the tail of every unknown-key message. */
+const char *hs_scene_unknown_key_hint(const char *name, char *buf, size_t n);
+
 /* The keys, in the table's order: their count, and the name of key i (NULL outside). */
 int hs_scene_key_count(void);
 const char *hs_scene_key_name(int i);

@@ -5,6 +5,7 @@
 
 #include <dirent.h>
 #include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -288,4 +289,13 @@ int hs_cli_read_csv(const char *path, const char *const *names, int n, int flags
     if (!st) return 0;
     fprintf(stderr, "hookswim: %s\n", err.msg);
     return st == HS_ENOMEM ? HS_EXIT_COMPUTE : HS_EXIT_INPUT;
+}
+
+const char *hs_cli_eta(double seconds, char *buf, size_t n)
+{
+    if (!isfinite(seconds) || seconds < 0) snprintf(buf, n, "?");
+    else if (seconds < 120) snprintf(buf, n, "%.0f s", seconds + 0.0); /* + 0.0: -0 is 0 */
+    else if (seconds < 7200) snprintf(buf, n, "%.0f min", seconds / 60);
+    else snprintf(buf, n, "%.1f h", seconds / 3600);
+    return buf;
 }

@@ -44,6 +44,10 @@ enum { HS_OPT_HEIGHT = 1, HS_OPT_OUT = 2, HS_OPT_SWEEP = 4, HS_OPT_PROGRESS = 8,
 /* hs_csv_read, its error printed: 0, or HS_EXIT_INPUT / HS_EXIT_COMPUTE. */
 int hs_cli_read_csv(const char *path, const char *const *names, int n, int flags, hs_csv *out);
 
+/* A time left for a progress line in buf: "?" when not known (not finite, or negative
+ * before any progress), else "12 s", "14 min" or "2.5 h" (never "-0 s"). */
+const char *hs_cli_eta(double seconds, char *buf, size_t n);
+
 /* Reports a bad command line on stderr; returns HS_EXIT_INPUT. */
 int hs_cli_bad(const char *what, const char *arg);
 

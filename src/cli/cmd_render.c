@@ -87,13 +87,13 @@ typedef hs_csv traj; /* NEED doubles per row, in the order of hs_movie_columns *
 static void progress(long done, long total, double t0, int final)
 {
     double el = wall_now() - t0, rate = el > 0 ? done / el : 0;
-    double eta = rate > 0 ? (total - done) / rate : 0;
-    char bar[31];
+    double eta = rate > 0 ? fmax((double)(total - done), 0) / rate : NAN;
+    char bar[31], e[32];
     int fill = total > 0 ? (int)(30.0 * done / total) : 30;
     for (int i = 0; i < 30; i++) bar[i] = i < fill ? '#' : '.';
     bar[30] = '\0';
-    fprintf(stderr, "\rhookswim render: [%s] %ld/%ld frames, %.1f fps, ETA %.0f s   %s", bar, done, total,
-            rate, eta, final ? "\n" : "");
+    fprintf(stderr, "\rhookswim render: [%s] %ld/%ld frames, %.1f fps, ETA %s   %s", bar, done, total,
+            rate, hs_cli_eta(eta, e, sizeof e), final ? "\n" : "");
 }
 
 int hs_cmd_render(int argc, char **argv)

@@ -168,14 +168,14 @@ static void show_progress(const hs_run_progress *p, void *user)
     run_cli *rc = user;
     rc->progress_shown = 1;
     double frac = p->t / p->duration;
-    double eta = frac > 0 ? p->elapsed * (1 - frac) / frac : 0;
-    char frames[48] = "", wall[64] = "";
+    double eta = frac > 0 ? p->elapsed * fmax(1 - frac, 0) / frac : NAN; /* not known before a step */
+    char frames[48] = "", wall[64] = "", e[32];
 #ifdef HS_HAVE_RENDER
     if (rc->movie) snprintf(frames, sizeof frames, ", %ld frames", hs_movie_frames(rc->movie));
 #endif
     if (p->wall) snprintf(wall, sizeof wall, ", h = %.3f, gap = %.3f", p->h, p->gap);
-    fprintf(stderr, "\rhookswim run: t = %.4f / %.4f tau (%3.0f%%), %d steps%s%s, ETA %.0f s   ", p->t, p->duration,
-            100 * frac, p->step, frames, wall, eta);
+    fprintf(stderr, "\rhookswim run: t = %.4f / %.4f tau (%3.0f%%), %d steps%s%s, ETA %s   ", p->t, p->duration,
+            100 * frac, p->step, frames, wall, hs_cli_eta(eta, e, sizeof e));
 }
 
 /* The driver's start of the run: from here on SIGINT and SIGTERM stop it with a

@@ -128,7 +128,8 @@ static int sweep_point(const hs_sweep_point *pt, void *user)
 static int dry_sweep(const hs_args *a, const char *key, const double v[3])
 {
     if (!hs_scene_has_key(key)) {
-        fprintf(stderr, "hookswim: --sweep: unknown key '%s' (`hookswim keys` lists them all)\n", key);
+        char hint[160];
+        fprintf(stderr, "hookswim: --sweep: unknown key '%s'%s\n", key, hs_scene_unknown_key_hint(key, hint, sizeof hint));
         return HS_EXIT_INPUT;
     }
     if (a->n_sets >= HS_MAX_SETS) return hs_cli_bad("too many --set options", NULL);

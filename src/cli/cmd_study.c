@@ -7,8 +7,10 @@
 #include "hookswim/lock.h"
 #include "hookswim/study.h"
 
+#include <ctype.h>
 #include <errno.h>
 #include <fcntl.h>
+#include <limits.h>
 #include <math.h>
 #include <signal.h>
 #include <spawn.h>
@@ -143,17 +145,36 @@ static int waiting_elsewhere(const hs_study *s, const int *todo, int n_todo, con
 static void progress(const hs_study *s, int done, int failed, int running, int todo, double mean, int jobs, int final)
 {
     double eta = mean > 0 ? mean * ceil((double)(todo + running) / (jobs > 0 ? jobs : 1)) : NAN;
-    char e[32] = "?";
-    if (isfinite(eta)) snprintf(e, sizeof e, eta < 120 ? "%.0f s" : "%.0f min", eta < 120 ? eta : eta / 60);
+    char e[32];
     fprintf(stderr, "\rhookswim: study %s: %d/%d done, %d running, %d failed, ETA %s   %s", s->dir, done, s->n,
-            running, failed, e, final ? "\n" : "");
+            running, failed, hs_cli_eta(eta, e, sizeof e), final ? "\n" : "");
     fflush(stderr);
 }
 
+/* Writes DIR/study.slurm: a job array of the points, with the study's directory and the
+ * executable as absolute paths, so that the script runs from wherever it is submitted. */
 static int write_slurm(const hs_study *s, const char *exe)
 {
-    char path[1100];
-    snprintf(path, sizeof path, "%s/study.slurm", s->dir);
+    char dir[PATH_MAX], path[PATH_MAX + 16];
+    if (!realpath(s->dir, dir)) {
+        fprintf(stderr, "hookswim: %s: %s\n", s->dir, strerror(errno));
+        return HS_EXIT_INPUT;
+    }
+    /* #SBATCH lines take no quoting: a path they cannot carry is refused, not mangled */
+    for (const char *c = dir; *c; c++)
+        if (isspace((unsigned char)*c) || strchr("'\"\\$`%", *c)) {
+            fprintf(stderr, "hookswim: study --slurm: the study's path '%s' holds '%c', which a job script's "
+                    "#SBATCH lines cannot carry; move the study to a path without spaces, quotes, $, ` or %%\n",
+                    dir, *c);
+            return HS_EXIT_INPUT;
+        }
+    for (const char *c = exe; *c; c++)
+        if (isspace((unsigned char)*c) || strchr("'\"\\$`", *c)) {
+            fprintf(stderr, "hookswim: study --slurm: the executable's path '%s' holds '%c'; install hookswim "
+                    "where the path has no spaces or quotes\n", exe, *c);
+            return HS_EXIT_INPUT;
+        }
+    snprintf(path, sizeof path, "%s/study.slurm", dir);
     FILE *f = fopen(path, "w");
     if (!f) {
         fprintf(stderr, "hookswim: %s: %s\n", path, strerror(errno));
@@ -161,7 +182,7 @@ static int write_slurm(const hs_study *s, const char *exe)
     }
     fprintf(f,
             "#!/bin/bash\n"
-            "# Slurm job array for the study in this directory: one task per point.\n"
+            "# Slurm job array for the study in %s: one task per point.\n"
             "# Submit from anywhere: sbatch %s\n"
             "# A task whose point is done returns at once; a stopped one resumes from its\n"
             "# checkpoint, so the array can be submitted again after a time limit.\n"
@@ -175,10 +196,10 @@ static int write_slurm(const hs_study *s, const char *exe)
             "#SBATCH --signal=TERM@120\n"
             "export OPENBLAS_NUM_THREADS=1\n"
             "srun %s study %s --point \"$SLURM_ARRAY_TASK_ID\"\n",
-            path,
+            dir, path,
             s->cont ? "# The points continue from earlier ones (study.ini: continue), so they run one at a\n"
                       "# time, in order (%1).\n" : "",
-            s->n - 1, s->cont ? "%1" : "", s->dir, exe, s->dir);
+            s->n - 1, s->cont ? "%1" : "", dir, exe, dir);
     int bad = fclose(f) != 0;
     if (bad) {
         fprintf(stderr, "hookswim: %s: writing failed\n", path);

@@ -272,6 +272,7 @@ static void orbit(const hs_outcome *o, int n, hs_outcome_summary *out)
         headed = 1;
     }
     out->orbit_centre[0] = out->orbit_centre[1] = out->orbit_fit_radius = NAN;
+    out->orbit_turn = turn;
     if (arc == 0) {
         out->orbit_radius = 0;
         return;
@@ -321,7 +322,7 @@ void hs_outcome_summarize(const hs_outcome *o, hs_outcome_summary *out)
     int n = o->windows < o->opts.settle_windows ? (int)o->windows : o->opts.settle_windows;
     out->windows = n;
     out->h_min = out->h_max = out->h_mean = out->psi_min = out->psi_max = out->gap_min = NAN;
-    out->period = out->orbit_radius = out->orbit_fit_radius = NAN;
+    out->period = out->orbit_radius = out->orbit_fit_radius = out->orbit_turn = NAN;
     out->orbit_centre[0] = out->orbit_centre[1] = NAN;
     if (n == 0) return;
     envelope e = envelope_of(o, n);
@@ -333,6 +334,13 @@ void hs_outcome_summarize(const hs_outcome *o, hs_outcome_summary *out)
     out->h_mean = e.duration > 0 ? e.weighted_sum / e.duration : e.mean_sum / n;
     out->period = e.duration / n; /* the windows are contiguous */
     if (n >= 3) orbit(o, n, out);
+}
+
+int hs_outcome_has_orbit(const hs_outcome_summary *s)
+{
+    if (!isfinite(s->orbit_radius)) return 0;
+    if (s->kind == HS_OUTCOME_ACCUMULATING) return 1;
+    return s->kind == HS_OUTCOME_UNDECIDED && fabs(s->orbit_turn) >= 2 * M_PI;
 }
 
 /* ---- checkpoints ---- */

@@ -373,8 +373,13 @@ static void add_outcome(cJSON *root, const chain *c)
     cJSON_AddNumberToObject(o, "psi_min", os.psi_min);
     cJSON_AddNumberToObject(o, "psi_max", os.psi_max);
     cJSON_AddNumberToObject(o, "gap_min", os.gap_min);
-    if (isfinite(os.orbit_radius)) cJSON_AddNumberToObject(o, "orbit_radius", os.orbit_radius);
+    if (hs_outcome_has_orbit(&os)) cJSON_AddNumberToObject(o, "orbit_radius", os.orbit_radius);
     else cJSON_AddNullToObject(o, "orbit_radius");
+    if (isfinite(os.orbit_turn)) cJSON_AddNumberToObject(o, "orbit_turn", os.orbit_turn);
+    else cJSON_AddNullToObject(o, "orbit_turn");
+    cJSON_AddStringToObject(o, "orbit_measured",
+                            "the x-y path of the periods' centroids: its length over the heading turned (orbit_turn, "
+                            "rad); given only for an orbit: accumulating, or undecided having turned a full circle");
     cJSON_AddNumberToObject(o, "h_end", c->last.x[2]);
     cJSON_AddNumberToObject(o, "gap_end", c->gap);
     cJSON_AddStringToObject(o, "over", "the last run.settle_windows periods (turns of the flagellum in the lab "

@@ -313,6 +313,57 @@ typedef struct reader {
 
 int hs_scene_has_key(const char *name) { return find_key(name) != NULL; }
 
+/* The optimal string alignment distance of a and b (Damerau-Levenshtein without
+ * overlapping edits), computed only up to cap + 1. */
+static int edit_distance(const char *a, const char *b, int cap)
+{
+    enum { L = MAX_NAME };
+    const int na = (int)strlen(a), nb = (int)strlen(b);
+    if (na >= L || nb >= L || abs(na - nb) > cap) return cap + 1;
+    static _Thread_local int d[L + 1][L + 1];
+    for (int i = 0; i <= na; i++) d[i][0] = i;
+    for (int j = 0; j <= nb; j++) d[0][j] = j;
+    for (int i = 1; i <= na; i++)
+        for (int j = 1; j <= nb; j++) {
+            int v = d[i - 1][j - 1] + (a[i - 1] != b[j - 1]);
+            if (d[i - 1][j] + 1 < v) v = d[i - 1][j] + 1;
+            if (d[i][j - 1] + 1 < v) v = d[i][j - 1] + 1;
+            if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] && d[i - 2][j - 2] + 1 < v)
+                v = d[i - 2][j - 2] + 1;
+            d[i][j] = v;
+        }
+    return d[na][nb];
+}
+
+const char *hs_scene_suggest_key(const char *name)
+{
+    const int len = (int)strlen(name), cap = len <= 8 ? 1 : len <= 16 ? 2 : 3;
+    const char *best = NULL, *dot = strchr(name, '.'), *same_tail = NULL;
+    int best_d = cap + 1, tails = 0;
+    for (int i = 0; i < N_KEYS; i++) {
+        int dist = edit_distance(name, keys[i].name, cap);
+        if (dist < best_d) {
+            best_d = dist;
+            best = keys[i].name;
+        }
+        const char *kd = strchr(keys[i].name, '.');
+        if (dot && kd && !strcmp(dot, kd)) {
+            same_tail = keys[i].name;
+            tails++;
+        }
+    }
+    if (best) return best;
+    return tails == 1 ? same_tail : NULL;
+}
+
+const char *hs_scene_unknown_key_hint(const char *name, char *buf, size_t n)
+{
+    const char *k = hs_scene_suggest_key(name);
+    if (k) snprintf(buf, n, " (did you mean '%s'? `hookswim keys` lists them all)", k);
+    else snprintf(buf, n, " (`hookswim keys` lists them all)");
+    return buf;
+}
+
 static int add_entry(reader *r, const char *name, const char *value, const char *where, int from_file,
                      hs_error *err)
 {
@@ -366,8 +417,10 @@ static hs_status on_entry(void *user, const char *section, const char *name, con
     }
     const key *k = find_key(full);
     if (!k) {
+        char hint[160];
         printable(full);
-        return hs_error_set(err, HS_EINPUT, "%s: unknown key '%.80s' (`hookswim keys` lists them all)", where, full);
+        return hs_error_set(err, HS_EINPUT, "%s: unknown key '%.80s'%s", where, full,
+                            hs_scene_unknown_key_hint(full, hint, sizeof hint));
     }
     int *first = &r->seen[k - keys];
     if (*first) return hs_error_set(err, HS_EINPUT, "%s: %s given twice (first at %s)", where, full, r->e[*first - 1].where);
@@ -487,8 +540,9 @@ hs_status hs_scene_load(hs_scene *sc, const char *path, const char *const *sets,
     }
     for (int i = 0; i < r.n; i++)
         if (!find_key(r.e[i].name)) {
-            st = hs_error_set(err, HS_EINPUT, "%s: unknown key '%s' (`hookswim keys` lists them all)",
-                              r.e[i].where, r.e[i].name);
+            char hint[160];
+            st = hs_error_set(err, HS_EINPUT, "%s: unknown key '%s'%s", r.e[i].where, r.e[i].name,
+                              hs_scene_unknown_key_hint(r.e[i].name, hint, sizeof hint));
             goto end;
         }
     /* the preset first, then every other key in order */

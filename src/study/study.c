@@ -71,9 +71,11 @@ static hs_status on_entry(void *user, const char *section, const char *name, con
         if (n < 0 || n >= (int)sizeof s->scene)
             return hs_error_set(err, HS_EINPUT, "%s:%d: scene: a path of %zu characters is too long", path, line, len);
     } else if (!strcmp(name, "vary")) {
-        if (!hs_scene_has_key(value))
-            return hs_error_set(err, HS_EINPUT, "%s:%d: vary = '%s': not a scene key (`hookswim keys` lists them)",
-                                path, line, value);
+        if (!hs_scene_has_key(value)) {
+            const char *k = hs_scene_suggest_key(value);
+            return hs_error_set(err, HS_EINPUT, "%s:%d: vary = '%s': not a scene key (%s%s%s`hookswim keys` lists them)",
+                                path, line, value, k ? "did you mean '" : "", k ? k : "", k ? "'? " : "");
+        }
         snprintf(s->key, sizeof s->key, "%s", value);
         c->have_vary = 1;
     } else if (!strcmp(name, "values")) {

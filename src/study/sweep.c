@@ -37,8 +37,11 @@ hs_status hs_sweep_steady(const hs_sweep_spec *sp, hs_sweep_observer obs, void *
         return hs_error_set(err, HS_EINPUT, "sweep %s = %g:%g:%g: expected a step != 0 towards the end", sp->key,
                             sp->start, sp->stop, sp->step);
     const char *key = sp->key;
-    if (!hs_scene_has_key(key))
-        return hs_error_set(err, HS_EINPUT, "--sweep: unknown key '%s' (`hookswim keys` lists them all)", key);
+    if (!hs_scene_has_key(key)) {
+        char hint[160];
+        return hs_error_set(err, HS_EINPUT, "--sweep: unknown key '%s'%s", key,
+                            hs_scene_unknown_key_hint(key, hint, sizeof hint));
+    }
     /* keys of the hook alone keep the meshes and the BEM's fixed blocks */
     int hook_key = !strcmp(key, "hook.stiffness") || !strcmp(key, "hook.gamma") || !strcmp(key, "hook.length");
     hs_swimmer *s = NULL;
