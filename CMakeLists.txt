@@ -80,7 +80,7 @@ target_link_libraries(hookswim_vtk PUBLIC hookswim_run hookswim_core m)
 add_library(hookswim_export STATIC src/movie/export.c)
 target_link_libraries(hookswim_export PUBLIC hookswim_vtk hookswim_core)
 
-add_executable(hookswim src/cli/main.c src/cli/cli.c src/cli/cmd_resistance.c
+add_executable(hookswim src/cli/main.c src/cli/cli.c src/cli/help.c src/cli/cmd_resistance.c
   src/cli/cmd_steady.c src/cli/cmd_run.c src/cli/cmd_study.c src/cli/cmd_export.c)
 # Studies over MPI (mpirun -np N hookswim study DIR): optional, Open MPI from Debian.
 option(HS_MPI "Share a study's points among MPI ranks (libopenmpi-dev)" ON)

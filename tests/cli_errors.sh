@@ -186,6 +186,40 @@ mkdir -p "$tmp/u1" "$tmp/s1" && echo notes > "$tmp/u1/notes.txt" && cp "$tmp/r1/
     { echo "PASS: runs into a folder of other files and beside their own scene.ini"; pass=$((pass + 1)); } ||
     { echo "FAIL: a run into a folder without a run was refused"; fail=$((fail + 1)); }
 
+# issue 18: every command answers --help (and -h) on stdout, exit 0, doing nothing else
+help_dir=$(mktemp -d)
+for c in steady run render export field resistance imgdiff plot figure study keys; do
+    out=$(cd "$help_dir" && "$exe" $c --help 2>&1 >/dev/null); rc=$?   # stderr
+    std=$(cd "$help_dir" && "$exe" $c -h 2>/dev/null)
+    [ $rc -eq 0 ] && [ -z "$out" ] && head -1 <<<"$std" | grep -q "^usage: hookswim $c\b" &&
+        { echo "PASS: $c --help and -h: exit 0, its usage line"; pass=$((pass + 1)); } ||
+        { echo "FAIL: $c --help: exit $rc, stderr '$out', stdout '$(head -1 <<<"$std")'"; fail=$((fail + 1)); }
+done
+[ -z "$(ls -A "$help_dir")" ] && { echo "PASS: --help wrote nothing"; pass=$((pass + 1)); } ||
+    { echo "FAIL: --help wrote $(ls -A "$help_dir")"; fail=$((fail + 1)); }
+out=$(cd "$help_dir" && "$exe" run --set time.duration=0.01 --out "$help_dir/r" --help 2>&1); rc=$?
+[ $rc -eq 0 ] && head -1 <<<"$out" | grep -q "^usage: hookswim run" && [ ! -e "$help_dir/r" ] &&
+    { echo "PASS: --help after other arguments: help, no run"; pass=$((pass + 1)); } ||
+    { echo "FAIL: run ... --help: exit $rc, '$(head -1 <<<"$out")'"; fail=$((fail + 1)); }
+"$exe" help render | cmp -s - <("$exe" render --help) && "$exe" --help | grep -qF "$("$exe" help field | sed -n 3p)" &&
+    { echo "PASS: help CMD = CMD --help, and in hookswim --help"; pass=$((pass + 1)); } ||
+    { echo "FAIL: help render differs from render --help, or field's text not in --help"; fail=$((fail + 1)); }
+check "help of no command" 2 "help: unknown command: fly" "$exe" help fly
+check "the value of a --set is not --help" 2 "--set '--help': expected SECTION.KEY=VALUE" "$exe" steady --set --help
+# the keys run --resume --help names are those the code takes, and the README's
+keys=$("$exe" run --help | sed -n 's/^ *\(time\.duration.*\) only$/\1/p')
+refused=$("$exe" --dry-run run --resume "$help_dir/none" --set hook.stiffness=2 2>&1)
+ok_keys=1
+for k in $(sed 's/, / /g; s/ and / /' <<<"$keys"); do
+    kv="${k/\*/fps}=1"
+    "$exe" --dry-run run --resume "$help_dir/none" --set "$kv" 2>/dev/null || ok_keys=0
+    grep -qF "\`$k\`" "$data/../../README.md" || ok_keys=0
+done
+[ -n "$keys" ] && [ $ok_keys -eq 1 ] && grep -qF "only $keys may change" <<<"$refused" &&
+    { echo "PASS: run --help's resume keys ($keys) are taken, others refused with the same list, README names them"; pass=$((pass + 1)); } ||
+    { echo "FAIL: resume keys: help '$keys', refusal '$refused', each taken/in README: $ok_keys"; fail=$((fail + 1)); }
+rm -rf "$help_dir"
+
 # and good input works
 if "$exe" steady --set mesh.nodes=300 | grep -q '"U_star"'; then
     echo "PASS: steady prints U_star"; pass=$((pass + 1))

@@ -31,6 +31,7 @@
 #include "hookswim/stepper.h"
 
 #include <signal.h>
+#include <stddef.h>
 
 /* The first line of trajectory.csv: its columns, comma-separated. */
 extern const char hs_run_columns[];
@@ -111,5 +112,11 @@ hs_status hs_run_dir(const hs_scene *sc, const hs_run_opts *o, hs_run_report *re
  * saves, how it would be drawn, and how the step holds the geometry (a scheme, not the
  * model).  Anything else would make it another run. */
 int hs_run_resume_may_change(const char *key);
+
+/* The keys hs_run_resume_may_change takes, NULL-terminated ("render.*": every render key),
+ * and as one phrase for messages and help ("time.duration, ..., time.geometry and render.*") into buf
+ * (n bytes, cut if short). */
+extern const char *const hs_run_resume_keys[];
+void hs_run_resume_keys_text(char *buf, size_t n);
 
 #endif

@@ -10,6 +10,7 @@
 #include "hookswim/scene.h"
 
 #include <cjson/cJSON.h>
+#include <stdio.h>
 
 #ifdef HS_HAVE_RENDER
 #include "hookswim/movie.h"
@@ -84,6 +85,13 @@ int hs_cli_run_outputs(const char *dir, const char *scene, char *names, size_t n
  * returns how many there were. */
 enum { HS_KEEP_MOVIE = 1, HS_KEEP_FRAMES = 2 };
 int hs_cli_clear_run(const char *dir, const char *scene, int keep);
+
+/* The help (help.c): every command's text (hookswim --help) to f; one command's to f,
+ * 0, or -1 when cmd is no command; whether argv[2..] asks for help (-h or --help, not
+ * as the value of a --set). */
+void hs_cli_usage(FILE *f);
+int hs_cli_help(const char *cmd, FILE *f);
+int hs_cli_wants_help(int argc, char **argv);
 
 /* The commands. */
 int hs_cmd_resistance(int argc, char **argv);

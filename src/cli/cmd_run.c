@@ -336,9 +336,12 @@ int hs_cmd_run(int argc, char **argv)
             char key[128];
             snprintf(key, sizeof key, "%.*s", (int)strcspn(a.sets[k], "="), a.sets[k]);
             if (!strcmp(key, "time.geometry")) new_geometry = a.sets[k] + 14;
-            else if (!hs_run_resume_may_change(key))
-                return hs_cli_bad("run --resume: only time.duration, run.checkpoint_every, time.geometry and "
-                                  "render.* may change; not", a.sets[k]);
+            else if (!hs_run_resume_may_change(key)) {
+                char keys[256], what[320];
+                hs_run_resume_keys_text(keys, sizeof keys);
+                snprintf(what, sizeof what, "run --resume: only %s may change; not", keys);
+                return hs_cli_bad(what, a.sets[k]);
+            }
         }
         struct stat rs;
         if (hs_cli_dry_run && stat(a.resume, &rs)) return 0; /* a run an earlier command would make */

@@ -255,10 +255,27 @@ static FILE *reopen_trajectory(const char *path, long bytes, hs_error *err)
     return f;
 }
 
+const char *const hs_run_resume_keys[] = {"time.duration", "run.checkpoint_every", "time.geometry", "render.*", NULL};
+
 int hs_run_resume_may_change(const char *key)
 {
-    return !strcmp(key, "time.duration") || !strcmp(key, "run.checkpoint_every") || !strcmp(key, "time.geometry") ||
-           !strncmp(key, "render.", 7);
+    for (int i = 0; hs_run_resume_keys[i]; i++) {
+        const char *k = hs_run_resume_keys[i];
+        size_t n = strlen(k);
+        if (n > 1 && k[n - 1] == '*' ? !strncmp(key, k, n - 1) && key[n - 1] : !strcmp(key, k)) return 1;
+    }
+    return 0;
+}
+
+void hs_run_resume_keys_text(char *buf, size_t n)
+{
+    size_t used = 0;
+    if (n) buf[0] = '\0';
+    for (int i = 0; hs_run_resume_keys[i] && used < n; i++) {
+        const char *sep = i == 0 ? "" : hs_run_resume_keys[i + 1] ? ", " : " and ";
+        int w = snprintf(buf + used, n - used, "%s%s", sep, hs_run_resume_keys[i]);
+        used += w > 0 ? (size_t)w : 0;
+    }
 }
 
 /* The resolved scene as "key = value" lines, every key (malloc'd; NULL: out of memory):
