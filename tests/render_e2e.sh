@@ -2,7 +2,7 @@
 # End to end: `hookswim run` with render.movie = 1 writes DIR/movie.mp4 of
 # fps * duration / time_per_second frames while it runs, and stills every png_every;
 # `hookswim render DIR` re-renders it (another fps, camera; the same stills as the run's,
-# byte for byte, from the saved trajectory); `--frame T OUT.png` writes a
+# byte for byte, from the saved trajectory; -o FILE.mp4 elsewhere, DIR/movie.mp4 untouched); `--frame T OUT.png` writes a
 # still of the size asked; bad input exits 2 with a message and writes nothing; SIGINT
 # during render and during run leaves a movie that plays the frames so far.
 # Frame counts are decoded by ffprobe (-count_frames); without ffprobe the test is
@@ -89,6 +89,24 @@ check "render: odd width" "render.width = 161: expected an even number" \
     "$exe" render "$dir" --set render.width=161
 [ ! -e never.png ] && ok "no PNG written after bad input" || bad "never.png written"
 [ "$(md5sum < "$dir/movie.mp4")" = "$sum" ] && ok "movie.mp4 untouched by the failed renders" || bad "movie.mp4 changed"
+# issue 18: -o FILE.mp4 writes the movie there (through FILE.mp4.part), DIR/movie.mp4 untouched
+check "render -o not .mp4" "render -o: the movie must be a .mp4 file, got: other.avi" "$exe" render "$dir" -o other.avi
+check "render -o into a missing folder" "render -o no_such_dir/m.mp4: its folder no_such_dir: No such file" \
+    "$exe" render "$dir" -o no_such_dir/m.mp4
+check "render -o with --frame" "-o is not taken with it; got -o: other.mp4" \
+    "$exe" render "$dir" --frame 0.01 never.png -o other.mp4
+[ ! -e other.avi ] && [ ! -e never.png ] && [ ! -e other.mp4 ] && ok "the refused -o wrote nothing" || bad "a refused -o wrote a file"
+rm -rf e2e_out && mkdir e2e_out
+"$exe" render "$dir" --out e2e_out/other.mp4 --set render.fps=10 2>o.err
+rc=$?
+p=$(probe e2e_out/other.mp4)
+[ $rc -eq 0 ] && [ "$p" = "160,90,10" ] && [ ! -e e2e_out/other.mp4.part ] &&
+    ok "render --out e2e_out/other.mp4: 10 frames there ($p), no .part left" || bad "render --out: exit $rc, '$p': $(cat o.err)"
+"$exe" render "$dir" -o e2e_out/again.mp4 --set render.fps=5 2>o.err
+p=$(probe e2e_out/again.mp4)
+[ "$p" = "160,90,5" ] && ok "render -o e2e_out/again.mp4: 5 frames ($p)" || bad "render -o: '$p': $(cat o.err)"
+[ "$(md5sum < "$dir/movie.mp4")" = "$sum" ] && ok "DIR/movie.mp4 untouched by render -o (same checksum)" ||
+    bad "render -o changed DIR/movie.mp4"
 rm -rf e2e_bad && mkdir e2e_bad && cp "$dir/scene.ini" e2e_bad/
 check "render: no trajectory.csv" "e2e_bad/trajectory.csv: cannot open" "$exe" render e2e_bad
 head -3 "$dir/trajectory.csv" > e2e_bad/trajectory.csv

@@ -5,8 +5,9 @@
  * run's, and is refused with exit 2, naming it and the run that would compute it), the states from DIR/trajectory.csv (the columns cmd_run.c writes; this
  * reads them by name: t, x, y, z, eB_*, eP_*, n1..n3, m1..m3, phi_H).  The hook's shape
  * follows from (n, m, phi) by hs_dynamics_pose, so the trajectory holds all a frame needs.
- * Output: DIR/movie.mp4 (through DIR/movie.mp4.part, renamed when complete or
- * interrupted), or with --frame T OUT.png the still at time T.  Everything about the
+ * Output: DIR/movie.mp4, or the FILE.mp4 of -o FILE.mp4 (through its .part beside it,
+ * renamed when complete or interrupted), or with --frame T OUT.png the still at time T
+ * (-o is refused there: the still's path is given).  Everything about the
  * input is checked before anything is written: also a movie of more frames than movie.h's
  * bound, or spanning less than one frame interval (hs_movie_create).  SIGINT and SIGTERM
  * stop it between two frames (hs_movie_opts.cancel). */
@@ -101,12 +102,15 @@ int hs_cmd_render(int argc, char **argv)
     /* --frame T OUT takes two values: pulled out before the shared parser */
     char *args[HS_MAX_SETS * 2 + 8];
     int n = 0;
-    const char *frame_t = NULL, *frame_out = NULL;
+    const char *frame_t = NULL, *frame_out = NULL, *movie_out = NULL;
     for (int i = 0; i < argc; i++) {
         if (!strcmp(argv[i], "--frame")) {
             if (i + 2 >= argc) return hs_cli_bad("--frame needs a time T (tau) and an output PNG", NULL);
             frame_t = argv[++i];
             frame_out = argv[++i];
+        } else if (i >= 2 && (!strcmp(argv[i], "-o") || !strcmp(argv[i], "--out"))) {
+            if (i + 1 >= argc || !*argv[i + 1]) return hs_cli_bad("render -o needs the movie's file (FILE.mp4)", NULL);
+            movie_out = argv[++i];
         } else if (n < (int)(sizeof args / sizeof args[0])) {
             args[n++] = argv[i];
         } else {
@@ -155,11 +159,29 @@ int hs_cmd_render(int argc, char **argv)
         if (l < 5 || strcmp(frame_out + l - 4, ".png"))
             return hs_cli_bad("--frame: the output must be a .png file, got", frame_out);
     }
+    if (movie_out) { /* the movie's file instead of DIR/movie.mp4 */
+        size_t l = strlen(movie_out);
+        if (frame_t)
+            return hs_cli_bad("render: -o names the movie's file; --frame T OUT.png names the still's, -o is not "
+                              "taken with it; got -o", movie_out);
+        if (l < 5 || strcmp(movie_out + l - 4, ".mp4"))
+            return hs_cli_bad("render -o: the movie must be a .mp4 file, got", movie_out);
+        char parent[4096];
+        const char *slash = strrchr(movie_out, '/');
+        snprintf(parent, sizeof parent, "%.*s", slash ? (int)(slash - movie_out) + (slash == movie_out) : 1,
+                 slash ? movie_out : ".");
+        if (!pending && (stat(parent, &sb) || !S_ISDIR(sb.st_mode))) {
+            fprintf(stderr, "hookswim: render -o %s: its folder %s: %s\n", movie_out, parent,
+                    stat(parent, &sb) ? strerror(errno) : "not a directory");
+            return HS_EXIT_INPUT;
+        }
+    }
     if (pending) return 0;
     char scene_path[4096], csv_path[4096], mp4[4096];
     snprintf(scene_path, sizeof scene_path, "%s/scene.ini", dir);
     snprintf(csv_path, sizeof csv_path, "%s/trajectory.csv", dir);
-    snprintf(mp4, sizeof mp4, "%s/movie.mp4", dir);
+    if (movie_out) snprintf(mp4, sizeof mp4, "%s", movie_out);
+    else snprintf(mp4, sizeof mp4, "%s/movie.mp4", dir);
     hs_scene sc;
     hs_error err;
     if (hs_scene_load(&sc, scene_path, a.sets, a.n_sets, &err)) {
