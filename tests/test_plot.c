@@ -78,10 +78,10 @@ static void layout_checks(void)
     hs_plot_ref ra[1] = {{0.13, 0, "0.13 (paper)"}}, rb[3] = {{0, 0, ""}, {0.5, 1, "0.5"}, {2.0, 1, "2"}},
                 rc[1] = {{1.0, 0, "U#dR#u"}};
     hs_plot_panel p[4] = {
-        {"k#uH#d", "ψ* (rad)", "(a)", sa, 2, ra, 1, NAN, NAN, NAN, NAN, HS_LEGEND_TOP_RIGHT, NULL, 0},
-        {"k#uH#d", "Λ (1/τ̄)", "(b)", sb, 2, rb, 3, NAN, NAN, NAN, NAN, HS_LEGEND_BOTTOM_RIGHT, NULL, 0},
-        {"k#uH#d", "U*/U#dR#u", "(c)", sc, 2, rc, 1, NAN, NAN, NAN, NAN, HS_LEGEND_BOTTOM_RIGHT, NULL, 0},
-        {"t", "", "(d)", sf, 2, NULL, 0, 0, 1, 0, 1, HS_LEGEND_TOP_LEFT, NULL, 0}};
+        {"k#uH#d", "ψ* (rad)", "(a)", sa, 2, ra, 1, NAN, NAN, NAN, NAN, HS_LEGEND_TOP_RIGHT, NULL, 0, 0},
+        {"k#uH#d", "Λ (1/τ̄)", "(b)", sb, 2, rb, 3, NAN, NAN, NAN, NAN, HS_LEGEND_BOTTOM_RIGHT, NULL, 0, 0},
+        {"k#uH#d", "U*/U#dR#u", "(c)", sc, 2, rc, 1, NAN, NAN, NAN, NAN, HS_LEGEND_BOTTOM_RIGHT, NULL, 0, 0},
+        {"t", "", "(d)", sf, 2, NULL, 0, 0, 1, 0, 1, HS_LEGEND_TOP_LEFT, NULL, 0, 0}};
     hs_plot_layout l[4];
     hs_plot_opts o = {.width = 1600, .height = 520, .cols = 4, .layout = l};
     hs_error err = {0};
@@ -116,7 +116,7 @@ static void span_checks(void)
     const hs_plot_series s[1] = {{x, y, 20, "data", HS_PLOT_LINE_POINTS, 0, 0, "×"}};
     const hs_plot_span sp[3] = {{0.6, 1.0, "collided"}, {0.9, 1.6, "undecided"}, {2.0, 2.3, "collided"}};
     const hs_plot_ref r[1] = {{0.35, 0, "a reference"}};
-    hs_plot_panel p = {"k", "h", "(s)", s, 1, r, 1, NAN, NAN, 0, NAN, HS_LEGEND_TOP_RIGHT, sp, 3};
+    hs_plot_panel p = {"k", "h", "(s)", s, 1, r, 1, NAN, NAN, 0, NAN, HS_LEGEND_TOP_RIGHT, sp, 3, 0};
     hs_plot_layout L;
     hs_plot_opts o = {.width = 700, .height = 500, .layout = &L};
     hs_error err = {0};
@@ -138,6 +138,38 @@ static void span_checks(void)
     double ymax_data = y[19];
     hs_test(a->y0 > ymax_data && b->y0 > ymax_data, "the spans above the data (from y %.3g and %.3g; data up to %.3g)",
             a->y0, b->y0, ymax_data);
+}
+
+/* Equal scales: a wide and a tall data set get axes of one ratio, the frame's (wider
+ * than tall on a 1000 x 700 page), each covering its data; without them a wide set's
+ * axes follow the data. */
+static void equal_checks(void)
+{
+    static double x[40], y[40];
+    double ratio[3];
+    for (int k = 0; k < 3; k++) {
+        double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
+        for (int i = 0; i < 40; i++) {
+            double a = 2 * M_PI * i / 39;
+            x[i] = (k == 1 ? 0.1 : 3) * cos(a) + 5, y[i] = (k == 1 ? 1 : 0.1) * sin(a) - 2;
+            lo[0] = fmin(lo[0], x[i]), hi[0] = fmax(hi[0], x[i]), lo[1] = fmin(lo[1], y[i]), hi[1] = fmax(hi[1], y[i]);
+        }
+        const hs_plot_series s = {.x = x, .y = y, .n = 40, .colour = -1};
+        hs_plot_panel p = {.xlabel = "x", .ylabel = "y", .series = &s, .n_series = 1, .xmin = NAN, .xmax = NAN,
+                           .ymin = NAN, .ymax = NAN, .equal_scales = k < 2};
+        hs_plot_layout L;
+        hs_plot_opts o = {.layout = &L};
+        hs_error err = {0};
+        hs_status st = hs_plot_write("plot_equal.png", &p, 1, &o, &err);
+        hs_test(st == HS_OK && L.xmin <= lo[0] && L.xmax >= hi[0] && L.ymin <= lo[1] && L.ymax >= hi[1], "equal scales %d: the axes (%.3g..%.3g, %.3g..%.3g) cover the data%s%s", k,
+                L.xmin, L.xmax, L.ymin, L.ymax, st ? ": " : "", st ? err.msg : "");
+        ratio[k] = (L.xmax - L.xmin) / (L.ymax - L.ymin);
+    }
+    hs_test(fabs(ratio[0] / ratio[1] - 1) < 1e-6 && ratio[0] > 1 && ratio[0] < 1000 / 700. * 1.3,
+            "equal scales: one ratio of the axes for wide and tall data (%.6g, %.6g), the frame's", ratio[0], ratio[1]);
+    hs_test(ratio[2] > 20, "without equal scales the axes follow the data (ratio %.3g)", ratio[2]);
+    remove("plot_equal.png");
+    remove("plot_equal.svg");
 }
 
 /* The map of outcomes: each cell's colour where the layout puts it (read back from the
@@ -217,9 +249,9 @@ int main(int argc, char **argv)
     hs_plot_ref r2[1] = {{0.5, 1, "k#uH#d ≈ 0.5"}};
     hs_plot_panel panels[2] = {
         {.xlabel = "t (τ̄)", .ylabel = "", .title = "(a)", .series = s1, .n_series = 2, .refs = r1, .n_refs = 2,
-         .xmin = 0, .xmax = 4, .ymin = NAN, .ymax = NAN, .legend = HS_LEGEND_BOTTOM_RIGHT, NULL, 0},
+         .xmin = 0, .xmax = 4, .ymin = NAN, .ymax = NAN, .legend = HS_LEGEND_BOTTOM_RIGHT, NULL, 0, 0},
         {.xlabel = "k#uH#d", .ylabel = "", .title = "(b)", .series = s2, .n_series = 2, .refs = r2, .n_refs = 1,
-         .xmin = NAN, .xmax = NAN, .ymin = NAN, .ymax = NAN, .legend = HS_LEGEND_TOP_LEFT, NULL, 0}};
+         .xmin = NAN, .xmax = NAN, .ymin = NAN, .ymax = NAN, .legend = HS_LEGEND_TOP_LEFT, NULL, 0, 0}};
     hs_plot_opts o = {.width = 1000, .height = 420, .cols = 2, .svg_path = "plot_fixed.svg"};
     hs_error err = {0};
     hs_status st = hs_plot_write("plot_fixed.png", panels, 2, &o, &err);
@@ -257,6 +289,7 @@ int main(int argc, char **argv)
     remove("plot_never.png");
     map_checks();
     span_checks();
+    equal_checks();
     hs_plot_panel empty = panels[0];
     empty.n_series = 0;
     st = hs_plot_write("plot_never.png", &empty, 1, NULL, &err);

@@ -73,6 +73,9 @@ typedef struct hs_plot_panel {
                                           * HS_PLOT_MAX_SPANS), overlapping ones in rows below
                                           * each other; the legend and labels keep clear of them */
     int n_spans;
+    int equal_scales;                    /* 1: a unit of x as long on the page as a unit of y (a
+                                          * path seen from above): the range of one axis widened
+                                          * about its middle; limits given are widened too */
 } hs_plot_panel;
 
 /* A rectangle in a panel's axis (world) coordinates. */

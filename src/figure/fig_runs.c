@@ -95,7 +95,7 @@ hs_status hs_fig3(fig_ctx *c, hs_error *err)
             ser[i] = (hs_plot_series){t[i], psi[i], (int)tr[i].rows, NULL, HS_PLOT_LINE, 0, 0, NULL};
             refs[i][0] = (hs_plot_ref){ref[i][0], 0, "ψ*"};
             p[i] = (hs_plot_panel){"t (τ̄)", "ψ (rad)", titles[i], &ser[i], 1, refs[i], 1, 0, NAN, 0, NAN,
-                                   HS_LEGEND_NONE, NULL, 0};
+                                   HS_LEGEND_NONE, NULL, 0, 0};
         }
         char svg[1100];
         fig_path(c, ".svg", svg, sizeof svg);
@@ -146,8 +146,8 @@ hs_status hs_fig7(fig_ctx *c, hs_error *err)
         hs_plot_series sh = {t, h, (int)tr.rows, NULL, HS_PLOT_LINE, 0, 0, NULL};
         hs_plot_series sp = {t, psi, (int)tr.rows, NULL, HS_PLOT_LINE, 1, 0, NULL};
         hs_plot_ref rh = {0.94, 0, "h*/ā ≈ 0.94 (rigid hook, paper)"}, rp = {0.13, 0, "ψ* ≈ 0.13 (free space)"};
-        hs_plot_panel p[2] = {{"t (τ̄)", "h (ā)", "(a)", &sh, 1, &rh, 1, 0, NAN, NAN, NAN, HS_LEGEND_NONE, NULL, 0},
-                              {"t (τ̄)", "ψ (rad)", "(b)", &sp, 1, &rp, 1, 0, NAN, NAN, NAN, HS_LEGEND_NONE, NULL, 0}};
+        hs_plot_panel p[2] = {{"t (τ̄)", "h (ā)", "(a)", &sh, 1, &rh, 1, 0, NAN, NAN, NAN, HS_LEGEND_NONE, NULL, 0, 0},
+                              {"t (τ̄)", "ψ (rad)", "(b)", &sp, 1, &rp, 1, 0, NAN, NAN, NAN, HS_LEGEND_NONE, NULL, 0, 0}};
         char svg[1100];
         fig_path(c, ".svg", svg, sizeof svg);
         hs_plot_opts po = {.width = 1200, .height = 480, .cols = 2, .svg_path = svg};

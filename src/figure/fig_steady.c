@@ -172,9 +172,9 @@ hs_status hs_fig5(fig_ctx *ctx, hs_error *err)
     hs_plot_ref rb[3] = {{0, 0, ""}, {0.5, 1, "0.5"}, {2.0, 1, "2"}};
     hs_plot_ref rc[1] = {{1.0, 0, "U#dR#u"}};
     hs_plot_panel p[3] = {
-        {"k#uH#d", "ψ* (rad)", "(a)", sa, 2, ra, 1, NAN, NAN, NAN, NAN, HS_LEGEND_TOP_LEFT, NULL, 0},
-        {"k#uH#d", "Λ (1/τ̄)", "(b)", sb, 2, rb, 3, NAN, NAN, NAN, NAN, HS_LEGEND_BOTTOM_RIGHT, NULL, 0},
-        {"k#uH#d", "U*/U#dR#u", "(c)", sc, 2, rc, 1, NAN, NAN, NAN, NAN, HS_LEGEND_BOTTOM_RIGHT, NULL, 0}};
+        {"k#uH#d", "ψ* (rad)", "(a)", sa, 2, ra, 1, NAN, NAN, NAN, NAN, HS_LEGEND_TOP_LEFT, NULL, 0, 0},
+        {"k#uH#d", "Λ (1/τ̄)", "(b)", sb, 2, rb, 3, NAN, NAN, NAN, NAN, HS_LEGEND_BOTTOM_RIGHT, NULL, 0, 0},
+        {"k#uH#d", "U*/U#dR#u", "(c)", sc, 2, rc, 1, NAN, NAN, NAN, NAN, HS_LEGEND_BOTTOM_RIGHT, NULL, 0, 0}};
     char svg[1100];
     fig_path(ctx, ".svg", svg, sizeof svg);
     hs_plot_opts po = {.width = 1500, .height = 520, .cols = 3, .svg_path = svg};
@@ -228,7 +228,7 @@ hs_status hs_fig6(fig_ctx *ctx, hs_error *err)
                            {c.k, ru, c.n, "U*/U#d0#u", HS_PLOT_LINE_POINTS, 1, 1, NULL}};
     hs_plot_ref r[3] = {{1.1, 0, "±10 % (paper)"}, {0.9, 0, ""}, {0.2, 1, "shape A"}};
     hs_plot_panel p = {"L#uH#d/ā", "relative to L#uH#d = 0.2 ā", NULL, s, 2, r, 3, NAN, NAN, NAN, NAN,
-                       HS_LEGEND_BOTTOM_LEFT, NULL, 0};
+                       HS_LEGEND_BOTTOM_LEFT, NULL, 0, 0};
     char svg[1100];
     fig_path(ctx, ".svg", svg, sizeof svg);
     hs_plot_opts po = {.width = 1000, .height = 700, .svg_path = svg};

@@ -180,8 +180,8 @@ static hs_status draw_wall(fig_ctx *c, const wall_row *r, int n, const fig_psi_c
     double pad = kmin < kmax ? 0.04 * (kmax - kmin) : 0.1;
     double x0 = isfinite(kmin) ? kmin - pad : NAN, x1 = isfinite(kmax) ? kmax + pad : NAN;
     hs_plot_panel p[2] = {
-        {"k#uH#d", "ψ (rad)", "(a)", sa, 4, NULL, 0, x0, x1, 0, ya / 0.55, HS_LEGEND_TOP_LEFT, spans, ns},
-        {"k#uH#d", "h, gap (ā)", "(b)", sb, 4, rb, 1, x0, x1, 0, yb / 0.55, HS_LEGEND_TOP_LEFT, spans, ns}};
+        {"k#uH#d", "ψ (rad)", "(a)", sa, 4, NULL, 0, x0, x1, 0, ya / 0.55, HS_LEGEND_TOP_LEFT, spans, ns, 0},
+        {"k#uH#d", "h, gap (ā)", "(b)", sb, 4, rb, 1, x0, x1, 0, yb / 0.55, HS_LEGEND_TOP_LEFT, spans, ns, 0}};
     char svg[1100];
     fig_path(c, ".svg", svg, sizeof svg);
     hs_plot_opts po = {.width = 1200, .height = 500, .cols = 2, .svg_path = svg};

@@ -360,13 +360,29 @@ static int layout_spans(const hs_plot_panel *p, const double lim[4], const sizes
     return n;
 }
 
+/* Widens [x0, x1] or [y0, y1] about its middle so that a unit of x is as long on the page
+ * as a unit of y in the current viewport (hs_plot_panel.equal_scales). */
+static void equal_scales(double *x0, double *x1, double *y0, double *y1)
+{
+    PLFLT a, b, c, d, xp, yp;
+    PLINT xl, yl, xo, yo;
+    plgvpd(&a, &b, &c, &d);
+    plgpage(&xp, &yp, &xl, &yl, &xo, &yo);
+    double w = (b - a) * xl, h = (d - c) * yl, ux = (*x1 - *x0) / w, uy = (*y1 - *y0) / h;
+    if (!(w > 0 && h > 0 && ux > 0 && uy > 0)) return;
+    double *lo = ux > uy ? y0 : x0, *hi = ux > uy ? y1 : x1, half = 0.5 * (ux > uy ? ux * h : uy * w);
+    double mid = 0.5 * (*lo + *hi);
+    *lo = mid - half, *hi = mid + half;
+}
+
 static void panel(const hs_plot_panel *p, int index, int cols, int rows, double text_scale, const sizes *sz,
                   hs_plot_layout *L)
 {
     double x0, x1, y0, y1;
     limits(p, &x0, &x1, &y0, &y1);
-    const double lim[4] = {x0, x1, y0, y1};
     frame(text_scale);
+    if (p->equal_scales) equal_scales(&x0, &x1, &y0, &y1);
+    double lim[4] = {x0, x1, y0, y1};
     legend_entries e;
     int nl = p->legend != HS_LEGEND_NONE ? entries(p, &e) : 0;
     memset(L, 0, sizeof *L);
@@ -418,6 +434,11 @@ static void panel(const hs_plot_panel *p, int index, int cols, int rows, double 
         plvpor(a, nb, cc, d);
         stretch = (b - a) / (nb - a);
         where = HS_LEGEND_OUTSIDE;
+    }
+    if (p->equal_scales && where == HS_LEGEND_OUTSIDE) { /* the narrower frame: widened again in y */
+        equal_scales(&x0, &x1, &y0, &y1);
+        lim[0] = x0, lim[1] = x1, lim[2] = y0, lim[3] = y1;
+        L->xmin = x0, L->xmax = x1, L->ymin = y0, L->ymax = y1;
     }
     plwind(x0, x1, y0, y1);
     plcol0(COL_FG);

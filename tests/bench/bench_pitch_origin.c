@@ -198,7 +198,7 @@ int main(int argc, char **argv)
             panels[pn] = (hs_plot_panel){"e#uB#d#dz#u (tail down < 0)",
                                          row ? "with one part's image only (rad/τ̄)" : "d e#uB#d#dz#u/dt (rad/τ̄)",
                                          titles[pn], series[pn], ns, &zero, 1, -0.125, 0.005, row ? -0.3 : -0.2,
-                                         row ? 0.05 : 0.03, ih == 0 ? HS_LEGEND_BOTTOM_LEFT : HS_LEGEND_NONE, NULL, 0};
+                                         row ? 0.05 : 0.03, ih == 0 ? HS_LEGEND_BOTTOM_LEFT : HS_LEGEND_NONE, NULL, 0, 0};
         }
     snprintf(path, sizeof path, "%s.png", prefix);
     hs_plot_opts po = {1800, 1000, 3, NULL, NULL};
