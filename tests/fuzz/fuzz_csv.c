@@ -1,4 +1,5 @@
-/* fuzz_csv.c - named numeric columns of CSV files (hs_csv_read).
+/* fuzz_csv.c - named numeric columns of CSV files (hs_csv_read), and whole tables with
+ * text columns (hs_csv_table_read, checked by check_table below).
  *
  * Each input is read with every flag combination and a few sets of column names (a
  * run's trajectory columns as `hookswim render` asks for them, a sweep's, one column,
@@ -80,10 +81,35 @@ static void check_first_row(const char *text, size_t size, const char *const *na
     }
 }
 
+/* The whole table (hs_csv_table_read, `hookswim plot`): an accepted one has a header and
+ * rows on increasing lines after it, a text column a cell in every row and no numbers; a
+ * refused one is left empty. */
+static void check_table(const char *path)
+{
+    hs_csv_table t;
+    hs_error err = {0};
+    if (hs_csv_table_read(path, &t, &err)) {
+        if (t.v || t.rows || t.names || t.ncols) fuzz_fail("a refused table left data", err.msg, strlen(err.msg), NULL, 0);
+        return;
+    }
+    if (t.rows <= 0 || t.ncols <= 0 || t.ncols > HS_CSV_MAX_COLUMNS || !t.names || !t.v || !t.text || !t.line)
+        fuzz_fail("an accepted table without rows or columns", NULL, 0, NULL, 0);
+    for (int c = 0; c < t.ncols; c++) {
+        if (!t.names[c]) fuzz_fail("a column without its name", NULL, 0, NULL, 0);
+        for (long r = 0; t.text[c] && r < t.rows; r++)
+            if (!t.text[c][r] || !isnan(t.v[(size_t)r * t.ncols + c]))
+                fuzz_fail("a text column's cell missing, or a number in it", NULL, 0, NULL, 0);
+    }
+    for (long r = 0; r < t.rows; r++)
+        if (t.line[r] <= (r ? t.line[r - 1] : t.header_line)) fuzz_fail("rows out of line order", NULL, 0, NULL, 0);
+    hs_csv_table_free(&t);
+}
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     if (size > MAX_INPUT) return 0;
     const char *path = fuzz_write_file("input.csv", data, size);
+    check_table(path);
     for (size_t s = 0; s < sizeof sets / sizeof sets[0]; s++)
         for (int flags = 0; flags < 4; flags++) {
             hs_csv c;
