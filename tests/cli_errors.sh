@@ -210,7 +210,8 @@ check "the value of a --set is not --help" 2 "--set '--help': expected SECTION.K
 keys=$("$exe" run --help | sed -n 's/^ *\(time\.duration.*\) only$/\1/p')
 refused=$("$exe" --dry-run run --resume "$help_dir/none" --set hook.stiffness=2 2>&1)
 ok_keys=1
-for k in $(sed 's/, / /g; s/ and / /' <<<"$keys"); do
+read -ra key_list <<<"$(sed 's/, / /g; s/ and / /' <<<"$keys")" # (no glob: render.* stays as it is)
+for k in "${key_list[@]}"; do
     kv="${k/\*/fps}=1"
     "$exe" --dry-run run --resume "$help_dir/none" --set "$kv" 2>/dev/null || ok_keys=0
     grep -qF "\`$k\`" "$data/../../README.md" || ok_keys=0

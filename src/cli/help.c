@@ -78,9 +78,13 @@ static const struct {
         "        writes where they lie over a faded A; an image of more than N pixels\n"
         "        (2^26) is refused from its header, before it is decoded\n", 0},
     {"plot",
-        "  plot DIR|FILE.csv [--x COLUMN] [--y COLUMN,...] [-o OUT.png]\n"
-        "        a quick plot of a run's trajectory.csv (default psi against t), PNG and\n"
-        "        SVG beside it (DIR/plot.png by default)\n", 0},
+        "  plot DIR|FILE.csv [--x COLUMN] [--y COLUMN,...] [--by COLUMN,...|none] [-o OUT.png]\n"
+        "        a quick plot of any CSV hookswim writes (DIR: its trajectory.csv), PNG and\n"
+        "        SVG (DIR/plot.png, else FILE.png); text columns are keys: a series per\n"
+        "        value (--by: these columns, none: no keys), and one where t goes back;\n"
+        "        default axes: psi against t, psi_star or h_mean against the first column\n"
+        "        of numbers, else the next ones; two lengths (x, y, z, h, ...) get\n"
+        "        equal scales\n", 0},
     {"figure",
         "  figure NAME|all [--out DIR] [--quick] [--partial | --redraw] [--progress] | --list\n"
         "        the paper's figures (all: fig1 to fig10) and the outcome map (outcome-map)\n"
