@@ -31,6 +31,13 @@ for spec in fig1:800x500:1:1 fig2:1600x500:2:2 fig3:1500x480:3:3 fig4:1600x1000:
   n=$(ls "$dir/${name}"_*.ini 2>/dev/null | wc -l)
   [ "$n" -eq "$nscenes" ] && ok "$name: $n resolved scenes" || bad "$name: $n scenes (expected $nscenes)"
   grep -q "computed in" "$dir/$name.txt" && ok "$name: summary and time in $name.txt" || bad "$name: no $name.txt"
+  # hookswim plot reads the figure's CSV (fig1, fig2: one column of numbers; fig4: no rows: refused, exit 2)
+  want=0
+  case $name in fig1|fig2|fig4) want=2 ;; esac
+  out=$("$exe" plot "$dir/$name.csv" -o "$dir/$name.plot.png" 2>&1)
+  rc=$?
+  [ $rc -eq $want ] && { [ $want -eq 2 ] || [ -s "$dir/$name.plot.png" ]; } && ok "plot $name.csv: exit $rc: $out" ||
+      bad "plot $name.csv: exit $rc (expected $want): $out"
 done
 
 # a rendered figure against its reference (tests/regress/fig2_quick.png) through imgdiff's

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # `hookswim plot` on one CSV of each kind hookswim writes (issue 18): a run's
 # trajectory.csv, a sweep's sweep.csv, a study's index.csv, the figures' data (the
-# committed media/figures/*.csv, and fig3/fig4/fig5's formats written here as
-# src/figure/*.c writes them): exit 0, a PNG, the default axes, the series split by a key
+# committed media/figures/*.csv, and fig1, fig3, fig4, fig5, fig10 and outcome-map's
+# formats written here as src/figure/*.c writes them; figure_quick plots the real ones): exit 0, a PNG, the default axes, the series split by a key
 # column or by t going back, equal scales for lengths, and bad input named by file, line
 # and column, nothing written.  Usage: plot_csv.sh HOOKSWIM SOURCE_DIR
 set -u
@@ -55,14 +55,27 @@ for s in 'AB':
 plots "fig5.csv: shapes A and B" "psi_star against k_H, 2 series drawn" "$dir/fig5.csv"
 plots "fig5.csv --by none: one series" "psi_star against k_H, 1 series drawn" "$dir/fig5.csv" --by none
 plots "fig5.csv --y Lambda,U_star" "Lambda,U_star against k_H, 4 series drawn" "$dir/fig5.csv" --y Lambda,U_star
-# fig4.csv: the paths of x^B, one per panel, seen from above: equal scales
+# fig10.csv: the paths of x^B, one per panel, seen from above: equal scales
 python3 -c "
 import math
 print('panel,k_H,t,x,y,z')
 for p in range(4):
-    for i in range(30): print('%d,%g,%.10g,%.10g,%.10g,0' % (p, 1 if p < 2 else 0.5, 0.1 * i, 3 * math.cos(0.2 * i), math.sin(0.2 * i)))" > "$dir/fig4.csv"
-plots "fig4.csv --x x --y y: a series per panel, equal scales" "y against x, 4 series drawn, equal scales" \
-    "$dir/fig4.csv" --x x --y y
+    for i in range(30): print('%d,%g,%.10g,%.10g,%.10g,0' % (p, 1 if p < 2 else 0.5, 0.1 * i, 3 * math.cos(0.2 * i), math.sin(0.2 * i)))" > "$dir/fig10.csv"
+plots "fig10.csv --x x --y y: a series per panel, equal scales" "y against x, 4 series drawn, equal scales" \
+    "$dir/fig10.csv" --x x --y y
+# outcome-map.csv: shape and start (numbers and 'continued') and verdicts as keys
+python3 -c "
+print('shape,start_h0,k_H,state,outcome,t_end,h_mean,h_min,h_max,psi_min,psi_max,gap_min,orbit_radius,from_k_H')
+for s in 'AB':
+    for h0 in ('1', '1.5', 'continued'):
+        for k in (0.6, 1, 2): print('%s,%s,%g,done,%s,60,%g,nan,nan,nan,nan,nan,nan,' % (s, h0, k, 'collided' if k < 1 else 'undecided', 0.9 + 0.1 * k))" > "$dir/outcome-map.csv"
+plots "outcome-map.csv: a series per shape, start and verdict" "h_mean against k_H, 12 series drawn, 18 rows" "$dir/outcome-map.csv"
+plots "outcome-map.csv --by shape" "h_mean against k_H, 2 series drawn" "$dir/outcome-map.csv" --by shape
+# fig1.csv and fig4.csv: nothing to plot, said
+printf 'model,psi\nkirchhoff,0.13\nrigid,0\n' > "$dir/fig1.csv"
+refuses "fig1.csv: nothing to plot against" "nothing to plot against psi by default; its columns of numbers: psi" "$dir/fig1.csv"
+printf 'row,k_H,t_left,t_right\n' > "$dir/fig4.csv"
+refuses "fig4.csv: no rows" "fig4.csv:1: no rows after the header" "$dir/fig4.csv"
 # a run, a sweep, a study, as the commands write them (tiny)
 "$exe" run --set mesh.nodes=100 --set time.duration=0.05 --out "$dir/run" 2>/dev/null
 cp "$dir/run/trajectory.csv" "$dir/trajectory.csv"
@@ -86,9 +99,11 @@ refuses "--y of a text column" "fig8.csv:2: column 2 ('outcome') holds text ('co
 refuses "--x of no column" "fig8.csv:1: no column 'kH' in the header; its columns of numbers: k_H, h_min" "$dir/fig8.csv" --x kH
 printf 'a,b,c\n1,2,3\n4,5\n' > "$dir/short.csv"
 refuses "a short row" "short.csv:3: 2 fields, the header (line 1) has 3" "$dir/short.csv"
-printf 'model,psi\nkirchhoff,0.13\nrigid,0\n' > "$dir/fig1.csv"
-refuses "nothing to plot against" "nothing to plot against psi by default; its columns of numbers: psi" "$dir/fig1.csv"
 printf 'name,kind\na,b\n' > "$dir/text.csv"
+printf 'k_H,outcome,h_mean,t_end\n1,undecided,nan,0.05\n' > "$dir/quick8.csv"
+plots "fig8 --quick's one row: h_mean nan, t_end drawn" "t_end against k_H, 1 series drawn" "$dir/quick8.csv"
+refuses "--y of nan cells only" "quick8.csv: no row has numbers in both k_H and h_mean (their cells are empty or nan)" \
+    "$dir/quick8.csv" --y h_mean
 refuses "no column of numbers" "text.csv: no column of numbers to plot" "$dir/text.csv"
 refuses "--by of no column" "no column 'shap' in the header; its columns: shape, k_H" "$dir/fig5.csv" --by shap
 summary

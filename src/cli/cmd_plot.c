@@ -4,12 +4,12 @@
  *
  * The table is read whole (hs_csv_table_read): a column of numbers (empty and nan cells
  * are gaps) can be an axis; a text column, or one of numbers named panel or series, is a
- * key: the rows are split into one series per value of the keys (--by chooses them, --by
- * none takes none), and where t goes back (fig3.csv: one run after another) a new series
+ * key: the rows are split into one series per value of the keys (a key the same in every
+ * row left out; --by chooses them, --by none takes none), and where t goes back (fig3.csv: one run after another) a new series
  * starts.  The axes, unless --x and --y name them: x is t where there is one, else the
  * first column of numbers that is not bookkeeping (point, row, panel, series, from,
  * wall_seconds, converged, iterations); y is psi against t, else psi_star, else h_mean
- * where there is one, else the next (up to 3) such columns after x that hold a number.
+ * where there is one holding a number, else the next (up to 3) such columns after x that hold a number.
  * The line printed says how many series were drawn (those with a finite point).  When both axes are lengths (x,
  * y, z, h, gap, ...) they have equal scales. */
 #include "cli.h"
@@ -22,7 +22,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
-enum { MAX_Y = 16, MAX_KEYS = 8, MAX_GROUPS = 16, MAX_SERIES = 48 };
+enum { MAX_Y = 16, MAX_KEYS = 8, MAX_GROUPS = 32, MAX_SERIES = 64 };
 
 /* Axis labels for the columns hookswim writes; others are labelled by their name. */
 static const struct {
@@ -117,6 +117,16 @@ static int any_finite(const hs_csv_table *t, int c)
     return 0;
 }
 
+/* Whether every row of column c holds the same (a key that splits nothing). */
+static int constant(const hs_csv_table *t, int c)
+{
+    for (long r = 1; r < t->rows; r++)
+        if (t->text[c] ? strcmp(t->text[c][r], t->text[c][0])
+                       : memcmp(&t->v[(size_t)r * t->ncols + c], &t->v[c], sizeof(double)))
+            return 0;
+    return 1;
+}
+
 /* The default x (see the top of this file) into *xc. */
 static int default_x(const hs_csv_table *t, const char *path, int *xc)
 {
@@ -137,8 +147,8 @@ static int default_y(const hs_csv_table *t, const char *path, int xc, int *yc, i
     int psi = numbers(t, "psi"), psi_star = numbers(t, "psi_star"), h_mean = numbers(t, "h_mean");
     *ny = 0;
     if (!strcmp(t->names[xc], "t") && psi >= 0) yc[(*ny)++] = psi;
-    else if (psi_star >= 0 && psi_star != xc) yc[(*ny)++] = psi_star;
-    else if (h_mean >= 0 && h_mean != xc) yc[(*ny)++] = h_mean;
+    else if (psi_star >= 0 && psi_star != xc && any_finite(t, psi_star)) yc[(*ny)++] = psi_star;
+    else if (h_mean >= 0 && h_mean != xc && any_finite(t, h_mean)) yc[(*ny)++] = h_mean;
     else
         for (int c = xc + 1; c < t->ncols && *ny < 3; c++)
             if (!t->text[c] && !in(BOOKKEEPING, t->names[c]) && any_finite(t, c)) yc[(*ny)++] = c;
@@ -271,7 +281,8 @@ int hs_cmd_plot(int argc, char **argv)
     hs_plot_series series[MAX_SERIES];
     char labels[MAX_SERIES][200];
     char names[512] = "";
-    if (xcol ? (xc = axis_column(&t, csv, xcol, "--x")) < 0 : (rc = default_x(&t, csv, &xc)) != 0) rc = HS_EXIT_INPUT;
+    if (xcol) rc = (xc = axis_column(&t, csv, xcol, "--x")) < 0 ? HS_EXIT_INPUT : 0;
+    else rc = default_x(&t, csv, &xc);
     char *list = ycols ? strdup(ycols) : NULL, *bys = by ? strdup(by) : NULL;
     if ((ycols && !list) || (by && !bys)) rc = HS_EXIT_COMPUTE;
     for (char *save = NULL, *tok = rc || !ycols ? NULL : strtok_r(list, ",", &save); tok;
@@ -306,7 +317,7 @@ int hs_cmd_plot(int argc, char **argv)
         for (int c = 0; c < t.ncols && nk < MAX_KEYS; c++) {
             int axis = c == xc;
             for (int k = 0; k < ny; k++) axis |= c == yc[k];
-            if (!axis && (t.text[c] || in(NUMERIC_KEYS, t.names[c]))) keys[nk++] = c;
+            if (!axis && (t.text[c] || in(NUMERIC_KEYS, t.names[c])) && !constant(&t, c)) keys[nk++] = c;
         }
     }
     if (!rc) rc = split_rows(&t, csv, keys, nk, xc, yc, ny, &g);
@@ -343,6 +354,11 @@ int hs_cmd_plot(int argc, char **argv)
         }
         size_t nl = strlen(names);
         snprintf(names + nl, sizeof names - nl, "%s%s", k ? "," : "", t.names[yc[k]]);
+    }
+    if (!rc && !n_drawn) {
+        fprintf(stderr, "hookswim: plot %s: no row has numbers in both %s and %s (their cells are empty or nan)\n", csv,
+                t.names[xc], names);
+        rc = HS_EXIT_INPUT;
     }
     if (!rc) {
         hs_plot_panel p = {.xlabel = label_of(t.names[xc]), .ylabel = ny == 1 ? label_of(t.names[yc[0]]) : "",
