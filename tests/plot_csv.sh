@@ -65,7 +65,7 @@ plots "fig10.csv --x x --y y: a series per panel, equal scales" "y against x, 4 
     "$dir/fig10.csv" --x x --y y
 # outcome-map.csv: shape and start (numbers and 'continued') and verdicts as keys
 python3 -c "
-print('shape,start_h0,k_H,state,outcome,t_end,h_mean,h_min,h_max,psi_min,psi_max,gap_min,orbit_radius,from_k_H')
+print('shape,start_h0,k_H,state,outcome,t_end,h_mean,h_min,h_max,psi_min,psi_max,gap_min,orbit_radius,continued_from_k_H')
 for s in 'AB':
     for h0 in ('1', '1.5', 'continued'):
         for k in (0.6, 1, 2): print('%s,%s,%g,done,%s,60,%g,nan,nan,nan,nan,nan,nan,' % (s, h0, k, 'collided' if k < 1 else 'undecided', 0.9 + 0.1 * k))" > "$dir/outcome-map.csv"

@@ -8,7 +8,7 @@
  * row left out; --by chooses them, --by none takes none), and where t goes back (fig3.csv: one run after another) a new series
  * starts.  The axes, unless --x and --y name them: x is t where there is one, else the
  * first column of numbers that is not bookkeeping (point, row, panel, series, from,
- * wall_seconds, converged, iterations); y is psi against t, else psi_star, else h_mean
+ * continued_from_k_H, wall_seconds, converged, iterations); y is psi against t, else psi_star, else h_mean
  * where there is one holding a number, else the next (up to 3) such columns after x that hold a number.
  * The line printed says how many series were drawn (those with a finite point).  When both axes are lengths (x,
  * y, z, h, gap, ...) they have equal scales. */
@@ -36,8 +36,8 @@ static const struct {
     {"dt", "Δt (τ̄)"},         {"h_mean", "h̄ (ā)"},        {"t_end", "t#dend#u (τ̄)"},
 };
 
-static const char *const BOOKKEEPING[] = {"point", "row", "panel", "series", "from", "wall_seconds", "converged",
-                                          "iterations", NULL};
+static const char *const BOOKKEEPING[] = {"point", "row", "panel", "series", "from", "continued_from_k_H",
+                                          "wall_seconds", "converged", "iterations", NULL};
 static const char *const NUMERIC_KEYS[] = {"panel", "series", NULL};
 static const char *const LENGTHS[] = {"x", "y", "z", "h", "gap", "h_min", "h_max", "h_mean", "gap_min",
                                       "orbit_radius", "last_tau_h_min", "last_tau_h_max", "last_tau_gap_min", NULL};
