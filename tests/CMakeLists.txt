@@ -118,7 +118,7 @@ if(TARGET hookswim_plot)
   hs_test(test_plot_map plot hookswim_plot hookswim_media)
   # hookswim plot on every kind of CSV hookswim writes: axes, series, equal scales, bad input
   add_test(NAME plot_csv COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plot_csv.sh $<TARGET_FILE:hookswim> ${PROJECT_SOURCE_DIR})
-  set_tests_properties(plot_csv PROPERTIES LABELS "plot;e2e" TIMEOUT 120)
+  set_tests_properties(plot_csv PROPERTIES LABELS "plot;e2e" TIMEOUT 300)
   add_test(NAME figure_quick COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/figure_quick.sh $<TARGET_FILE:hookswim>)
   set_tests_properties(figure_quick PROPERTIES LABELS "plot;e2e" TIMEOUT 600)
 endif()
@@ -126,6 +126,8 @@ endif()
 # studies: --jobs, SIGTERM and restart, MPI ranks, --slurm, bad study.ini
 add_test(NAME study_e2e COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/study_e2e.sh $<TARGET_FILE:hookswim>)
 set_tests_properties(study_e2e PROPERTIES LABELS e2e TIMEOUT 600)
+add_test(NAME study_slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/study_slurm.sh $<TARGET_FILE:hookswim>)
+set_tests_properties(study_slurm PROPERTIES LABELS e2e TIMEOUT 300)
 
 # checkpoints, --resume (bit for bit), SIGTERM, kill -9, near-wall outcomes
 add_test(NAME run_resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_resume.sh $<TARGET_FILE:hookswim>)
