@@ -224,9 +224,15 @@ static hs_status read_drawn(fig_ctx *c, wall_row *rows, int *n, fig_psi_curve *f
     f = fopen(path, "r");
     fp->n = 0;
     int ok = f && fgets(line, sizeof line, f) && fgets(line, sizeof line, f) && !strcmp(line, "k_H,psi_star\n");
-    while (ok && fp->n < 64 && fgets(line, sizeof line, f))
-        ok = sscanf(line, "%lf,%lf", &fp->k[fp->n], &fp->psi[fp->n]) == 2 && (fp->n == 0 || fp->k[fp->n] > fp->k[fp->n - 1]) &&
-             ++fp->n;
+    while (ok && fp->n < 64 && fgets(line, sizeof line, f)) { /* rows of k_H increasing */
+        double k, psi;
+        ok = sscanf(line, "%lf,%lf", &k, &psi) == 2 && (fp->n == 0 || k > fp->k[fp->n - 1]);
+        if (ok) {
+            fp->k[fp->n] = k;
+            fp->psi[fp->n] = psi;
+            fp->n++;
+        }
+    }
     if (f) fclose(f);
     if (!ok || fp->n == 0)
         return hs_error_set(err, HS_EINPUT, "--redraw: %s: missing or damaged (the free-space psi* the figure draws)",
