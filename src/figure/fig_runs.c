@@ -32,10 +32,13 @@ static void range_after(const double *t, const double *y, long n, double t0, dou
 void fig3_study_ini(int quick, char *buf, size_t n)
 {
     snprintf(buf, n,
-             "; fig3 (and fig4): psi from the straight hook, shape A, unbounded fluid\n[study]\n"
+             "; fig3 (and fig4): psi from the straight hook, shape A, unbounded fluid\n"
+             "; dt = 0.00125: the soft hook's relaxation from straight is not converged at the scenes' 0.01\n"
+             "; (k^H = 0.5, 300 nodes: psi at t = 1 is 0.399, 0.549, 0.652, 0.665, 0.667 at dt = 0.01 ...\n"
+             "; 0.000625; src/figure/README.md)\n[study]\n"
              "vary = hook.stiffness\nvalues = 0.5, 0.6, 1\nset = mesh.nodes=%d\nset = initial.hook=straight\n"
-             "set = time.duration=%g\nset = run.checkpoint_every=60\n",
-             quick ? 200 : 300, quick ? 0.05 : 4.0);
+             "set = time.dt=%g\nset = time.duration=%g\nset = run.checkpoint_every=%d\n",
+             quick ? 200 : 300, quick ? 0.01 : 0.00125, quick ? 0.05 : 4.0, quick ? 60 : 480);
 }
 
 hs_status hs_fig3(fig_ctx *c, hs_error *err)
