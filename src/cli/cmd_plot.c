@@ -70,15 +70,17 @@ static int numbers(const hs_csv_table *t, const char *name)
     return c >= 0 && !t->text[c] ? c : -1;
 }
 
-/* The names of t's columns of numbers, comma-separated, into buf (n bytes). */
-static const char *numeric_list(const hs_csv_table *t, char *buf, size_t n)
+/* The names of t's columns (of numbers only, or all), comma-separated, into buf (n bytes). */
+static const char *column_list(const hs_csv_table *t, int numbers_only, char *buf, size_t n)
 {
     size_t l = 0;
     buf[0] = '\0';
     for (int c = 0; c < t->ncols && l < n; c++)
-        if (!t->text[c]) l += (size_t)snprintf(buf + l, n - l, "%s%s", l ? ", " : "", t->names[c]);
+        if (!numbers_only || !t->text[c]) l += (size_t)snprintf(buf + l, n - l, "%s%s", l ? ", " : "", t->names[c]);
     return buf[0] ? buf : "none";
 }
+
+static const char *numeric_list(const hs_csv_table *t, char *buf, size_t n) { return column_list(t, 1, buf, n); }
 
 static int is_number(const char *s)
 {
@@ -305,11 +307,8 @@ int hs_cmd_plot(int argc, char **argv)
             if (nk == MAX_KEYS) rc = hs_cli_bad("plot: at most 8 columns in --by", by);
             else if ((keys[nk++] = column(&t, tok)) < 0) {
                 char nl[2048];
-                size_t used = 0;
-                for (int c = 0; c < t.ncols && used < sizeof nl; c++)
-                    used += (size_t)snprintf(nl + used, sizeof nl - used, "%s%s", c ? ", " : "", t.names[c]);
                 fprintf(stderr, "hookswim: plot --by %s: %s:%ld: no column '%s' in the header; its columns: %s\n", tok,
-                        csv, t.header_line, tok, nl);
+                        csv, t.header_line, tok, column_list(&t, 0, nl, sizeof nl));
                 rc = HS_EXIT_INPUT;
             }
         }

@@ -151,6 +151,15 @@ static void progress(const hs_study *s, int done, int failed, int running, int t
     fflush(stderr);
 }
 
+/* The first character of s that a job script cannot carry unquoted (white space, quotes,
+ * a backslash, $, ` and those of extra), or 0. */
+static char unsafe_char(const char *s, const char *extra)
+{
+    for (; *s; s++)
+        if (isspace((unsigned char)*s) || strchr("'\"\\$`", *s) || strchr(extra, *s)) return *s;
+    return 0;
+}
+
 /* Writes DIR/study.slurm: a job array of the points, with the study's directory and the
  * executable as absolute paths, so that the script runs from wherever it is submitted. */
 static int write_slurm(const hs_study *s, const char *exe)
@@ -161,19 +170,17 @@ static int write_slurm(const hs_study *s, const char *exe)
         return HS_EXIT_INPUT;
     }
     /* #SBATCH lines take no quoting: a path they cannot carry is refused, not mangled */
-    for (const char *c = dir; *c; c++)
-        if (isspace((unsigned char)*c) || strchr("'\"\\$`%", *c)) {
-            fprintf(stderr, "hookswim: study --slurm: the study's path '%s' holds '%c', which a job script's "
-                    "#SBATCH lines cannot carry; move the study to a path without spaces, quotes, $, ` or %%\n",
-                    dir, *c);
-            return HS_EXIT_INPUT;
-        }
-    for (const char *c = exe; *c; c++)
-        if (isspace((unsigned char)*c) || strchr("'\"\\$`", *c)) {
-            fprintf(stderr, "hookswim: study --slurm: the executable's path '%s' holds '%c'; install hookswim "
-                    "where the path has no spaces or quotes\n", exe, *c);
-            return HS_EXIT_INPUT;
-        }
+    char c;
+    if ((c = unsafe_char(dir, "%"))) {
+        fprintf(stderr, "hookswim: study --slurm: the study's path '%s' holds '%c', which a job script's "
+                "#SBATCH lines cannot carry; move the study to a path without spaces, quotes, $, ` or %%\n", dir, c);
+        return HS_EXIT_INPUT;
+    }
+    if ((c = unsafe_char(exe, ""))) {
+        fprintf(stderr, "hookswim: study --slurm: the executable's path '%s' holds '%c'; install hookswim "
+                "where the path has no spaces or quotes\n", exe, c);
+        return HS_EXIT_INPUT;
+    }
     snprintf(path, sizeof path, "%s/study.slurm", dir);
     FILE *f = fopen(path, "w");
     if (!f) {

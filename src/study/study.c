@@ -72,9 +72,9 @@ static hs_status on_entry(void *user, const char *section, const char *name, con
             return hs_error_set(err, HS_EINPUT, "%s:%d: scene: a path of %zu characters is too long", path, line, len);
     } else if (!strcmp(name, "vary")) {
         if (!hs_scene_has_key(value)) {
-            const char *k = hs_scene_suggest_key(value);
-            return hs_error_set(err, HS_EINPUT, "%s:%d: vary = '%s': not a scene key (%s%s%s`hookswim keys` lists them)",
-                                path, line, value, k ? "did you mean '" : "", k ? k : "", k ? "'? " : "");
+            char hint[160];
+            return hs_error_set(err, HS_EINPUT, "%s:%d: vary = '%s': not a scene key%s", path, line, value,
+                                hs_scene_unknown_key_hint(value, hint, sizeof hint));
         }
         snprintf(s->key, sizeof s->key, "%s", value);
         c->have_vary = 1;
