@@ -8,7 +8,12 @@
  *    bound: what the estimator promises if errors do not grow), and the number of steps
  *    grows by about 4^(1/3) (the estimate is third order in dt, as a second-order scheme's
  *    local error is: a wrong order would change the ratio).
- * 3. A step that cannot meet the tolerance is rejected and retried shorter. */
+ * 3. A step that cannot meet the tolerance is rejected and retried shorter.
+ * 4. Free space from a straight hook, out of balance (its tension relaxes within about
+ *    1e-10 tau): the run starts (the untested start step and the first step's twice-filtered
+ *    estimate, stepper.h; before them the first step's estimate did not fall with dt and the
+ *    run stopped at t = 0) and psi at t = 0.1 tau is as near fixed steps of dt/8 as fixed
+ *    steps of dt are. */
 #include "hookswim/steady.h"
 #include "hookswim/stepper.h"
 #include "test_util.h"
@@ -117,6 +122,29 @@ int main(void)
     hs_test(c.rejected > 0 && tc.dt_max < 0.1 && tc.err_max <= 1,
             "wall: a first step of 0.1 tau is rejected (%d rejections) and the steps taken meet the tolerance "
             "(longest %.2e)", c.rejected, tc.dt_max);
+    /* 4. from a straight hook */
+    hs_swimmer_params pa; /* initial.hook = straight (run_dir.c): no loads but the motor's torque */
+    hs_swimmer_params_preset(&pa, 'A');
+    const hs_hook_state straight = {{0, 0, 0}, {1e-3, 0, -pa.motor_torque}, 0};
+    so = hs_stepper_opts_default();
+    so.adaptive = 1;
+    so.rtol = 1e-4;
+    so.dt = 0.00125;
+    so.duration = 0.1;
+    hs_state e, f1, f8;
+    trace te, t1, t8;
+    if (run(d, origin, &straight, &so, &e, &te)) return 1;
+    fo.dt = 0.00125;
+    fo.duration = so.duration;
+    if (run(d, origin, &straight, &fo, &f1, &t1)) return 1;
+    fo.dt = 0.00125 / 8;
+    if (run(d, origin, &straight, &fo, &f8, &t8)) return 1;
+    const double ea = fabs(e.pose.psi - f8.pose.psi), ef = fabs(f1.pose.psi - f8.pose.psi);
+    printf("straight hook: %d adaptive steps (%d rejected), psi %.6f; fixed dt %.5f (%d steps) %.6f, dt/8 %.6f\n",
+           e.step, e.rejected, e.pose.psi, 0.00125, f1.step, f1.pose.psi, f8.pose.psi);
+    hs_test(fabs(e.t - so.duration) < 1e-12 && te.err_max <= 1 && ea < ef,
+            "free space from a straight hook: adaptive steps reach t = %g (every step within the tolerance) with psi "
+            "%.2e from fixed steps of dt/8, fixed steps of dt %.2e", e.t, ea, ef);
     hs_dynamics_free(d);
     hs_dynamics_free(dw);
     hs_swimmer_free(s);

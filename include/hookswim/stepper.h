@@ -43,6 +43,15 @@
  * steps that followed the error within a revolution would sample it unevenly (stepper.c).
  * Newton's failure or a predicted pose through the wall cut the step by 4, down to 1e-6
  * of opts.dt; a step that misses the tolerance there ends the run (HS_EMAXITER).  The
+ * start: a hook out of balance (a straight one) has loads whose stiffest mode relaxes
+ * within about 1e-10 tau-bar, and the first step's estimate then stays at the offset
+ * whatever dt (the rates at t = 0 belong to no state the motion passes through); so the
+ * first step is backward Euler of HS_STEPPER_START_FRACTION opts.dt, untested, which
+ * reaches that balance, and the next starts afresh from it (no history, a new Jacobian,
+ * its estimate filtered twice: Shampine's remedy for the first step, Hairer and Wanner
+ * IV.8).  Measured from the straight hook, k^H = 1, 300 nodes, rtol = 1e-4: 56 steps to
+ * 0.1 tau-bar, psi 1.3e-4 from fixed steps of 0.00125/8, where fixed steps of 0.00125
+ * (107 with the ramp) are 3.5e-3 from it (test_adaptive).  The
  * controller's state (the next step, the history) is in hs_state, so resumption stays bit
  * for bit; a run extended past its end goes on with the step before its last (which was
  * cut to end at time.duration), not as a run straight through would.
@@ -209,6 +218,7 @@ typedef struct hs_stepper_opts {
 
 #define HS_STEPPER_MAX_RAMP 30
 #define HS_STEPPER_RAMP_REPEATS 8 /* steps of each length in the ramp (twice that of the first) */
+#define HS_STEPPER_START_FRACTION 1e-4 /* adaptive steps: the untested first step, a fraction of opts.dt */
 
 hs_stepper_opts hs_stepper_opts_default(void);
 

@@ -517,7 +517,13 @@ static double step_error(const hs_dynamics *d, const hs_state *s, const hs_stepp
             for (int c = 0; c < 5; c++) A[5 * k + c] = (k == c) - dt * b * M->J[5 * k + c];
         double e2[5];
         memcpy(e2, eh, sizeof e2);
-        if (!LAPACKE_dgesv(LAPACK_ROW_MAJOR, 5, 1, A, 5, ipiv, e2, 1)) memcpy(eh, e2, sizeof eh);
+        /* without a step before, filtered twice (Shampine's remedy for the first step,
+         * Hairer and Wanner IV.8): a stiff mode out of balance at t_n, y' = lambda (y - y*),
+         * gives the filtered difference (y_n - y*) (lambda dt)^2/(1 - lambda dt)^2, about
+         * y_n - y*, where backward Euler's true error is (y_n - y*)/(1 - lambda dt) */
+        if (!LAPACKE_dgesv(LAPACK_ROW_MAJOR, 5, 1, A, 5, ipiv, e2, 1) &&
+            (M->have_prev || !LAPACKE_dgetrs(LAPACK_ROW_MAJOR, 'N', 5, 1, A, 5, ipiv, e2, 1)))
+            memcpy(eh, e2, sizeof eh);
         for (int k = 0; k < 5; k++) worst = fmax(worst, fabs(eh[k]) / sc[k] / tol1);
     }
     double xp[3], Qp[9], F = 0.5;
@@ -550,8 +556,12 @@ static hs_status run_adaptive(hs_dynamics *d, hs_state *s, const hs_stepper_opts
     int retried = 0; /* this step was rejected or cut: do not grow the next one */
     while (s->t < o->duration - 1e-12 * o->duration) {
         const double left = o->duration - s->t;
+        /* the start (stepper.h): a first step of HS_STEPPER_START_FRACTION dt, backward
+         * Euler, not tested, lets the hook's stiffest modes reach their balance */
+        const int start = nz && s->step == 0 && !M->have_prev;
         double dt = fmin(M->h, dt_max);
-        if (left <= 1.01 * dt) dt = left; /* the last step */
+        if (start) dt = fmin(HS_STEPPER_START_FRACTION * o->dt, fmin(dt, left));
+        else if (left <= 1.01 * dt) dt = left; /* the last step */
         else if (left < 2 * dt) dt = 0.5 * left; /* two even ones rather than a sliver */
         step_rule q = {.dt = dt, .w = M->have_prev ? dt / M->dtprev : 1};
         const double z0[5] = {s->h.n[0], s->h.n[1], s->h.n[2], s->h.m[0], s->h.m[1]};
@@ -584,6 +594,15 @@ static hs_status run_adaptive(hs_dynamics *d, hs_state *s, const hs_stepper_opts
                                 "state is out of the model's reach (unstable hook?)", s->t, dt);
         pose_end e;
         correct_pose(s, 0, &r, dt, &e);
+        if (start) { /* accepted as it is; the next step starts afresh: no history, and a
+                      * Jacobian of the balanced state (Broyden's updates across the stiff
+                      * relaxation leave one that stops Newton at its first guess) */
+            accept_step(s, nz, z0, dt, 0, z, &r, &e, it);
+            M->have_prev = M->have_vprev = M->have_jacobian = 0;
+            if ((st = hs_dynamics_pose(d, &s->h, &s->pose, NULL, err))) return st;
+            if (obs && obs(s, user)) return HS_OK;
+            continue;
+        }
         const double en = step_error(d, s, o, &q, phi, z, &e);
         const int order = M->have_prev && M->have_vprev ? 2 : 1;
         /* the next step from the error's power law (error ~ dt^(order + 1)), safety 0.9,
