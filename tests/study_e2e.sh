@@ -3,7 +3,8 @@
 # SIGTERM part-way (--jobs 2: exit 143, points partial) and started again finishes with
 # trajectories byte for byte those of the straight run; with 2 MPI ranks (when mpirun is
 # installed) the same again; --slurm writes a job array; --point K,K runs those points
-# alone; a bad study.ini or --point exits 2.
+# alone; a bad study.ini or --point exits 2, and so does a study.ini changed after its
+# points ran (points/study.ini keeps the one they ran with).
 # Usage: study_e2e.sh HOOKSWIM
 set -u
 exe=$1
@@ -53,6 +54,13 @@ left=$(grep -c -v ',done,' "$dir/int/index.csv")
 same_as_ref "$dir/int" && ok "stopped and restarted = straight through, byte for byte" || bad "the restarted study's trajectories differ"
 "$exe" study "$dir/int" > "$dir/int3.out" 2>&1; rc=$?
 [ $rc -eq 0 ] && ok "a finished study runs nothing again" || bad "re-run of a finished study: exit $rc"
+sed 's/time.duration=0.15/time.duration=0.2/' "$dir/int/study.ini" > "$dir/changed.ini"
+cp "$dir/int/study.ini" "$dir/kept.ini" && cp "$dir/changed.ini" "$dir/int/study.ini"
+idx=$(cat "$dir/int/index.csv")
+"$exe" study "$dir/int" > "$dir/int4.out" 2>&1; rc=$?
+[ $rc -eq 2 ] && grep -q "not the settings its points were run with" "$dir/int4.out" && [ "$(cat "$dir/int/index.csv")" = "$idx" ] \
+  && ok "study.ini changed after its points ran: exit 2, named, nothing run" || bad "changed study.ini: exit $rc: $(cat "$dir/int4.out")"
+cp "$dir/kept.ini" "$dir/int/study.ini"
 
 if command -v mpirun > /dev/null; then
   make_study "$dir/mpi"

@@ -58,8 +58,16 @@ typedef struct hs_study {
 } hs_study;
 
 /* Reads DIR/study.ini and checks every point's scene loads.  HS_EINPUT names the file,
- * line or point that is wrong; HS_EIO when it cannot be read. */
+ * line or point that is wrong, or says that study.ini is not the one the points were run
+ * with (DIR/points/study.ini, hs_study_seal); HS_EIO when it cannot be read. */
 hs_status hs_study_load(const char *dir, hs_study *s, hs_error *err);
+
+/* Before the first point runs: DIR/points/study.ini := study.ini, unless it is there (then
+ * hs_study_load has checked the two agree).  Later loads refuse a study.ini changed since. */
+hs_status hs_study_seal(const hs_study *s, hs_error *err);
+/* HS_EINPUT unless DIR's points have not run or ran with the settings ini_text (the text
+ * of a study.ini, compared byte for byte with DIR/points/study.ini). */
+hs_status hs_study_check_seal(const char *dir, const char *ini_text, hs_error *err);
 
 /* Point i's resolved scene. */
 hs_status hs_study_point_scene(const hs_study *s, int i, hs_scene *sc, hs_error *err);

@@ -248,6 +248,10 @@ int hs_cli_study_run(const char *dir, int jobs, int jobs_given, int show, const 
     }
     exe[l] = 0;
     if (slurm) return write_slurm(&s, exe);
+    if (hs_study_seal(&s, &err)) { /* the settings every point runs with, kept */
+        fprintf(stderr, "hookswim: %s\n", err.msg);
+        return HS_EXIT_COMPUTE;
+    }
     if (jobs <= 0) jobs = (int)sysconf(_SC_NPROCESSORS_ONLN);
 
     int rank = 0, size = 1;

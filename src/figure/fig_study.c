@@ -26,7 +26,8 @@ hs_status fig_run_study(fig_ctx *c, const char *stem, const char *ini_text, cons
     }
     if (mkdir(dir, 0777) && errno != EEXIST) return hs_error_set(err, HS_EIO, "%s: cannot create: %s", dir, strerror(errno));
     snprintf(path, sizeof path, "%s/study.ini", dir);
-    hs_status st = hs_file_write_atomic(path, ini_text, strlen(ini_text), err);
+    hs_status st = hs_study_check_seal(dir, ini_text, err); /* a study of another version's settings stays */
+    if (!st) st = hs_file_write_atomic(path, ini_text, strlen(ini_text), err);
     if (!st) st = hs_study_load(dir, s, err);
     if (st) return st;
     if (!c->o->run_study) return hs_error_set(err, HS_EINPUT, "figure %s: needs a way to run studies", c->name);

@@ -103,6 +103,31 @@ static hs_status on_entry(void *user, const char *section, const char *name, con
     return HS_OK;
 }
 
+static char *read_all(const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f) return NULL;
+    char *buf = NULL;
+    size_t len = 0, cap = 0;
+    int ch;
+    while ((ch = fgetc(f)) != EOF) {
+        if (len + 2 > cap) {
+            cap = cap ? 2 * cap : 4096;
+            char *b = realloc(buf, cap);
+            if (!b) {
+                free(buf);
+                fclose(f);
+                return NULL;
+            }
+            buf = b;
+        }
+        buf[len++] = (char)ch;
+    }
+    fclose(f);
+    if (buf) buf[len] = 0;
+    return buf;
+}
+
 hs_status hs_study_load(const char *dir, hs_study *s, hs_error *err)
 {
     memset(s, 0, sizeof *s);
@@ -121,7 +146,42 @@ hs_status hs_study_load(const char *dir, hs_study *s, hs_error *err)
         hs_status st2 = hs_study_point_scene(s, i, &sc, err);
         if (st2) return st2;
     }
+    /* the settings the points ran with (hs_study_seal): points run with other ones than
+     * study.ini's now would be taken for its own */
+    char *now = read_all(path);
+    st = now ? hs_study_check_seal(dir, now, err) : hs_error_set(err, HS_EIO, "%s: %s", path, strerror(errno));
+    free(now);
+    return st;
+}
+
+hs_status hs_study_check_seal(const char *dir, const char *ini_text, hs_error *err)
+{
+    char used_path[1100];
+    snprintf(used_path, sizeof used_path, "%s/points/study.ini", dir);
+    char *used = read_all(used_path);
+    if (!used) return HS_OK; /* no point has run */
+    const int same = !strcmp(ini_text, used);
+    free(used);
+    if (!same)
+        return hs_error_set(err, HS_EINPUT, "%s/study.ini: not the settings its points were run with (%s): run the "
+                            "new settings in a new folder, or remove %s/points to run every point again", dir,
+                            used_path, dir);
     return HS_OK;
+}
+
+hs_status hs_study_seal(const hs_study *s, hs_error *err)
+{
+    char path[1100], used[1100];
+    snprintf(used, sizeof used, "%s/points", s->dir);
+    if (mkdir(used, 0777) && errno != EEXIST) return hs_error_set(err, HS_EIO, "%s: cannot create: %s", used, strerror(errno));
+    snprintf(used, sizeof used, "%s/points/study.ini", s->dir);
+    if (!access(used, F_OK)) return HS_OK;
+    snprintf(path, sizeof path, "%s/study.ini", s->dir);
+    char *text = read_all(path);
+    if (!text) return hs_error_set(err, HS_EIO, "%s: cannot read: %s", path, strerror(errno));
+    hs_status st = hs_file_write_atomic(used, text, strlen(text), err);
+    free(text);
+    return st;
 }
 
 /* Point i's scene: the base scene, the study's sets, the varied key, then extra (the
@@ -286,30 +346,6 @@ const char *hs_point_state_name(hs_point_state st)
     return st >= 0 && st < 4 ? names[st] : "?";
 }
 
-static char *read_all(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f) return NULL;
-    char *buf = NULL;
-    size_t len = 0, cap = 0;
-    int ch;
-    while ((ch = fgetc(f)) != EOF) {
-        if (len + 2 > cap) {
-            cap = cap ? 2 * cap : 4096;
-            char *b = realloc(buf, cap);
-            if (!b) {
-                free(buf);
-                fclose(f);
-                return NULL;
-            }
-            buf = b;
-        }
-        buf[len++] = (char)ch;
-    }
-    fclose(f);
-    if (buf) buf[len] = 0;
-    return buf;
-}
 
 hs_point_status hs_study_point_status(const hs_study *s, int i)
 {
