@@ -74,6 +74,7 @@ typedef struct shape_map {
     int cat[MAX_ROWS * MAX_COLS];
     double value[MAX_ROWS * MAX_COLS];
     int counts[N_CATS];
+    int unsourced; /* continued points with no settled neighbour: the same run as from h0 = 1 */
 } shape_map;
 
 /* Runs (or, --partial, reads) the rows of one shape, fills its cells and its CSV lines. */
@@ -110,7 +111,7 @@ static hs_status shape_rows(fig_ctx *c, char shape, const double *k, int nk, con
                 m->counts[m->cat[cell]]++;
             }
             int from = -1;
-            hs_study_source(&s, i, &from);
+            if (hs_study_source(&s, i, &from) && continued && i > 0 && from < 0) m->unsourced++;
             char fk[32] = "";
             if (continued && from >= 0) snprintf(fk, sizeof fk, "%g", s.values[from]);
             char start[32] = "continued";
@@ -169,11 +170,12 @@ hs_status hs_fig_outcome_map(fig_ctx *c, hs_error *err)
     fig_path(c, ".svg", svg, sizeof svg);
     hs_plot_opts po = {.width = 1000, .height = 1300, .cols = 1, .svg_path = svg};
     if ((st = hs_plot_cells_write(c->r->png, pm, 2, &po, err))) return st;
-    char sum[2][160];
+    char sum[2][240];
     for (int sh = 0; sh < 2; sh++) {
         const int *n = maps[sh].counts;
-        snprintf(sum[sh], sizeof sum[sh], "shape %c: %d collided, %d escaped, %d undecided, %d accumulating",
-                 sh ? 'B' : 'A', n[CAT_COLLIDED], n[CAT_ESCAPED], n[CAT_UNDECIDED], n[CAT_ACCUMULATING]);
+        snprintf(sum[sh], sizeof sum[sh], "shape %c: %d collided, %d escaped, %d undecided, %d accumulating (%d "
+                 "continued without a settled neighbour, so as from h0 = 1)", sh ? 'B' : 'A', n[CAT_COLLIDED],
+                 n[CAT_ESCAPED], n[CAT_UNDECIDED], n[CAT_ACCUMULATING], maps[sh].unsourced);
     }
     snprintf(c->r->summary, sizeof c->r->summary, "%d nodes, dt = %g, to a verdict or %g tau-bar: %s; %s; paper: A "
              "accumulates for 0.65 <= k^H <= 2, B for 1 < k^H < 2.5", map_nodes(quick), map_dt(quick),
