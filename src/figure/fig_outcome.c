@@ -21,9 +21,9 @@ static const double K_FULL[] = {0.6, 0.65, 0.8, 0.975, 1, 1.25, 1.5, 2, 2.5}, K_
 static const double H_FULL[] = {1, 1.25, 1.5, 2}, H_QUICK[] = {1};
 
 /* The map's settings: a coarse mesh for the whole map (the issue's first pass; Fig. 8
- * repeats the h0 = 1 row of shape A at 550 nodes), the wall scenes' step. */
+ * repeats the h0 = 1 row of shape A at 550 nodes), the near-wall figures' steps. */
 static int map_nodes(int quick) { return quick ? 200 : 300; }
-static double map_dt(int quick) { return quick ? 0.01 : 0.005; }
+static double map_dt(int quick, char shape) { return fig_wall_dt(quick, shape); }
 static double map_duration(int quick) { return quick ? 0.05 : 120; }
 
 /* values in the order a continuation outward from the one nearest 1 takes them: each
@@ -53,11 +53,11 @@ static void row_ini(int quick, char shape, double h0, int continued, const doubl
              "; outcome-map: shape %c above the wall, %s, to a verdict or t = %g.\n[study]\n"
              "vary = hook.stiffness\nvalues = %s\n%s"
              "set = swimmer.shape=%c\nset = wall.enabled=1\nset = initial.hook=steady\nset = initial.height=%g\n"
-             "set = mesh.nodes=%d\nset = mesh.body_fraction=0.3\nset = time.dt=%g\nset = time.duration=%g\n"
-             "set = run.checkpoint_every=120\n",
+             "set = mesh.nodes=%d\nset = mesh.body_fraction=0.3\n%sset = time.dt=%g\n"
+             "set = time.duration=%g\nset = run.checkpoint_every=120\n",
              shape, continued ? "each k^H from its neighbour's final state, outward from k^H = 1" : "from the free "
              "steady hook, body level", map_duration(quick), values, continued ? "continue = nearest\n" : "", shape, h0,
-             map_nodes(quick), map_dt(quick), map_duration(quick));
+             map_nodes(quick), fig_wall_scheme(quick), map_dt(quick, shape), map_duration(quick));
 }
 
 enum { CAT_COLLIDED, CAT_ESCAPED, CAT_UNDECIDED, CAT_ACCUMULATING, N_CATS };
@@ -177,8 +177,9 @@ hs_status hs_fig_outcome_map(fig_ctx *c, hs_error *err)
                  "continued without a settled neighbour, so as from h0 = 1)", sh ? 'B' : 'A', n[CAT_COLLIDED],
                  n[CAT_ESCAPED], n[CAT_UNDECIDED], n[CAT_ACCUMULATING], maps[sh].unsourced);
     }
-    snprintf(c->r->summary, sizeof c->r->summary, "%d nodes, dt = %g, to a verdict or %g tau-bar: %s; %s; paper: A "
-             "accumulates for 0.65 <= k^H <= 2, B for 1 < k^H < 2.5", map_nodes(quick), map_dt(quick),
-             map_duration(quick), sum[0], sum[1]);
+    snprintf(c->r->summary, sizeof c->r->summary, "%d nodes, %s at dt = %g (A) and %g (B), to a verdict or %g "
+             "tau-bar: %s; %s; paper: A accumulates for 0.65 <= k^H <= 2, B for 1 < k^H < 2.5", map_nodes(quick),
+             quick ? "bdf2" : "bdf3",
+             map_dt(quick, 'A'), map_dt(quick, 'B'), map_duration(quick), sum[0], sum[1]);
     return HS_OK;
 }

@@ -164,7 +164,7 @@ hs_status hs_fig7(fig_ctx *c, hs_error *err)
                  "k^H = 1 above the wall from h = 1: %s at t = %.3g tau; over its last tau h %.3f-%.3f, psi %.3f-%.3f "
                  "(paper: accumulation, h near the rigid model's 0.94, psi near 0.13); %d nodes, dt = %g tau",
                  ps.outcome[0] ? ps.outcome : "no verdict", t_end, hl, hh, pl, ph, fig_wall_nodes(quick),
-                 fig_wall_dt(quick));
+                 fig_wall_dt(quick, 'A'));
     }
     free(t);
     free(h);

@@ -22,11 +22,12 @@ void fig_wall_study_ini(const char *name, int quick, char shape, const double *k
         snprintf(values + strlen(values), sizeof values - strlen(values), "%s%g", i ? ", " : "", ks[i]);
     snprintf(buf, n,
              "; %s: shape %c above the wall from its free steady hook at h = 1, to a verdict.\n"
-             "; dt = 0.005: at 0.01 the elastic hook's drift towards the wall runs too fast (README)\n[study]\n"
+             "; bdf3 at dt = %g: BDF2 at 0.005 brought the swimmer to the wall too soon (scenes/README.md)\n[study]\n"
              "vary = hook.stiffness\nvalues = %s\nset = swimmer.shape=%c\nset = wall.enabled=1\n"
              "set = initial.hook=steady\nset = initial.height=1.0\nset = mesh.nodes=%d\nset = mesh.body_fraction=0.3\n"
-             "set = time.dt=%g\nset = time.duration=%g\nset = run.checkpoint_every=120\n",
-             name, shape, values, shape, fig_wall_nodes(quick), fig_wall_dt(quick), quick ? 0.05 : 60.0);
+             "%sset = time.dt=%g\nset = time.duration=%g\nset = run.checkpoint_every=120\n",
+             name, shape, fig_wall_dt(quick, shape), values, shape, fig_wall_nodes(quick), fig_wall_scheme(quick),
+             fig_wall_dt(quick, shape), quick ? 0.05 : 60.0);
 }
 
 const double fig8_k_full[10] = {0.6, 0.65, 0.7, 0.8, 0.9, 1, 1.25, 1.5, 1.75, 2}, fig8_k_quick[1] = {1};

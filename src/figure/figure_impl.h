@@ -61,11 +61,18 @@ hs_status fig_write_point_scene(const fig_ctx *c, const struct hs_study *s, int 
 
 /* The studies figures share: fig3's runs (also fig4's), the near-wall sweeps of fig8 and
  * fig9 (fig10 draws two of fig8's points; fig7's one run has their settings: 550 nodes,
- * dt = 0.005 tau, from the free steady hook at h = 1 abar). */
+ * from the free steady hook at h = 1 abar, the steps below). */
 void fig3_study_ini(int quick, char *buf, size_t n);
 void fig_wall_study_ini(const char *name, int quick, char shape, const double *ks, int nk, char *buf, size_t n);
 static inline int fig_wall_nodes(int quick) { return quick ? 200 : 550; }
-static inline double fig_wall_dt(int quick) { return quick ? 0.01 : 0.005; }
+/* The elastic hook's steps near the wall (scenes/README.md, "The time step near the wall"):
+ * third order (bdf3, 10 ramp levels; --quick: BDF2 at 0.01), 0.0025 tau-bar for shape A
+ * and 0.00125 for shape B, whose flagellum turns 2.4 times as fast.  BDF2 at 0.005, the
+ * setting before, brought both to the wall too soon (k^H = 1 from 1 abar: A touched at
+ * 6.3 tau-bar where finer steps pass it, B at 0.94 where the converged run touches at
+ * 2.43). */
+static inline const char *fig_wall_scheme(int quick) { return quick ? "" : "set = time.scheme=bdf3\nset = time.ramp=10\n"; }
+static inline double fig_wall_dt(int quick, char shape) { return quick ? 0.01 : shape == 'B' ? 0.00125 : 0.0025; }
 extern const double fig8_k_full[10], fig8_k_quick[1];
 
 hs_status hs_fig1(fig_ctx *c, hs_error *err);
