@@ -20,9 +20,10 @@ enum { MAX_COLS = 12, MAX_ROWS = 6 };
 static const double K_FULL[] = {0.6, 0.65, 0.8, 0.975, 1, 1.25, 1.5, 2, 2.5}, K_QUICK[] = {0.8, 1.25};
 static const double H_FULL[] = {1, 1.25, 1.5, 2}, H_QUICK[] = {1};
 
-/* The map's settings: a coarse mesh for the whole map (the issue's first pass; Fig. 8
- * repeats the h0 = 1 row of shape A at 550 nodes), the near-wall figures' steps. */
-static int map_nodes(int quick) { return quick ? 200 : 300; }
+/* The map's settings: the near-wall figures' mesh and steps (fig_wall_nodes, fig_wall_dt).
+ * A coarser mesh is not a first pass worth having: at 300 nodes k^H = 1's near miss comes
+ * to 0.027 abar of the wall where 548 and 800 nodes agree on 0.069 (scenes/README.md). */
+static int map_nodes(int quick) { return fig_wall_nodes(quick); }
 static double map_dt(int quick, char shape) { return fig_wall_dt(quick, shape); }
 static double map_duration(int quick) { return quick ? 0.05 : 120; }
 
