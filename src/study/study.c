@@ -346,7 +346,6 @@ const char *hs_point_state_name(hs_point_state st)
     return st >= 0 && st < 4 ? names[st] : "?";
 }
 
-
 hs_point_status hs_study_point_status(const hs_study *s, int i)
 {
     hs_point_status ps = {.state = HS_POINT_TODO, .t_end = NAN, .wall_seconds = NAN, .h_min = NAN, .h_max = NAN,
