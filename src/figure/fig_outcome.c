@@ -20,11 +20,9 @@ enum { MAX_COLS = 12, MAX_ROWS = 6 };
 static const double K_FULL[] = {0.6, 0.65, 0.8, 0.975, 1, 1.25, 1.5, 2, 2.5}, K_QUICK[] = {0.8, 1.25};
 static const double H_FULL[] = {1, 1.25, 1.5, 2}, H_QUICK[] = {1};
 
-/* The map's settings: the near-wall figures' mesh and steps (fig_wall_nodes, fig_wall_dt).
- * A coarser mesh is not a first pass worth having: at 300 nodes k^H = 1's near miss comes
- * to 0.027 abar of the wall where 548 and 800 nodes agree on 0.069 (scenes/README.md). */
-static int map_nodes(int quick) { return fig_wall_nodes(quick); }
-static double map_dt(int quick, char shape) { return fig_wall_dt(quick, shape); }
+/* The map's mesh and steps are the near-wall figures' (fig_wall_sets).  A coarser mesh is
+ * not a first pass worth having: at 300 nodes k^H = 1's near miss comes to 0.027 abar of
+ * the wall where 548 and 800 nodes agree on 0.069 (scenes/README.md). */
 static double map_duration(int quick) { return quick ? 0.05 : 120; }
 
 /* values in the order a continuation outward from the one nearest 1 takes them: each
@@ -44,8 +42,9 @@ static void outward(const double *k, int n, double *out)
 
 static void row_ini(int quick, char shape, double h0, int continued, const double *k, int nk, char *buf, size_t n)
 {
-    char values[512] = "";
+    char values[512] = "", sets[256];
     double order[MAX_COLS];
+    fig_wall_sets(quick, shape, sets, sizeof sets);
     if (continued) outward(k, nk, order);
     for (int i = 0; i < nk; i++)
         snprintf(values + strlen(values), sizeof values - strlen(values), "%s%g", i ? ", " : "",
@@ -54,11 +53,10 @@ static void row_ini(int quick, char shape, double h0, int continued, const doubl
              "; outcome-map: shape %c above the wall, %s, to a verdict or t = %g.\n[study]\n"
              "vary = hook.stiffness\nvalues = %s\n%s"
              "set = swimmer.shape=%c\nset = wall.enabled=1\nset = initial.hook=steady\nset = initial.height=%g\n"
-             "set = mesh.nodes=%d\nset = mesh.body_fraction=0.3\n%sset = time.dt=%g\n"
-             "set = time.duration=%g\nset = run.checkpoint_every=120\n",
+             "%sset = time.duration=%g\nset = run.checkpoint_every=120\n",
              shape, continued ? "each k^H from its neighbour's final state, outward from k^H = 1" : "from the free "
              "steady hook, body level", map_duration(quick), values, continued ? "continue = nearest\n" : "", shape, h0,
-             map_nodes(quick), fig_wall_scheme(quick), map_dt(quick, shape), map_duration(quick));
+             sets, map_duration(quick));
 }
 
 enum { CAT_COLLIDED, CAT_ESCAPED, CAT_UNDECIDED, CAT_ACCUMULATING, N_CATS };
@@ -179,8 +177,8 @@ hs_status hs_fig_outcome_map(fig_ctx *c, hs_error *err)
                  n[CAT_ESCAPED], n[CAT_UNDECIDED], n[CAT_ACCUMULATING], maps[sh].unsourced);
     }
     snprintf(c->r->summary, sizeof c->r->summary, "%d nodes, %s at dt = %g (A) and %g (B), to a verdict or %g "
-             "tau-bar: %s; %s; paper: A accumulates for 0.65 <= k^H <= 2, B for 1 < k^H < 2.5", map_nodes(quick),
+             "tau-bar: %s; %s; paper: A accumulates for 0.65 <= k^H <= 2, B for 1 < k^H < 2.5", fig_wall_nodes(quick),
              quick ? "bdf2" : "bdf3",
-             map_dt(quick, 'A'), map_dt(quick, 'B'), map_duration(quick), sum[0], sum[1]);
+             fig_wall_dt(quick, 'A'), fig_wall_dt(quick, 'B'), map_duration(quick), sum[0], sum[1]);
     return HS_OK;
 }

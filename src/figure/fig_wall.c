@@ -15,19 +15,24 @@
 
 enum { MAX_K = 32 };
 
+void fig_wall_sets(int quick, char shape, char *buf, size_t n)
+{
+    snprintf(buf, n, "set = mesh.nodes=%d\nset = mesh.body_fraction=0.3\n%sset = time.dt=%g\n", fig_wall_nodes(quick),
+             fig_wall_scheme(quick), fig_wall_dt(quick, shape));
+}
+
 void fig_wall_study_ini(const char *name, int quick, char shape, const double *ks, int nk, char *buf, size_t n)
 {
-    char values[512] = "";
+    char values[512] = "", sets[256];
     for (int i = 0; i < nk; i++)
         snprintf(values + strlen(values), sizeof values - strlen(values), "%s%g", i ? ", " : "", ks[i]);
+    fig_wall_sets(quick, shape, sets, sizeof sets);
     snprintf(buf, n,
              "; %s: shape %c above the wall from its free steady hook at h = 1, to a verdict.\n"
              "; bdf3 at dt = %g: BDF2 at 0.005 brought the swimmer to the wall too soon (scenes/README.md)\n[study]\n"
              "vary = hook.stiffness\nvalues = %s\nset = swimmer.shape=%c\nset = wall.enabled=1\n"
-             "set = initial.hook=steady\nset = initial.height=1.0\nset = mesh.nodes=%d\nset = mesh.body_fraction=0.3\n"
-             "%sset = time.dt=%g\nset = time.duration=%g\nset = run.checkpoint_every=120\n",
-             name, shape, fig_wall_dt(quick, shape), values, shape, fig_wall_nodes(quick), fig_wall_scheme(quick),
-             fig_wall_dt(quick, shape), quick ? 0.05 : 60.0);
+             "set = initial.hook=steady\nset = initial.height=1.0\n%sset = time.duration=%g\nset = run.checkpoint_every=120\n",
+             name, shape, fig_wall_dt(quick, shape), values, shape, sets, quick ? 0.05 : 60.0);
 }
 
 const double fig8_k_full[10] = {0.6, 0.65, 0.7, 0.8, 0.9, 1, 1.25, 1.5, 1.75, 2}, fig8_k_quick[1] = {1};

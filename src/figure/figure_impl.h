@@ -64,6 +64,8 @@ hs_status fig_write_point_scene(const fig_ctx *c, const struct hs_study *s, int 
  * from the free steady hook at h = 1 abar, the steps below). */
 void fig3_study_ini(int quick, char *buf, size_t n);
 void fig_wall_study_ini(const char *name, int quick, char shape, const double *ks, int nk, char *buf, size_t n);
+/* The mesh and step lines (`set = ...`) every near-wall elastic study shares, into buf. */
+void fig_wall_sets(int quick, char shape, char *buf, size_t n);
 static inline int fig_wall_nodes(int quick) { return quick ? 200 : 550; }
 /* The elastic hook's steps near the wall (scenes/README.md, "The time step near the wall"):
  * third order (bdf3, 10 ramp levels; --quick: BDF2 at 0.01), 0.0025 tau-bar for shape A
