@@ -4,7 +4,8 @@
 # trajectories byte for byte those of the straight run; with 2 MPI ranks (when mpirun is
 # installed) the same again; --slurm writes a job array; --point K,K runs those points
 # alone; a bad study.ini or --point exits 2, and so does a study.ini changed after its
-# points ran (points/study.ini keeps the one they ran with).
+# points ran (points/study.ini keeps the one they ran with); a study moved without its
+# trajectories keeps its done points and runs the rest afresh.
 # Usage: study_e2e.sh HOOKSWIM
 set -u
 exe=$1
@@ -49,9 +50,28 @@ wait $pid; rc=$?
 left=$(grep -c -v ',done,' "$dir/int/index.csv")
 [ $rc -eq 143 ] && [ "$left" -gt 1 ] && ok "SIGTERM: exit 143, $((left - 1)) points not done ($(grep -c ',partial,' "$dir/int/index.csv") partial)" \
   || bad "SIGTERM: exit $rc, index: $(cat "$dir/int/index.csv")"
+# the stopped study moved without its trajectories (as the repository keeps the outcome
+# map's studies): its done points stay done, its partial ones start again (a checkpoint
+# resumes only with the trajectory it continues) and end as the straight run's
+cp -r "$dir/int" "$dir/moved"
+rm -f "$dir"/moved/points/*/trajectory.csv "$dir"/moved/points/*/run.lock
+was_done=$(grep -c ',done,' "$dir/moved/index.csv")
+was_partial=$(grep -c ',partial,' "$dir/moved/index.csv")
 "$exe" study "$dir/int" --jobs 2 > "$dir/int2.out" 2>&1; rc=$?
 [ $rc -eq 0 ] && grep -q "4 of 4 points done" "$dir/int2.out" && ok "restarted: 4 of 4 done" || bad "restart: exit $rc: $(cat "$dir/int2.out")"
 same_as_ref "$dir/int" && ok "stopped and restarted = straight through, byte for byte" || bad "the restarted study's trajectories differ"
+"$exe" study "$dir/moved" --jobs 2 > "$dir/moved.out" 2>&1; rc=$?
+rerun=0 kept=0
+for i in 000 001 002 003; do
+  if [ -f "$dir/moved/points/$i/trajectory.csv" ]; then
+    cmp -s "$dir/ref/points/$i/trajectory.csv" "$dir/moved/points/$i/trajectory.csv" && rerun=$((rerun + 1))
+  else
+    kept=$((kept + 1))
+  fi
+done
+[ $rc -eq 0 ] && grep -q "4 of 4 points done" "$dir/moved.out" && [ $kept -eq "$was_done" ] && [ $((rerun + kept)) -eq 4 ] \
+  && ok "moved without trajectories ($was_done done, $was_partial partial): the done kept, the $rerun others run afresh = straight" \
+  || bad "moved study: exit $rc, $kept kept (of $was_done done), $rerun equal to the straight run: $(cat "$dir/moved.out")"
 "$exe" study "$dir/int" > "$dir/int3.out" 2>&1; rc=$?
 [ $rc -eq 0 ] && ok "a finished study runs nothing again" || bad "re-run of a finished study: exit $rc"
 sed 's/time.duration=0.15/time.duration=0.2/' "$dir/int/study.ini" > "$dir/changed.ini"

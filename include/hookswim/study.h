@@ -83,7 +83,7 @@ hs_status hs_study_write_point_scene(const hs_study *s, int i, hs_error *err);
 
 typedef enum hs_point_state {
     HS_POINT_TODO = 0, /* nothing (or nothing usable) yet */
-    HS_POINT_PARTIAL,  /* stopped with a checkpoint: continue with run --resume */
+    HS_POINT_PARTIAL,  /* stopped with a checkpoint and its trajectory: continue with run --resume */
     HS_POINT_DONE,     /* summary.json says completed */
     HS_POINT_FAILED    /* summary.json says failed or io-error */
 } hs_point_state;

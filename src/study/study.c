@@ -370,9 +370,13 @@ hs_point_status hs_study_point_status(const hs_study *s, int i)
         const cJSON *v = cJSON_GetObjectItemCaseSensitive(nw, nw_keys[k]);
         if (cJSON_IsNumber(v)) *nw_dst[k] = v->valuedouble;
     }
+    /* a checkpoint resumes only with the trajectory it continues (a study moved without
+     * its trajectories, say, keeps its done points; an unfinished one starts again) */
     struct stat sb;
     snprintf(path, sizeof path, "%s/checkpoint", dir);
     int have_ckpt = !stat(path, &sb);
+    snprintf(path, sizeof path, "%s/trajectory.csv", dir);
+    have_ckpt = have_ckpt && !stat(path, &sb);
     if (!strcmp(st, "completed")) ps.state = HS_POINT_DONE;
     else if (!strcmp(st, "failed") || !strcmp(st, "io-error")) ps.state = HS_POINT_FAILED;
     else if (have_ckpt) ps.state = HS_POINT_PARTIAL; /* interrupted, or killed: summary old or absent */
