@@ -61,6 +61,13 @@ python3 -c "import sys;a,b=float(sys.argv[1]),float(sys.argv[2]);sys.exit(abs(a-
 cp "$dir/fig8.csv" "$dir/fig8.before.csv"
 "$exe" figure fig8 --quick --partial --out "$dir" > /dev/null 2>&1 && cmp -s "$dir/fig8.csv" "$dir/fig8.before.csv" \
   && ok "fig8 --partial redraws the finished study: the same CSV" || bad "fig8 --partial: CSV changed or failed"
+# fig8 stands on its points' summaries (near_wall.last_tau): without their trajectories
+# (a study kept without them, as the repository keeps its studies) the same CSV
+mkdir -p "$dir/kept"
+for t in "$dir"/fig8.quick.study/points/*/trajectory.csv; do mv "$t" "$dir/kept/$(basename "$(dirname "$t")").csv"; done
+"$exe" figure fig8 --quick --partial --out "$dir" > /dev/null 2>&1 && cmp -s "$dir/fig8.csv" "$dir/fig8.before.csv" \
+  && ok "fig8 without its points' trajectories: the same CSV (from summary.json)" || bad "fig8 without trajectories: CSV changed or failed"
+for t in "$dir"/kept/*.csv; do mv "$t" "$dir/fig8.quick.study/points/$(basename "$t" .csv)/trajectory.csv"; done
 # --redraw draws fig8 again from fig8.csv and fig8_free.csv alone (no study): the same
 # CSV, a new PNG; a figure that keeps less than it draws refuses it (exit 2)
 mv "$dir/fig8.quick.study" "$dir/fig8.quick.moved"

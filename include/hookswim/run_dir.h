@@ -108,6 +108,13 @@ typedef struct hs_run_report {
  * rep->status is "failed" until the run has started. */
 hs_status hs_run_dir(const hs_scene *sc, const hs_run_opts *o, hs_run_report *rep, hs_error *err);
 
+/* Over the last tau-bar of the trajectory at path (a run's trajectory.csv): out = the
+ * least and greatest h, the least and greatest psi, and the least gap before its last
+ * 0.05 tau-bar (not the contact itself; over the whole run when that is shorter).  What a
+ * run that ended without an orbit did last: summary.json's near_wall.last_tau, and Figs. 8
+ * and 9.  HS_EIO / HS_EINPUT when the trajectory cannot be read or has no rows. */
+hs_status hs_run_last_tau(const char *path, double out[5], hs_error *err);
+
 /* 1 when a continuation may change key ("section.key"): how long it runs, how often it
  * saves, how it would be drawn, and how the step holds the geometry (a scheme, not the
  * model).  Anything else would make it another run. */

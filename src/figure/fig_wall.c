@@ -4,6 +4,7 @@
 #include "figure_impl.h"
 
 #include "hookswim/csv.h"
+#include "hookswim/run_dir.h"
 #include "hookswim/study.h"
 #include "hookswim/sweep.h"
 
@@ -36,32 +37,6 @@ void fig_wall_study_ini(const char *name, int quick, char shape, const double *k
 }
 
 const double fig8_k_full[10] = {0.6, 0.65, 0.7, 0.8, 0.9, 1, 1.25, 1.5, 1.75, 2}, fig8_k_quick[1] = {1};
-
-/* Over the last tau-bar of point i's run (one that ended without an orbit): the range of
- * h and psi and the least gap before the last 0.05 tau-bar (the contact itself; over the
- * whole run if it is shorter). */
-static hs_status last_tau(const fig_ctx *c, const hs_study *s, int i, double *hmin, double *hmax, double *pmin,
-                          double *pmax, double *gmin, hs_error *err)
-{
-    static const char *const names[4] = {"t", "h", "psi", "gap"};
-    hs_csv t;
-    hs_status st = fig_point_trajectory(c, s, i, names, 4, 0, &t, err);
-    if (st) return st;
-    *hmin = *pmin = *gmin = INFINITY;
-    *hmax = *pmax = -INFINITY;
-    double tend = t.rows ? t.v[4 * (t.rows - 1)] : 0;
-    for (long r = 0; r < t.rows; r++) {
-        const double *v = t.v + 4 * r;
-        if (v[0] < tend - 1) continue;
-        *hmin = fmin(*hmin, v[1]), *hmax = fmax(*hmax, v[1]);
-        *pmin = fmin(*pmin, v[2]), *pmax = fmax(*pmax, v[2]);
-        if (v[0] < tend - 0.05) *gmin = fmin(*gmin, v[3]);
-    }
-    if (isinf(*gmin)) /* a run shorter than that */
-        for (long r = 0; r < t.rows; r++) *gmin = fmin(*gmin, t.v[4 * r + 3]);
-    hs_csv_free(&t);
-    return HS_OK;
-}
 
 /* The free swimmer's steady psi* of shape `shape` along k^H from 1 down to kmin and up to
  * kmax by step, at that many mesh nodes: read from OUT/NAME_free.csv when an earlier drawing
@@ -297,7 +272,16 @@ static hs_status near_wall(fig_ctx *c, char shape, const double *ks, int nk, dou
         }
         r->l_pmin = r->l_pmax = r->l_hmin = r->l_hmax = r->l_gmin = NAN;
         if (ps.state == HS_POINT_DONE && strcmp(r->outcome, "accumulating")) {
-            if ((st = last_tau(c, &s, i, &r->l_hmin, &r->l_hmax, &r->l_pmin, &r->l_pmax, &r->l_gmin, err))) break;
+            r->l_hmin = ps.last_h_min, r->l_hmax = ps.last_h_max, r->l_pmin = ps.last_psi_min;
+            r->l_pmax = ps.last_psi_max, r->l_gmin = ps.last_gap_min;
+            if (isnan(r->l_gmin)) { /* a run of an earlier version, without them in its summary */
+                double lt[5];
+                char dir[1100], path[1200];
+                hs_study_point_dir(&s, i, dir, sizeof dir);
+                snprintf(path, sizeof path, "%s/trajectory.csv", dir);
+                if ((st = hs_run_last_tau(path, lt, err))) break;
+                r->l_hmin = lt[0], r->l_hmax = lt[1], r->l_pmin = lt[2], r->l_pmax = lt[3], r->l_gmin = lt[4];
+            }
             ps.h_min = ps.h_max = ps.psi_min = ps.psi_max = ps.gap_min = NAN; /* no orbit */
         }
         r->h_min = ps.h_min, r->h_max = ps.h_max, r->h_mean = ps.h_mean, r->psi_min = ps.psi_min;

@@ -3,6 +3,7 @@
 #include "hookswim/run_dir.h"
 
 #include "hookswim/checkpoint.h"
+#include "hookswim/csv.h"
 #include "hookswim/fileio.h"
 #include "hookswim/lock.h"
 #include "hookswim/steady.h"
@@ -375,7 +376,33 @@ static hs_status write_scene(const hs_scene *sc, const char *dir, const char *hi
     return st;
 }
 
-static void add_outcome(cJSON *root, const chain *c)
+hs_status hs_run_last_tau(const char *path, double out[5], hs_error *err)
+{
+    static const char *const names[4] = {"t", "h", "psi", "gap"};
+    hs_csv t;
+    hs_status st = hs_csv_read(path, names, 4, 0, &t, err);
+    if (st) return st;
+    if (!t.rows) {
+        hs_csv_free(&t);
+        return hs_error_set(err, HS_EINPUT, "%s: no rows", path);
+    }
+    double hmin = INFINITY, hmax = -INFINITY, pmin = INFINITY, pmax = -INFINITY, gmin = INFINITY;
+    const double tend = t.v[4 * (t.rows - 1)];
+    for (long r = 0; r < t.rows; r++) {
+        const double *v = t.v + 4 * r;
+        if (v[0] < tend - 1) continue;
+        hmin = fmin(hmin, v[1]), hmax = fmax(hmax, v[1]);
+        pmin = fmin(pmin, v[2]), pmax = fmax(pmax, v[2]);
+        if (v[0] < tend - 0.05) gmin = fmin(gmin, v[3]);
+    }
+    if (isinf(gmin))
+        for (long r = 0; r < t.rows; r++) gmin = fmin(gmin, t.v[4 * r + 3]);
+    hs_csv_free(&t);
+    out[0] = hmin, out[1] = hmax, out[2] = pmin, out[3] = pmax, out[4] = gmin;
+    return HS_OK;
+}
+
+static void add_outcome(cJSON *root, const chain *c, const char *trajectory)
 {
     hs_outcome_summary os;
     hs_outcome_summarize(&c->outcome, &os);
@@ -401,6 +428,15 @@ static void add_outcome(cJSON *root, const chain *c)
     cJSON_AddNumberToObject(o, "gap_end", c->gap);
     cJSON_AddStringToObject(o, "over", "the last run.settle_windows periods (turns of the flagellum in the lab "
                                        "frame) before the verdict or the end");
+    double lt[5];
+    hs_error e;
+    if (!hs_run_last_tau(trajectory, lt, &e)) { /* else the section goes without it */
+        cJSON *l = cJSON_AddObjectToObject(o, "last_tau");
+        static const char *const keys[5] = {"h_min", "h_max", "psi_min", "psi_max", "gap_min"};
+        for (int k = 0; k < 5; k++) cJSON_AddNumberToObject(l, keys[k], lt[k]);
+        cJSON_AddStringToObject(l, "over", "the trajectory's last tau-bar; gap_min before its last 0.05 tau-bar "
+                                           "(not the contact itself)");
+    }
 }
 
 /* The timings of this part: where the solver's time went. */
@@ -605,7 +641,7 @@ hs_status hs_run_dir(const hs_scene *sc, const hs_run_opts *o, hs_run_report *re
     cJSON_AddStringToObject(root, "status", rep->status);
     if (run_st) cJSON_AddStringToObject(root, "error", run_err.msg);
     else if (c.io_error) cJSON_AddStringToObject(root, "error", c.io_msg);
-    if (c.detect) add_outcome(root, &c);
+    if (c.detect) add_outcome(root, &c, path);
     if (hit) cJSON_AddStringToObject(root, "collision", hit_msg);
     cJSON_AddNumberToObject(root, "t_end", state.t);
     cJSON_AddNumberToObject(root, "steps", state.step);
