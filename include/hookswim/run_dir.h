@@ -114,6 +114,8 @@ hs_status hs_run_dir(const hs_scene *sc, const hs_run_opts *o, hs_run_report *re
  * run that ended without an orbit did last: summary.json's near_wall.last_tau, and Figs. 8
  * and 9.  HS_EIO / HS_EINPUT when the trajectory cannot be read or has no rows. */
 hs_status hs_run_last_tau(const char *path, double out[5], hs_error *err);
+/* Their names in summary.json's near_wall.last_tau, in out's order. */
+extern const char *const hs_run_last_tau_keys[5];
 
 /* 1 when a continuation may change key ("section.key"): how long it runs, how often it
  * saves, how it would be drawn, and how the step holds the geometry (a scheme, not the

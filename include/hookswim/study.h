@@ -95,9 +95,10 @@ typedef struct hs_point_status {
     double wall_seconds;/* of computing (the last session's, NAN if unknown) */
     /* near a wall, summary.json's near_wall statistics over the last periods (NAN if absent) */
     double h_min, h_max, h_mean, psi_min, psi_max, gap_min, orbit_radius;
-    /* near_wall.last_tau: over the run's last tau-bar, h and psi ranges and the least gap
-     * before its last 0.05 tau-bar (NAN if absent: a run of an earlier version) */
-    double last_h_min, last_h_max, last_psi_min, last_psi_max, last_gap_min;
+    /* near_wall.last_tau, in hs_run_last_tau's order: over the run's last tau-bar the least
+     * and greatest h and psi and the least gap before its last 0.05 tau-bar (NAN if absent:
+     * a run of an earlier version) */
+    double last_tau[5];
 } hs_point_status;
 
 const char *hs_point_state_name(hs_point_state st);

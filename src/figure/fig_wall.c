@@ -3,7 +3,6 @@
  * accumulating) and the statistics of their last periods (summary.json's near_wall). */
 #include "figure_impl.h"
 
-#include "hookswim/csv.h"
 #include "hookswim/run_dir.h"
 #include "hookswim/study.h"
 #include "hookswim/sweep.h"
@@ -272,16 +271,14 @@ static hs_status near_wall(fig_ctx *c, char shape, const double *ks, int nk, dou
         }
         r->l_pmin = r->l_pmax = r->l_hmin = r->l_hmax = r->l_gmin = NAN;
         if (ps.state == HS_POINT_DONE && strcmp(r->outcome, "accumulating")) {
-            r->l_hmin = ps.last_h_min, r->l_hmax = ps.last_h_max, r->l_pmin = ps.last_psi_min;
-            r->l_pmax = ps.last_psi_max, r->l_gmin = ps.last_gap_min;
-            if (isnan(r->l_gmin)) { /* a run of an earlier version, without them in its summary */
-                double lt[5];
+            const double *lt = ps.last_tau;
+            if (isnan(lt[4])) { /* a run of an earlier version, without them in its summary */
                 char dir[1100], path[1200];
                 hs_study_point_dir(&s, i, dir, sizeof dir);
                 snprintf(path, sizeof path, "%s/trajectory.csv", dir);
-                if ((st = hs_run_last_tau(path, lt, err))) break;
-                r->l_hmin = lt[0], r->l_hmax = lt[1], r->l_pmin = lt[2], r->l_pmax = lt[3], r->l_gmin = lt[4];
+                if ((st = hs_run_last_tau(path, ps.last_tau, err))) break;
             }
+            r->l_hmin = lt[0], r->l_hmax = lt[1], r->l_pmin = lt[2], r->l_pmax = lt[3], r->l_gmin = lt[4];
             ps.h_min = ps.h_max = ps.psi_min = ps.psi_max = ps.gap_min = NAN; /* no orbit */
         }
         r->h_min = ps.h_min, r->h_max = ps.h_max, r->h_mean = ps.h_mean, r->psi_min = ps.psi_min;

@@ -376,6 +376,8 @@ static hs_status write_scene(const hs_scene *sc, const char *dir, const char *hi
     return st;
 }
 
+const char *const hs_run_last_tau_keys[5] = {"h_min", "h_max", "psi_min", "psi_max", "gap_min"};
+
 hs_status hs_run_last_tau(const char *path, double out[5], hs_error *err)
 {
     static const char *const names[4] = {"t", "h", "psi", "gap"};
@@ -432,8 +434,7 @@ static void add_outcome(cJSON *root, const chain *c, const char *trajectory)
     hs_error e;
     if (!hs_run_last_tau(trajectory, lt, &e)) { /* else the section goes without it */
         cJSON *l = cJSON_AddObjectToObject(o, "last_tau");
-        static const char *const keys[5] = {"h_min", "h_max", "psi_min", "psi_max", "gap_min"};
-        for (int k = 0; k < 5; k++) cJSON_AddNumberToObject(l, keys[k], lt[k]);
+        for (int k = 0; k < 5; k++) cJSON_AddNumberToObject(l, hs_run_last_tau_keys[k], lt[k]);
         cJSON_AddStringToObject(l, "over", "the trajectory's last tau-bar; gap_min before its last 0.05 tau-bar "
                                            "(not the contact itself)");
     }

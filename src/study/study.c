@@ -5,6 +5,7 @@
 #include "hookswim/dynamics.h"
 #include "hookswim/fileio.h"
 #include "hookswim/ini.h"
+#include "hookswim/run_dir.h"
 #include "hookswim/swimmer.h"
 #include "hookswim/vec3.h"
 
@@ -349,9 +350,7 @@ const char *hs_point_state_name(hs_point_state st)
 hs_point_status hs_study_point_status(const hs_study *s, int i)
 {
     hs_point_status ps = {.state = HS_POINT_TODO, .t_end = NAN, .wall_seconds = NAN, .h_min = NAN, .h_max = NAN,
-                          .h_mean = NAN, .psi_min = NAN, .psi_max = NAN, .gap_min = NAN, .orbit_radius = NAN,
-                          .last_h_min = NAN, .last_h_max = NAN, .last_psi_min = NAN, .last_psi_max = NAN,
-                          .last_gap_min = NAN};
+                          .h_mean = NAN, .psi_min = NAN, .psi_max = NAN, .gap_min = NAN, .orbit_radius = NAN};
     char dir[1100], path[1200];
     hs_study_point_dir(s, i, dir, sizeof dir);
     snprintf(path, sizeof path, "%s/summary.json", dir);
@@ -373,11 +372,9 @@ hs_point_status hs_study_point_status(const hs_study *s, int i)
         if (cJSON_IsNumber(v)) *nw_dst[k] = v->valuedouble;
     }
     const cJSON *lt = cJSON_GetObjectItemCaseSensitive(nw, "last_tau");
-    const char *lt_keys[5] = {"h_min", "h_max", "psi_min", "psi_max", "gap_min"};
-    double *lt_dst[5] = {&ps.last_h_min, &ps.last_h_max, &ps.last_psi_min, &ps.last_psi_max, &ps.last_gap_min};
     for (int k = 0; k < 5; k++) {
-        const cJSON *v = cJSON_GetObjectItemCaseSensitive(lt, lt_keys[k]);
-        if (cJSON_IsNumber(v)) *lt_dst[k] = v->valuedouble;
+        const cJSON *v = cJSON_GetObjectItemCaseSensitive(lt, hs_run_last_tau_keys[k]);
+        ps.last_tau[k] = cJSON_IsNumber(v) ? v->valuedouble : NAN;
     }
     /* a checkpoint resumes only with the trajectory it continues (a study moved without
      * its trajectories, say, keeps its done points; an unfinished one starts again) */
