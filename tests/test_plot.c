@@ -138,6 +138,33 @@ static void span_checks(void)
     double ymax_data = y[19];
     hs_test(a->y0 > ymax_data && b->y0 > ymax_data, "the spans above the data (from y %.3g and %.3g; data up to %.3g)",
             a->y0, b->y0, ymax_data);
+
+    /* verdicts alternating point by point (a study drawn in part): five spans in rows
+     * and a long legend that fits neither beside them nor right of the frame (the frame
+     * would keep a sliver): the y-axis gets the headroom for both above the data */
+    const hs_plot_span sq[5] = {{0.55, 0.62, "collided"},  {0.63, 0.67, "undecided"}, {0.68, 0.73, "collided"},
+                                {0.74, 0.8, "undecided"}, {1.9, 2.05, "collided"}};
+    static double yv[20]; /* a zigzag over the whole width: no free place among the data */
+    for (int i = 0; i < 20; i++) yv[i] = i % 2 ? 0.68 : 0.38;
+    const hs_plot_series s2[1] = {{x, yv, 20, "no orbit: the range over the last period of the run",
+                                   HS_PLOT_LINE_POINTS, 0, 0, "○"}};
+    hs_plot_panel q = {"k", "h", "(q)", s2, 1, NULL, 0, NAN, NAN, NAN, NAN, HS_LEGEND_TOP_LEFT, sq, 5, 0};
+    o.width = 600, o.height = 500;
+    st = hs_plot_write("plot_spans.png", &q, 1, &o, &err);
+    hs_test(st == HS_OK && L.n_spans == 5, "five spans drawn (%d)%s%s", L.n_spans, st ? ": " : "", st ? err.msg : "");
+    if (st) return;
+    double lowest = INFINITY;
+    clear = 1;
+    for (int k = 0; k < 5; k++) {
+        const hs_plot_box *sb = &L.span_box[k];
+        lowest = fmin(lowest, sb->y0);
+        clear &= !(g->x0 < sb->x1 && sb->x0 < g->x1 && g->y0 < sb->y1 && sb->y0 < g->y1);
+    }
+    hs_test(lowest > ymax_data, "the rows of spans above the data (the lowest from y %.3g; data up to %.3g)", lowest,
+            ymax_data);
+    hs_test(L.legend != HS_LEGEND_OUTSIDE && L.legend != HS_LEGEND_NONE && L.crossings == 0 && clear,
+            "the long legend inside (at %d), over no span or data (y %.3g-%.3g; the y-axis to %.3g)", L.legend, g->y0,
+            g->y1, L.ymax);
 }
 
 /* Equal scales: a wide and a tall data set get axes of one ratio, the frame's (wider

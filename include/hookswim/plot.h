@@ -67,7 +67,9 @@ typedef struct hs_plot_panel {
     const hs_plot_ref *refs;
     int n_refs;
     double xmin, xmax, ymin, ymax;       /* axis limits; NAN: from the data (with a margin in y, and
-                                          * with spans the top sixth of the frame left to them) */
+                                          * with spans the top fifth of the frame left to them,
+                                          * more if the legend needs it to fit between spans
+                                          * and data) */
     hs_plot_legend legend;
     const hs_plot_span *spans;           /* ranges marked near the top (the first
                                           * HS_PLOT_MAX_SPANS), overlapping ones in rows below

@@ -146,22 +146,12 @@ static hs_status draw_wall(fig_ctx *c, const wall_row *r, int n, const fig_psi_c
         {k2, lh, 2 * n, "no orbit: h range over the last τ̄", HS_PLOT_POINTS, 6, 0, "○"}};
     const hs_plot_ref rb[1] = {{h_paper, 0, shape == 'A' ? "h*/ā ≈ 0.94 (rigid)" : "h*/ā ≈ 0.92 (rigid)"}};
     /* both panels over the whole sweep and a little beyond (the end points whole), from 0
-     * to where the data take the lower 55 %: the verdicts' bars and the legend above them */
-    double ya = 0, yb = h_paper;
-    for (int i = 0; i < fp->n; i++) ya = fmax(ya, fp->psi[i]);
-    for (int i = 0; i < 2 * n; i++) {
-        if (isfinite(lp[i])) ya = fmax(ya, lp[i]);
-        if (isfinite(lh[i])) yb = fmax(yb, lh[i]);
-    }
-    for (int i = 0; i < n; i++) {
-        if (isfinite(pmax[i])) ya = fmax(ya, pmax[i]);
-        if (isfinite(hmax[i])) yb = fmax(yb, hmax[i]);
-    }
+     * up: the plot leaves the verdicts' bars and the legend room above the data */
     double pad = kmin < kmax ? 0.04 * (kmax - kmin) : 0.1;
     double x0 = isfinite(kmin) ? kmin - pad : NAN, x1 = isfinite(kmax) ? kmax + pad : NAN;
     hs_plot_panel p[2] = {
-        {"k#uH#d", "ψ (rad)", "(a)", sa, 4, NULL, 0, x0, x1, 0, ya / 0.55, HS_LEGEND_TOP_LEFT, spans, ns, 0},
-        {"k#uH#d", "h, gap (ā)", "(b)", sb, 4, rb, 1, x0, x1, 0, yb / 0.55, HS_LEGEND_TOP_LEFT, spans, ns, 0}};
+        {"k#uH#d", "ψ (rad)", "(a)", sa, 4, NULL, 0, x0, x1, 0, NAN, HS_LEGEND_TOP_LEFT, spans, ns, 0},
+        {"k#uH#d", "h, gap (ā)", "(b)", sb, 4, rb, 1, x0, x1, 0, NAN, HS_LEGEND_TOP_LEFT, spans, ns, 0}};
     char svg[1100];
     fig_path(c, ".svg", svg, sizeof svg);
     hs_plot_opts po = {.width = 1200, .height = 500, .cols = 2, .svg_path = svg};

@@ -375,6 +375,18 @@ static void equal_scales(double *x0, double *x1, double *y0, double *y1)
     *lo = mid - half, *hi = mid + half;
 }
 
+/* Raises the top of the y-axis so that the data's top, now at *v_data of the frame's
+ * height, comes to v (if v is between 0.3 and *v_data): room above the data for the spans
+ * and the legend.  Returns whether it did. */
+static int lower_data(double *v_data, double v, double *y0, double *y1, double lim[4], hs_plot_layout *L)
+{
+    if (!(v > 0.3 && v < *v_data)) return 0;
+    *y1 = *y0 + *v_data * (*y1 - *y0) / v;
+    *v_data = v;
+    lim[3] = L->ymax = *y1;
+    return 1;
+}
+
 static void panel(const hs_plot_panel *p, int index, int cols, int rows, double text_scale, const sizes *sz,
                   hs_plot_layout *L)
 {
@@ -388,19 +400,23 @@ static void panel(const hs_plot_panel *p, int index, int cols, int rows, double 
     memset(L, 0, sizeof *L);
     L->xmin = x0, L->xmax = x1, L->ymin = y0, L->ymax = y1;
     /* the labels first (each beside its line), then the legend clear of data and labels;
-     * with no free place inside, the legend goes right of a narrower frame, and the
+     * with no free place inside, a panel with spans whose top is the data's gets the
+     * headroom that puts the legend between the spans and the data; failing that the
+     * legend goes right of a narrower frame (if the frame keeps half its width), and the
      * labels are placed again in it */
     nbox taken[HS_PLOT_MAX_SPANS + HS_PLOT_MAX_LABELS + 1];
     double stretch = 1, bar[HS_PLOT_MAX_SPANS][3], top_off = 0;
     hs_plot_legend where = HS_LEGEND_NONE;
     nbox lbox = {0, 0, 0, 0};
-    int n_sp = 0;
-    for (int pass = 0; pass < 2; pass++) {
+    int n_sp = 0, grown = !(p->n_spans > 0 && isnan(p->ymax) && !p->equal_scales);
+    double v_data = 0.80; /* where the data's top is (limits), while it may be lowered */
+    for (int pass = 0; pass < 3; pass++) {
         L->n_labels = 0;
         L->crossings = 0;
         n_sp = layout_spans(p, lim, sz, stretch, bar, taken); /* first: the labels and legend keep clear */
         top_off = 0; /* a legend at the top goes below the spans */
         for (int k = 0; k < n_sp; k++) top_off = fmax(top_off, 1 - taken[k].v0);
+        if (!grown && 1 - top_off - 0.03 < v_data) lower_data(&v_data, 1 - top_off - 0.03, &y0, &y1, lim, L);
         for (int i = 0; i < p->n_refs && L->n_labels < HS_PLOT_MAX_LABELS; i++) {
             const hs_plot_ref *r = &p->refs[i];
             if (!isfinite(r->value) || !r->label || !*r->label || i >= HS_PLOT_MAX_LABELS) continue;
@@ -422,6 +438,15 @@ static void panel(const hs_plot_panel *p, int index, int cols, int rows, double 
         int k = choose(p, lim, c, nc, taken, n_sp + L->n_labels, &hit);
         if (k >= 0 && !hit) {
             where = pos[k], lbox = c[k];
+            break;
+        }
+        if (!grown) { /* the data's top lowered to below a legend under the spans */
+            grown = 1;
+            if (lower_data(&v_data, 1 - 0.02 - top_off - sz->lh - 0.03, &y0, &y1, lim, L)) continue;
+        }
+        if (k >= 0 && sz->lw + 0.05 > 0.5) { /* outside, the frame would be too narrow: inside */
+            where = pos[k], lbox = c[k];
+            L->crossings += hit;
             break;
         }
         /* outside, on the right: the frame loses the legend's width and a margin (plvpor
