@@ -159,11 +159,21 @@ hs_status hs_fig_outcome_map(fig_ctx *c, hs_error *err)
                                     {2.5, 3, "escapes"}};
     char ylabel[64];
     snprintf(ylabel, sizeof ylabel, "start height h#d0#u (ā)");
+    /* one colour scale for both shapes, so that a colour is one height in either panel */
+    double vlo = INFINITY, vhi = -INFINITY;
+    for (int sh = 0; sh < 2; sh++)
+        for (int i = 0; i < nk * (nh + 1); i++)
+            if (maps[sh].cat[i] == CAT_ACCUMULATING && isfinite(maps[sh].value[i]))
+                vlo = fmin(vlo, maps[sh].value[i]), vhi = fmax(vhi, maps[sh].value[i]);
+    if (!(vhi - vlo >= 0.02)) { /* one height, or none: a scale 0.1 abar wide about it (or about 1) */
+        const double mid = isfinite(vlo) ? 0.5 * (vlo + vhi) : 1;
+        vlo = mid - 0.05, vhi = mid + 0.05;
+    }
     hs_plot_cells pm[2] = {
         {"k#uH#d", ylabel, "(a) shape A", nk, nh + 1, k, xtick, ytick, maps[0].cat, maps[0].value, cats, N_CATS,
-         NAN, NAN, "h̄ (ā)", span_a, 1},
+         vlo, vhi, "h̄ (ā)", span_a, 1},
         {"k#uH#d", ylabel, "(b) shape B", nk, nh + 1, k, xtick, ytick, maps[1].cat, maps[1].value, cats, N_CATS,
-         NAN, NAN, "h̄ (ā)", span_b, 3},
+         vlo, vhi, "h̄ (ā)", span_b, 3},
     };
     char svg[1100];
     fig_path(c, ".svg", svg, sizeof svg);
