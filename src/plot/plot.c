@@ -378,7 +378,7 @@ static void equal_scales(double *x0, double *x1, double *y0, double *y1)
 /* Raises the top of the y-axis so that the data's top, now at *v_data of the frame's
  * height, comes to v (if v is between 0.3 and *v_data): room above the data for the spans
  * and the legend.  Returns whether it did. */
-static int lower_data(double *v_data, double v, double *y0, double *y1, double lim[4], hs_plot_layout *L)
+static int make_headroom(double *v_data, double v, double *y0, double *y1, double lim[4], hs_plot_layout *L)
 {
     if (!(v > 0.3 && v < *v_data)) return 0;
     *y1 = *y0 + *v_data * (*y1 - *y0) / v;
@@ -416,7 +416,7 @@ static void panel(const hs_plot_panel *p, int index, int cols, int rows, double 
         n_sp = layout_spans(p, lim, sz, stretch, bar, taken); /* first: the labels and legend keep clear */
         top_off = 0; /* a legend at the top goes below the spans */
         for (int k = 0; k < n_sp; k++) top_off = fmax(top_off, 1 - taken[k].v0);
-        if (!grown && 1 - top_off - 0.03 < v_data) lower_data(&v_data, 1 - top_off - 0.03, &y0, &y1, lim, L);
+        if (!grown && 1 - top_off - 0.03 < v_data) make_headroom(&v_data, 1 - top_off - 0.03, &y0, &y1, lim, L);
         for (int i = 0; i < p->n_refs && L->n_labels < HS_PLOT_MAX_LABELS; i++) {
             const hs_plot_ref *r = &p->refs[i];
             if (!isfinite(r->value) || !r->label || !*r->label || i >= HS_PLOT_MAX_LABELS) continue;
@@ -442,9 +442,9 @@ static void panel(const hs_plot_panel *p, int index, int cols, int rows, double 
         }
         if (!grown) { /* the data's top lowered to below a legend under the spans */
             grown = 1;
-            if (lower_data(&v_data, 1 - 0.02 - top_off - sz->lh - 0.03, &y0, &y1, lim, L)) continue;
+            if (make_headroom(&v_data, 1 - 0.02 - top_off - sz->lh - 0.03, &y0, &y1, lim, L)) continue;
         }
-        if (k >= 0 && sz->lw + 0.05 > 0.5) { /* outside, the frame would be too narrow: inside */
+        if (k >= 0 && hit < 1 << 20 && sz->lw + 0.05 > 0.5) { /* outside, a sliver of frame: inside */
             where = pos[k], lbox = c[k];
             L->crossings += hit;
             break;
