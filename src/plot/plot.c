@@ -408,7 +408,7 @@ static void panel(const hs_plot_panel *p, int index, int cols, int rows, double 
     double stretch = 1, bar[HS_PLOT_MAX_SPANS][3], top_off = 0;
     hs_plot_legend where = HS_LEGEND_NONE;
     nbox lbox = {0, 0, 0, 0};
-    int n_sp = 0, grown = !(p->n_spans > 0 && isnan(p->ymax) && !p->equal_scales);
+    int n_sp = 0, may_grow = p->n_spans > 0 && isnan(p->ymax) && !p->equal_scales;
     double v_data = 0.80; /* where the data's top is (limits), while it may be lowered */
     for (int pass = 0; pass < 3; pass++) {
         L->n_labels = 0;
@@ -416,7 +416,7 @@ static void panel(const hs_plot_panel *p, int index, int cols, int rows, double 
         n_sp = layout_spans(p, lim, sz, stretch, bar, taken); /* first: the labels and legend keep clear */
         top_off = 0; /* a legend at the top goes below the spans */
         for (int k = 0; k < n_sp; k++) top_off = fmax(top_off, 1 - taken[k].v0);
-        if (!grown && 1 - top_off - 0.03 < v_data) make_headroom(&v_data, 1 - top_off - 0.03, &y0, &y1, lim, L);
+        if (may_grow) make_headroom(&v_data, 1 - top_off - 0.03, &y0, &y1, lim, L);
         for (int i = 0; i < p->n_refs && L->n_labels < HS_PLOT_MAX_LABELS; i++) {
             const hs_plot_ref *r = &p->refs[i];
             if (!isfinite(r->value) || !r->label || !*r->label || i >= HS_PLOT_MAX_LABELS) continue;
@@ -440,8 +440,8 @@ static void panel(const hs_plot_panel *p, int index, int cols, int rows, double 
             where = pos[k], lbox = c[k];
             break;
         }
-        if (!grown) { /* the data's top lowered to below a legend under the spans */
-            grown = 1;
+        if (may_grow) { /* the data's top lowered to below a legend under the spans */
+            may_grow = 0;
             if (make_headroom(&v_data, 1 - 0.02 - top_off - sz->lh - 0.03, &y0, &y1, lim, L)) continue;
         }
         if (k >= 0 && hit < 1 << 20 && sz->lw + 0.05 > 0.5) { /* outside, a sliver of frame: inside */
