@@ -17,7 +17,7 @@ png_size() { python3 -c "import struct,sys;d=open(sys.argv[1],'rb').read(24);ass
 # name:PNG size:resolved scenes:least CSV rows (the pictures' CSVs are small)
 for spec in fig1:800x500:1:1 fig2:1600x500:2:2 fig3:1500x480:3:3 fig4:1600x1000:2:0 fig5:1500x520:2:3 \
             fig6:1000x700:1:3 fig7:1200x480:1:3 fig8:1200x500:1:1 fig9:1200x500:1:1 fig10:800x1000:1:5 \
-            outcome-map:1000x1300:4:8; do
+            outcome-map:1000x1300:4:12 fig8-continued:1200x500:1:3; do
   IFS=: read -r name size nscenes minrows <<< "$spec"
   if ! out=$("$exe" figure "$name" --quick --out "$dir" 2>&1); then bad "$name --quick: $out"; continue; fi
   echo "$out"
@@ -87,6 +87,19 @@ mkdir "$dir/empty"
 msg=$("$exe" figure fig9 --quick --partial --out "$dir/empty" 2>&1); rc=$?
 [ $rc -eq 2 ] && grep -q "no study to draw from" <<< "$msg" && [ ! -e "$dir/empty/fig9.quick.study" ] \
   && ok "--partial without a study exits 2: $msg" || bad "--partial without a study: exit $rc, '$msg'"
+
+# fig8-continued draws the outcome map's continued row of shape A (the same study, run
+# once): its rows, in increasing k^H, are the map's rows of that row, verdict and end time
+python3 - "$dir/fig8-continued.csv" "$dir/outcome-map.csv" <<'PY' && ok "fig8-continued: the map's continued row, sorted by k^H" || bad "fig8-continued: not the map's continued row"
+import csv, sys
+fig = list(csv.DictReader(open(sys.argv[1])))
+row = {r["k_H"]: r for r in csv.DictReader(open(sys.argv[2])) if r["shape"] == "A" and r["start_h0"] == "continued"}
+ks = [float(r["k_H"]) for r in fig]
+assert len(fig) == len(row) >= 2 and ks == sorted(ks), (ks, list(row))
+for r in fig:
+    m = row[r["k_H"]]
+    assert r["outcome"] == (m["outcome"] or m["state"]) and float(r["t_end"]) == float(m["t_end"]), (r, m)
+PY
 
 "$exe" figure fig99 --quick --out "$dir" > /dev/null 2>&1; rc=$?
 [ $rc -eq 2 ] && ok "unknown figure exits 2" || bad "unknown figure exits $rc"

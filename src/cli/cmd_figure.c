@@ -53,7 +53,7 @@ int hs_cmd_figure(int argc, char **argv)
     const hs_figure_info *figs = hs_figure_list(&n);
     if (list) {
         if (hs_cli_dry_run) return 0;
-        for (int i = 0; i < n; i++) printf("%-12s %s\n", figs[i].name, figs[i].what);
+        for (int i = 0; i < n; i++) printf("%-15s %s\n", figs[i].name, figs[i].what);
         return 0;
     }
     if (!name) return hs_cli_bad("usage: hookswim figure NAME|all [--out DIR] [--quick] [--partial | --redraw] [--progress] | --list", NULL);
@@ -64,7 +64,8 @@ int hs_cmd_figure(int argc, char **argv)
     int rc = hs_cli_make_dir(out);
     if (rc) return rc;
     for (int i = 0; i < n && !rc; i++) {
-        if (all ? strncmp(figs[i].name, "fig", 3) : strcmp(figs[i].name, name)) continue; /* all: the paper's */
+        /* all: the paper's own (fig1 to fig10, not their -continued forms or the map) */
+        if (all ? strncmp(figs[i].name, "fig", 3) || strchr(figs[i].name, '-') : strcmp(figs[i].name, name)) continue;
         hs_figure_opts o = {.out_dir = out, .quick = quick, .progress = on_progress, .user = &show,
                             .run_study = run_study, .partial = partial, .redraw = redraw};
         hs_figure_result r;

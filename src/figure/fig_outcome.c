@@ -17,7 +17,7 @@
 enum { MAX_COLS = 12, MAX_ROWS = 6 };
 
 /* The paper's range of k^H with the points where it reports a change (0.65, 0.975, 2, 2.5). */
-static const double K_FULL[] = {0.6, 0.65, 0.8, 0.975, 1, 1.25, 1.5, 2, 2.5}, K_QUICK[] = {0.8, 1.25};
+static const double K_FULL[] = {0.6, 0.65, 0.8, 0.975, 1, 1.25, 1.5, 2, 2.5}, K_QUICK[] = {0.8, 1, 1.25};
 static const double H_FULL[] = {1, 1.25, 1.5, 2}, H_QUICK[] = {1};
 
 /* The map's mesh and steps are the near-wall figures' (fig_wall_sets).  A coarser mesh is
@@ -59,6 +59,12 @@ static void row_ini(int quick, char shape, double h0, int continued, const doubl
              sets, map_duration(quick));
 }
 
+void fig_map_continued_study(int quick, char shape, char *stem, size_t ns, char *ini, size_t n)
+{
+    snprintf(stem, ns, "outcome-map_%c_continued", shape);
+    row_ini(quick, shape, 1.0, 1, quick ? K_QUICK : K_FULL, quick ? 3 : 9, ini, n);
+}
+
 enum { CAT_COLLIDED, CAT_ESCAPED, CAT_UNDECIDED, CAT_ACCUMULATING, N_CATS };
 
 static int category(const char *outcome)
@@ -84,9 +90,12 @@ static hs_status shape_rows(fig_ctx *c, char shape, const double *k, int nk, con
     for (int r = 0; r <= nh; r++) {
         const int continued = r == nh;
         char ini[2048], stem[64];
-        row_ini(quick, shape, continued ? 1.0 : h0[r], continued, k, nk, ini, sizeof ini);
-        if (continued) snprintf(stem, sizeof stem, "outcome-map_%c_continued", shape);
-        else snprintf(stem, sizeof stem, "outcome-map_%c_h%g", shape, h0[r]);
+        if (continued) {
+            fig_map_continued_study(quick, shape, stem, sizeof stem, ini, sizeof ini);
+        } else {
+            row_ini(quick, shape, h0[r], 0, k, nk, ini, sizeof ini);
+            snprintf(stem, sizeof stem, "outcome-map_%c_h%g", shape, h0[r]);
+        }
         fig_progress(c, (double)(row0 + r) / n_rows_all, "shape %c, %s", shape, stem + strlen("outcome-map_A_"));
         hs_study s;
         hs_status st = fig_run_study(c, stem, ini, NULL, 0, &s, err);
@@ -126,7 +135,7 @@ hs_status hs_fig_outcome_map(fig_ctx *c, hs_error *err)
 {
     const int quick = c->o->quick;
     const double *k = quick ? K_QUICK : K_FULL, *h0 = quick ? H_QUICK : H_FULL;
-    const int nk = quick ? 2 : 9, nh = quick ? 1 : 4;
+    const int nk = quick ? 3 : 9, nh = quick ? 1 : 4;
     char *csv = NULL;
     size_t len = 0;
     FILE *f = open_memstream(&csv, &len);

@@ -210,11 +210,12 @@ static hs_status read_drawn(fig_ctx *c, wall_row *rows, int *n, fig_psi_curve *f
     return HS_OK;
 }
 
-/* The near-wall study of shape `shape` at the stiffnesses ks, and its figure. */
-static hs_status near_wall(fig_ctx *c, char shape, const double *ks, int nk, double h_paper, const char *paper,
-                           hs_error *err)
+/* The figure of the near-wall study OUT/STEM.study (study.ini := ini) of shape `shape`,
+ * its points drawn in increasing k^H whatever order the study runs them in. */
+static hs_status near_wall(fig_ctx *c, char shape, const char *stem, const char *ini, double h_paper,
+                           const char *paper, hs_error *err)
 {
-    int quick = c->o->quick;
+    const int quick = c->o->quick;
     if (c->o->redraw) {
         static wall_row rows[MAX_K];
         fig_psi_curve fp = {0};
@@ -226,16 +227,20 @@ static hs_status near_wall(fig_ctx *c, char shape, const double *ks, int nk, dou
                      "paper: %s", shape, c->name, n, paper);
         return st;
     }
-    char ini[2048];
-    fig_wall_study_ini(c->name, quick, shape, ks, nk, ini, sizeof ini);
     hs_study s;
-    hs_status st = fig_run_study(c, c->name, ini, NULL, 0, &s, err);
+    hs_status st = fig_run_study(c, stem, ini, NULL, 0, &s, err);
     if (st) return st;
+    if (s.n < 1) return hs_error_set(err, HS_EINPUT, "figure %s: the study %s has no points", c->name, stem);
+    int n = s.n < MAX_K ? s.n : MAX_K, order[MAX_K];
+    for (int i = 0; i < n; i++) { /* the points by increasing k^H */
+        int j = i;
+        for (; j > 0 && s.values[order[j - 1]] > s.values[i]; j--) order[j] = order[j - 1];
+        order[j] = i;
+    }
 
     /* the free swimmer's psi* along k^H (the thick curve) */
     fig_psi_curve fp = {0};
-    double kmin = ks[0], kmax = ks[0];
-    for (int i = 1; i < nk; i++) kmin = fmin(kmin, ks[i]), kmax = fmax(kmax, ks[i]);
+    const double kmin = s.values[order[0]], kmax = s.values[order[n - 1]];
     if ((st = free_curve(c, shape, quick ? 200 : 550, quick ? 0.5 : 0.05, kmin, kmax, &fp, err))) return st;
 
     /* accumulating points: the statistics of their orbit; the others (collided, escaped,
@@ -247,10 +252,11 @@ static hs_status near_wall(fig_ctx *c, char shape, const double *ks, int nk, dou
     if (!f) return hs_error_set(err, HS_ENOMEM, "%s: out of memory", c->name);
     fprintf(f, "k_H,outcome,h_min,h_max,h_mean,psi_min,psi_max,gap_min,orbit_radius,t_end,last_tau_h_min,"
                "last_tau_h_max,last_tau_psi_min,last_tau_psi_max,last_tau_gap_min\n");
-    int done = 0, n = s.n < MAX_K ? s.n : MAX_K;
-    for (int i = 0; i < n; i++) {
+    int done = 0;
+    for (int j = 0; j < n; j++) {
+        const int i = order[j];
         hs_point_status ps = hs_study_point_status(&s, i);
-        wall_row *r = &rows[i];
+        wall_row *r = &rows[j];
         snprintf(r->outcome, sizeof r->outcome, "%s", ps.outcome[0] ? ps.outcome : hs_point_state_name(ps.state));
         r->k = s.values[i];
         if (ps.state != HS_POINT_DONE) { /* drawn --partial: nothing yet */
@@ -276,7 +282,7 @@ static hs_status near_wall(fig_ctx *c, char shape, const double *ks, int nk, dou
         fprintf(f, "%g,%s,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g\n", r->k, r->outcome,
                 r->h_min, r->h_max, r->h_mean, r->psi_min, r->psi_max, r->gap_min, r->orbit_radius, r->t_end,
                 r->l_hmin, r->l_hmax, r->l_pmin, r->l_pmax, r->l_gmin);
-        snprintf(outcomes + strlen(outcomes), sizeof outcomes - strlen(outcomes), "%s%g %s (t %.3g)", i ? ", " : "",
+        snprintf(outcomes + strlen(outcomes), sizeof outcomes - strlen(outcomes), "%s%g %s (t %.3g)", j ? ", " : "",
                  r->k, r->outcome, r->t_end);
     }
     fclose(f);
@@ -287,8 +293,8 @@ static hs_status near_wall(fig_ctx *c, char shape, const double *ks, int nk, dou
     st = fig_write_text(c, ".csv", csv, err);
     free(csv);
     if (!st)
-        st = fig_write_point_scene(c, &s, 0, "_point0.ini", "the study's point 0; the others differ in hook.stiffness",
-                                   err);
+        st = fig_write_point_scene(c, &s, 0, "_point0.ini", "the study's point 0; the others differ in hook.stiffness"
+                                   " (continued: and in initial.*, see the study's points/)", err);
     if (!st) st = draw_wall(c, rows, n, &fp, h_paper, shape, err);
     if (st) return st;
     snprintf(c->r->summary, sizeof c->r->summary, "shape %c above the wall%s, k^H: %s; paper: %s", shape,
@@ -296,16 +302,34 @@ static hs_status near_wall(fig_ctx *c, char shape, const double *ks, int nk, dou
     return HS_OK;
 }
 
+static const char PAPER_A[] = "accumulation for 0.65 <= k^H <= 2, collision at 0.6",
+                  PAPER_B[] = "accumulation only for about 1 < k^H < 2.5, escape at k^H <= 0.975 and >= 2.5";
+
 hs_status hs_fig8(fig_ctx *c, hs_error *err)
 {
-    const char *paper = "accumulation for 0.65 <= k^H <= 2, collision at 0.6";
-    return c->o->quick ? near_wall(c, 'A', fig8_k_quick, 1, 0.94, paper, err)
-                       : near_wall(c, 'A', fig8_k_full, 10, 0.94, paper, err);
+    const int quick = c->o->quick;
+    char ini[2048];
+    fig_wall_study_ini(c->name, quick, 'A', quick ? fig8_k_quick : fig8_k_full, quick ? 1 : 10, ini, sizeof ini);
+    return near_wall(c, 'A', c->name, ini, 0.94, PAPER_A, err);
 }
 
 hs_status hs_fig9(fig_ctx *c, hs_error *err)
 {
     static const double full[] = {0.9, 0.975, 1, 1.25, 1.5, 2, 2.25, 2.5}, quick[] = {1};
-    const char *paper = "accumulation only for about 1 < k^H < 2.5, escape at k^H <= 0.975 and >= 2.5";
-    return c->o->quick ? near_wall(c, 'B', quick, 1, 0.92, paper, err) : near_wall(c, 'B', full, 8, 0.92, paper, err);
+    char ini[2048];
+    fig_wall_study_ini(c->name, c->o->quick, 'B', c->o->quick ? quick : full, c->o->quick ? 1 : 8, ini, sizeof ini);
+    return near_wall(c, 'B', c->name, ini, 0.92, PAPER_B, err);
 }
+
+/* Figs. 8 and 9 as the paper's wording has them run ("decreasing the relative hook
+ * stiffness from the intermediate value k^H = 1"): the outcome map's continued row, each
+ * k^H started from its neighbour's settled orbit, the same study as the map's. */
+static hs_status near_wall_continued(fig_ctx *c, char shape, double h_paper, const char *paper, hs_error *err)
+{
+    char stem[64], ini[2048];
+    fig_map_continued_study(c->o->quick, shape, stem, sizeof stem, ini, sizeof ini);
+    return near_wall(c, shape, stem, ini, h_paper, paper, err);
+}
+
+hs_status hs_fig8_continued(fig_ctx *c, hs_error *err) { return near_wall_continued(c, 'A', 0.94, PAPER_A, err); }
+hs_status hs_fig9_continued(fig_ctx *c, hs_error *err) { return near_wall_continued(c, 'B', 0.92, PAPER_B, err); }

@@ -30,6 +30,10 @@ static const struct {
     {{"fig7", "h and psi against time of the k^H = 1 swimmer above the wall (shape A)"}, hs_fig7},
     {{"fig8", "near-wall swimming against k^H, shape A: psi and h over the last periods, verdicts"}, hs_fig8},
     {{"fig9", "near-wall swimming against k^H, shape B: psi and h over the last periods, verdicts"}, hs_fig9},
+    {{"fig8-continued", "Fig. 8 from the outcome map's continued row: each k^H from its neighbour's settled orbit"},
+     hs_fig8_continued},
+    {{"fig9-continued", "Fig. 9 from the outcome map's continued row (shape B): each k^H from its neighbour's orbit"},
+     hs_fig9_continued},
 #ifdef HS_FIGURE_PICTURES
     {{"fig10", "two near-wall orbits of Fig. 8's study (k^H = 0.7 and 2), drop-lines to the wall (renderer)"}, hs_fig10},
 #endif
@@ -58,9 +62,11 @@ hs_status hs_figure_make(const char *name, const hs_figure_opts *o, hs_figure_re
     memset(r, 0, sizeof *r);
     for (int i = 0; i < N_FIGURES; i++) {
         if (strcmp(FIGURES[i].info.name, name)) continue;
-        if (o->redraw && FIGURES[i].make != hs_fig8 && FIGURES[i].make != hs_fig9)
-            return hs_error_set(err, HS_EINPUT, "figure %s: --redraw is for fig8 and fig9 (their CSV holds all they "
-                                "draw); redraw this one from its runs with --partial", name);
+        const int csv_whole = FIGURES[i].make == hs_fig8 || FIGURES[i].make == hs_fig9 ||
+                              FIGURES[i].make == hs_fig8_continued || FIGURES[i].make == hs_fig9_continued;
+        if (o->redraw && !csv_whole)
+            return hs_error_set(err, HS_EINPUT, "figure %s: --redraw is for fig8 and fig9 and their -continued forms "
+                                "(their CSV holds all they draw); redraw this one from its runs with --partial", name);
         fig_ctx c = {.o = o, .name = name, .r = r};
         snprintf(r->png, sizeof r->png, "%s/%s.png", o->out_dir, name);
         snprintf(r->csv, sizeof r->csv, "%s/%s.csv", o->out_dir, name);

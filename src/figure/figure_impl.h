@@ -76,6 +76,10 @@ static inline int fig_wall_nodes(int quick) { return quick ? 200 : 550; }
 static inline const char *fig_wall_scheme(int quick) { return quick ? "" : "set = time.scheme=bdf3\nset = time.ramp=10\n"; }
 static inline double fig_wall_dt(int quick, char shape) { return quick ? 0.01 : shape == 'B' ? 0.00125 : 0.0025; }
 extern const double fig8_k_full[10], fig8_k_quick[1];
+/* The outcome map's continued row of shape A or B (each k^H from its neighbour's final
+ * state, outward from k^H = 1): its study's stem (outcome-map_S_continued) and study.ini;
+ * the figures fig8-continued and fig9-continued draw the same study. */
+void fig_map_continued_study(int quick, char shape, char *stem, size_t ns, char *ini, size_t n);
 
 hs_status hs_fig1(fig_ctx *c, hs_error *err);
 hs_status hs_fig2(fig_ctx *c, hs_error *err);
@@ -86,6 +90,8 @@ hs_status hs_fig6(fig_ctx *c, hs_error *err);
 hs_status hs_fig7(fig_ctx *c, hs_error *err);
 hs_status hs_fig8(fig_ctx *c, hs_error *err);
 hs_status hs_fig9(fig_ctx *c, hs_error *err);
+hs_status hs_fig8_continued(fig_ctx *c, hs_error *err);
+hs_status hs_fig9_continued(fig_ctx *c, hs_error *err);
 hs_status hs_fig10(fig_ctx *c, hs_error *err);
 hs_status hs_fig_outcome_map(fig_ctx *c, hs_error *err);
 
