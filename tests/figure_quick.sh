@@ -17,13 +17,14 @@ png_size() { python3 -c "import struct,sys;d=open(sys.argv[1],'rb').read(24);ass
 # name:PNG size:resolved scenes:least CSV rows (the pictures' CSVs are small)
 for spec in fig1:800x500:1:1 fig2:1600x500:2:2 fig3:1500x480:3:3 fig4:1600x1000:2:0 fig5:1500x520:2:3 \
             fig6:1000x700:1:3 fig7:1200x480:1:3 fig8:1200x500:1:1 fig9:1200x500:1:1 fig10:800x1000:1:5 \
-            outcome-map:1000x1300:4:12 fig8-continued:1200x500:1:3; do
+            outcome-map:1000x1300:4:12 fig8-continued:1200x500:1:3 \
+            fig10-continued:800x1000:1:5; do
   IFS=: read -r name size nscenes minrows <<< "$spec"
   if ! out=$("$exe" figure "$name" --quick --out "$dir" 2>&1); then bad "$name --quick: $out"; continue; fi
   echo "$out"
   s=$(png_size "$dir/$name.png")
   [ "$s" = "$size" ] && ok "$name: PNG $s" || bad "$name: PNG '$s' (expected $size)"
-  case $name in fig1|fig2|fig4|fig10) ;; # renders: PNG only
+  case $name in fig1|fig2|fig4|fig10*) ;; # renders: PNG only
   *) head -c 100 "$dir/$name.svg" | grep -q "<svg\|<?xml" && ok "$name: SVG" || bad "$name: no SVG" ;;
   esac
   rows=$(($(wc -l < "$dir/$name.csv") - 1))

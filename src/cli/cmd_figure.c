@@ -73,7 +73,12 @@ int hs_cmd_figure(int argc, char **argv)
         hs_status st = hs_figure_make(figs[i].name, &o, &r, &err);
         if (show) fprintf(stderr, "\r%-90s\r", "");
         if (st) {
-            fprintf(stderr, "hookswim: figure %s: %s\n", figs[i].name, err.msg);
+            char own[80]; /* the figures' own messages name the figure already */
+            snprintf(own, sizeof own, "figure %s:", figs[i].name);
+            if (strncmp(err.msg, own, strlen(own)))
+                fprintf(stderr, "hookswim: %s %s\n", own, err.msg);
+            else
+                fprintf(stderr, "hookswim: %s\n", err.msg);
             rc = st == HS_EINPUT ? HS_EXIT_INPUT : HS_EXIT_COMPUTE;
             break;
         }

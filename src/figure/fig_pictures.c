@@ -384,16 +384,12 @@ static hs_status xy_projection(fig_ctx *c, const hs_study *s, int i, const hs_mo
     return st;
 }
 
-hs_status hs_fig10(fig_ctx *c, hs_error *err)
+/* Fig. 10's panels from the n_panels points[] of study s (done), named in the summary as
+ * points of `source`. */
+static hs_status fig10_draw(fig_ctx *c, const hs_study *s, const int *points, int n_panels, const char *source,
+                            hs_error *err)
 {
-    int quick = c->o->quick;
-    char ini[2048];
-    fig_wall_study_ini("fig8", quick, 'A', quick ? fig8_k_quick : fig8_k_full, quick ? 1 : 10, ini, sizeof ini);
-    /* the two points drawn, run by themselves if fig8's sweep has not been */
-    int points[2] = {quick ? 0 : 2, quick ? 0 : 9}, n_panels = quick ? 1 : 2;
-    hs_study s;
-    hs_status st = fig_run_study(c, "fig8", ini, points, n_panels, &s, err);
-    if (st) return st;
+    hs_status st = HS_OK;
     char pngs[4][1200], line[512] = "", *csv = NULL;
     size_t len = 0;
     FILE *f = open_memstream(&csv, &len); /* the paths drawn */
@@ -403,11 +399,11 @@ hs_status hs_fig10(fig_ctx *c, hs_error *err)
         hs_movie_sample *smp = NULL;
         long n = 0;
         hs_scene sc;
-        if ((st = point_samples(c, &s, points[k], &smp, &n, err))) break;
+        if ((st = point_samples(c, s, points[k], &smp, &n, err))) break;
         for (long i = 0; i < n; i++)
-            fprintf(f, "%d,%g,%.10g,%.10g,%.10g,%.10g\n", k, s.values[points[k]], smp[i].t, smp[i].x[0], smp[i].x[1],
+            fprintf(f, "%d,%g,%.10g,%.10g,%.10g,%.10g\n", k, s->values[points[k]], smp[i].t, smp[i].x[0], smp[i].x[1],
                     smp[i].x[2]);
-        st = hs_study_point_scene(&s, points[k], &sc, err);
+        st = hs_study_point_scene(s, points[k], &sc, err);
         char suffix[32];
         snprintf(suffix, sizeof suffix, "_panel%d.png", k);
         fig_path(c, suffix, pngs[k], sizeof pngs[k]);
@@ -419,14 +415,16 @@ hs_status hs_fig10(fig_ctx *c, hs_error *err)
             /* drop-lines about a dozen over the run: a comb of them hides the orbit */
             st = still(&sc, smp, n, t, pngs[k], HS_CAMERA_FIXED, &view, 0, fmax(t / 12, 0.01), NULL, err);
         }
-        if (!st) st = xy_projection(c, &s, points[k], smp, n, (char)('a' + n_panels + k), pngs[n_panels + k], err);
+        if (!st) st = xy_projection(c, s, points[k], smp, n, (char)('a' + n_panels + k), pngs[n_panels + k], err);
         if (!st) {
-            snprintf(suffix, sizeof suffix, "_kH%g.ini", s.values[points[k]]);
-            st = fig_write_scene(c, suffix, &sc, "fig10: a point of fig8's study", err);
+            snprintf(suffix, sizeof suffix, "_kH%g.ini", s->values[points[k]]);
+            char comment[128];
+            snprintf(comment, sizeof comment, "%s: a point of %s", c->name, source);
+            st = fig_write_scene(c, suffix, &sc, comment, err);
         }
-        hs_point_status ps = hs_study_point_status(&s, points[k]);
+        hs_point_status ps = hs_study_point_status(s, points[k]);
         snprintf(line + strlen(line), sizeof line - strlen(line), "%sk^H = %g: %s at t = %.3g, orbit radius %.3g",
-                 k ? "; " : "", s.values[points[k]], ps.outcome[0] ? ps.outcome : "no verdict", t, ps.orbit_radius);
+                 k ? "; " : "", s->values[points[k]], ps.outcome[0] ? ps.outcome : "no verdict", t, ps.orbit_radius);
         free(smp);
     }
     fclose(f);
@@ -434,6 +432,38 @@ hs_status hs_fig10(fig_ctx *c, hs_error *err)
     if (!st) st = fig_write_text(c, ".csv", csv, err);
     free(csv);
     if (!st)
-        snprintf(c->r->summary, sizeof c->r->summary, "%s (paper: both accumulate, the k^H = 2 orbit much smaller)", line);
+        snprintf(c->r->summary, sizeof c->r->summary, "%s (points of %s; paper: both accumulate at k^H = 0.7 and 2, "
+                 "the k^H = 2 orbit much smaller)", line, source);
     return st;
+}
+
+hs_status hs_fig10(fig_ctx *c, hs_error *err)
+{
+    int quick = c->o->quick;
+    char ini[2048];
+    fig_wall_study_ini("fig8", quick, 'A', quick ? fig8_k_quick : fig8_k_full, quick ? 1 : 10, ini, sizeof ini);
+    /* the two points drawn, run by themselves if fig8's sweep has not been */
+    int points[2] = {quick ? 0 : 2, quick ? 0 : 9}, n_panels = quick ? 1 : 2;
+    hs_study s;
+    hs_status st = fig_run_study(c, "fig8", ini, points, n_panels, &s, err);
+    return st ? st : fig10_draw(c, &s, points, n_panels, "fig8's study", err);
+}
+
+/* Fig. 10 from the outcome map's continued row (fig8-continued's study, run whole: its
+ * points continue one from another): the points nearest the paper's k^H = 0.7 and 2 (0.65
+ * and 2; quick: the row's head). */
+hs_status hs_fig10_continued(fig_ctx *c, hs_error *err)
+{
+    const int quick = c->o->quick;
+    char stem[64], ini[2048];
+    fig_map_continued_study(quick, 'A', stem, sizeof stem, ini, sizeof ini);
+    hs_study s;
+    hs_status st = fig_run_study(c, stem, ini, NULL, 0, &s, err);
+    if (st) return st;
+    const double paper[2] = {0.7, 2};
+    int points[2] = {0, 0}, n_panels = quick ? 1 : 2;
+    for (int k = 0; k < n_panels && !quick; k++)
+        for (int i = 1; i < s.n; i++)
+            if (fabs(s.values[i] - paper[k]) < fabs(s.values[points[k]] - paper[k])) points[k] = i;
+    return fig10_draw(c, &s, points, n_panels, "the outcome map's continued row", err);
 }

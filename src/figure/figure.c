@@ -36,6 +36,8 @@ static const struct {
      hs_fig9_continued},
 #ifdef HS_FIGURE_PICTURES
     {{"fig10", "two near-wall orbits of Fig. 8's study (k^H = 0.7 and 2), drop-lines to the wall (renderer)"}, hs_fig10},
+    {{"fig10-continued", "Fig. 10 from the continued row: its points nearest k^H = 0.7 and 2 (0.65, 2) (renderer)"},
+     hs_fig10_continued},
 #endif
     {{"outcome-map", "near-wall verdicts of shapes A and B over k^H 0.6-2.5 against the start (h0 = 1-2, continued)"},
      hs_fig_outcome_map},

@@ -93,6 +93,7 @@ hs_status hs_fig9(fig_ctx *c, hs_error *err);
 hs_status hs_fig8_continued(fig_ctx *c, hs_error *err);
 hs_status hs_fig9_continued(fig_ctx *c, hs_error *err);
 hs_status hs_fig10(fig_ctx *c, hs_error *err);
+hs_status hs_fig10_continued(fig_ctx *c, hs_error *err);
 hs_status hs_fig_outcome_map(fig_ctx *c, hs_error *err);
 
 #endif
