@@ -293,8 +293,10 @@ static hs_status near_wall(fig_ctx *c, char shape, const char *stem, const char 
     st = fig_write_text(c, ".csv", csv, err);
     free(csv);
     if (!st)
-        st = fig_write_point_scene(c, &s, 0, "_point0.ini", "the study's point 0; the others differ in hook.stiffness"
-                                   " (continued: and in initial.*, see the study's points/)", err);
+        st = fig_write_point_scene(c, &s, 0, "_point0.ini", s.cont == HS_CONTINUE_NONE ?
+                                   "the study's point 0; the others differ in hook.stiffness" :
+                                   "the study's point 0; the others differ in hook.stiffness and, continued, in "
+                                   "initial.* (see the study's points/)", err);
     if (!st) st = draw_wall(c, rows, n, &fp, h_paper, shape, err);
     if (st) return st;
     snprintf(c->r->summary, sizeof c->r->summary, "shape %c above the wall%s, k^H: %s; paper: %s", shape,
