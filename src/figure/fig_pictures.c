@@ -451,7 +451,7 @@ hs_status hs_fig10(fig_ctx *c, hs_error *err)
 
 /* Fig. 10 from the outcome map's continued row (fig8-continued's study, run whole: its
  * points continue one from another): the points nearest the paper's k^H = 0.7 and 2 (0.65
- * and 2; quick: the row's head). */
+ * and 2; quick: the one nearest 0.7). */
 hs_status hs_fig10_continued(fig_ctx *c, hs_error *err)
 {
     const int quick = c->o->quick;
@@ -462,7 +462,7 @@ hs_status hs_fig10_continued(fig_ctx *c, hs_error *err)
     if (st) return st;
     const double paper[2] = {0.7, 2};
     int points[2] = {0, 0}, n_panels = quick ? 1 : 2;
-    for (int k = 0; k < n_panels && !quick; k++)
+    for (int k = 0; k < n_panels; k++)
         for (int i = 1; i < s.n; i++)
             if (fabs(s.values[i] - paper[k]) < fabs(s.values[points[k]] - paper[k])) points[k] = i;
     return fig10_draw(c, &s, points, n_panels, "the outcome map's continued row", err);

@@ -16,31 +16,32 @@
 static const struct {
     hs_figure_info info;
     hs_status (*make)(fig_ctx *c, hs_error *err);
+    int redraws; /* its CSV holds all it draws: --redraw draws it again from that alone */
 } FIGURES[] = {
 #ifdef HS_FIGURE_PICTURES
-    {{"fig1", "the model's geometry: body, hook, helix, e^B and e^T (renderer)"}, hs_fig1},
-    {{"fig2", "rigid hook against the flexible hook at its steady state, psi between e^B and e^T (renderer)"}, hs_fig2},
+    {{"fig1", "the model's geometry: body, hook, helix, e^B and e^T (renderer)"}, hs_fig1, 0},
+    {{"fig2", "rigid hook against the flexible hook at its steady state, psi between e^B and e^T (renderer)"}, hs_fig2, 0},
 #endif
-    {{"fig3", "psi against time from the straight hook at k^H = 0.5, 0.6, 1 (shape A, free space)"}, hs_fig3},
+    {{"fig3", "psi against time from the straight hook at k^H = 0.5, 0.6, 1 (shape A, free space)"}, hs_fig3, 0},
 #ifdef HS_FIGURE_PICTURES
-    {{"fig4", "swimmers of Fig. 3 (k^H = 1 and 0.5) at the start and the end, the path of x^B (renderer)"}, hs_fig4},
+    {{"fig4", "swimmers of Fig. 3 (k^H = 1 and 0.5) at the start and the end, the path of x^B (renderer)"}, hs_fig4, 0},
 #endif
-    {{"fig5", "steady hook against k^H: psi*, the stability Lambda, U*/U_R; shapes A and B"}, hs_fig5},
-    {{"fig6", "steady psi* and U* against the hook length L^H at k^H = 1, shape A"}, hs_fig6},
-    {{"fig7", "h and psi against time of the k^H = 1 swimmer above the wall (shape A)"}, hs_fig7},
-    {{"fig8", "near-wall swimming against k^H, shape A: psi and h over the last periods, verdicts"}, hs_fig8},
-    {{"fig9", "near-wall swimming against k^H, shape B: psi and h over the last periods, verdicts"}, hs_fig9},
+    {{"fig5", "steady hook against k^H: psi*, the stability Lambda, U*/U_R; shapes A and B"}, hs_fig5, 0},
+    {{"fig6", "steady psi* and U* against the hook length L^H at k^H = 1, shape A"}, hs_fig6, 0},
+    {{"fig7", "h and psi against time of the k^H = 1 swimmer above the wall (shape A)"}, hs_fig7, 0},
+    {{"fig8", "near-wall swimming against k^H, shape A: psi and h over the last periods, verdicts"}, hs_fig8, 1},
+    {{"fig9", "near-wall swimming against k^H, shape B: psi and h over the last periods, verdicts"}, hs_fig9, 1},
     {{"fig8-continued", "Fig. 8 from the outcome map's continued row: each k^H from its neighbour's settled orbit"},
-     hs_fig8_continued},
+     hs_fig8_continued, 1},
     {{"fig9-continued", "Fig. 9 from the outcome map's continued row (shape B): each k^H from its neighbour's orbit"},
-     hs_fig9_continued},
+     hs_fig9_continued, 1},
 #ifdef HS_FIGURE_PICTURES
-    {{"fig10", "two near-wall orbits of Fig. 8's study (k^H = 0.7 and 2), drop-lines to the wall (renderer)"}, hs_fig10},
+    {{"fig10", "two near-wall orbits of Fig. 8's study (k^H = 0.7 and 2), drop-lines to the wall (renderer)"}, hs_fig10, 0},
     {{"fig10-continued", "Fig. 10 from the continued row: its points nearest k^H = 0.7 and 2 (0.65, 2) (renderer)"},
-     hs_fig10_continued},
+     hs_fig10_continued, 0},
 #endif
     {{"outcome-map", "near-wall verdicts of shapes A and B over k^H 0.6-2.5 against the start (h0 = 1-2, continued)"},
-     hs_fig_outcome_map},
+     hs_fig_outcome_map, 0},
 };
 enum { N_FIGURES = (int)(sizeof FIGURES / sizeof FIGURES[0]) };
 
@@ -64,9 +65,7 @@ hs_status hs_figure_make(const char *name, const hs_figure_opts *o, hs_figure_re
     memset(r, 0, sizeof *r);
     for (int i = 0; i < N_FIGURES; i++) {
         if (strcmp(FIGURES[i].info.name, name)) continue;
-        const int csv_whole = FIGURES[i].make == hs_fig8 || FIGURES[i].make == hs_fig9 ||
-                              FIGURES[i].make == hs_fig8_continued || FIGURES[i].make == hs_fig9_continued;
-        if (o->redraw && !csv_whole)
+        if (o->redraw && !FIGURES[i].redraws)
             return hs_error_set(err, HS_EINPUT, "figure %s: --redraw is for fig8 and fig9 and their -continued forms "
                                 "(their CSV holds all they draw); redraw this one from its runs with --partial", name);
         fig_ctx c = {.o = o, .name = name, .r = r};
