@@ -2,7 +2,8 @@
 # End to end: `hookswim run` with render.movie = 1 writes DIR/movie.mp4 of
 # fps * duration / time_per_second frames while it runs, and stills every png_every;
 # `hookswim render DIR` re-renders it (another fps, camera; the same stills as the run's,
-# byte for byte, from the saved trajectory; -o FILE.mp4 elsewhere, DIR/movie.mp4 untouched); `--frame T OUT.png` writes a
+# byte for byte, from the saved trajectory; -o FILE.mp4 elsewhere, DIR/movie.mp4 untouched;
+# --from/--to a window of the run); `--frame T OUT.png` writes a
 # still of the size asked; bad input exits 2 with a message and writes nothing; SIGINT
 # during render and during run leaves a movie that plays the frames so far.
 # Frame counts are decoded by ffprobe (-count_frames); without ffprobe the test is
@@ -61,6 +62,31 @@ for f in run_stills/still_*.png; do cmp -s "$f" "$dir/frames/${f##*/}" && same=$
 [ "$same" -eq 3 ] && ok "render's stills from trajectory.csv equal the run's: $same of 3 identical" \
                   || bad "render's stills differ from the run's: $same of 3 identical"
 
+# 2c. --from/--to: a window of the run.  --to 0.03: the frames at 0 ... 0.025 and the stills
+# at 0 and 0.025, byte for byte the run's (nothing past 0.03 drawn); --from 0.02 --to 0.04:
+# frames at 0.02 ... 0.035 (0.005 apart, t_end excluded) and the one still at 0.025 (the
+# camera's distance is the window's first frame's, so that still is not the run's)
+rm -rf "$dir/frames"
+"$exe" render "$dir" --to 0.03 --set render.fps=10 -o win.mp4 2>win.err
+rc=$?
+p=$(probe win.mp4)
+same=0
+for f in run_stills/still_0000[01].png; do cmp -s "$f" "$dir/frames/${f##*/}" && same=$((same + 1)); done
+n=$(ls "$dir"/frames/still_*.png 2>/dev/null | wc -l)
+[ $rc -eq 0 ] && [ "$p" = "160,90,6" ] && [ "$n" -eq 2 ] && [ "$same" -eq 2 ] &&
+    ok "render --to 0.03: 6 frames ($p), the stills at 0 and 0.025 the run's byte for byte" ||
+    bad "render --to 0.03: exit $rc, '$p' (expected 160,90,6), $n stills, $same of 2 the run's: $(cat win.err)"
+rm -rf "$dir/frames"
+"$exe" render "$dir" --from 0.02 --to 0.04 --set render.fps=10 -o win.mp4 2>win.err
+rc=$?
+p=$(probe win.mp4)
+n=$(ls "$dir"/frames/still_*.png 2>/dev/null | wc -l)
+[ $rc -eq 0 ] && [ "$p" = "160,90,4" ] && [ "$n" -eq 1 ] && [ -e "$dir/frames/still_00001.png" ] &&
+    ok "render --from 0.02 --to 0.04: 4 frames ($p), the one still at 0.025" ||
+    bad "render --from/--to: exit $rc, '$p' (expected 160,90,4), $n stills: $(cat win.err)"
+grep -qF "for 0.02 tau (t = 0.02 to 0.04)" win.err && ok "render reports the window's span" ||
+    bad "render's report: $(cat win.err)"
+
 # 3. a still at an interpolated time, another size
 rm -f still.png
 "$exe" render "$dir" --frame 0.033 still.png --set render.width=320 --set render.height=180 2>frame.err
@@ -85,6 +111,15 @@ check "render: missing DIR" "render no_such_dir: No such file" "$exe" render no_
 check "render: T after the run" "--frame 0.5: outside the run's times [0, 0.05]" \
     "$exe" render "$dir" --frame 0.5 never.png
 check "render: T not a number" "--frame: expected a time in tau" "$exe" render "$dir" --frame soon never.png
+check "render: --from after --to" "render --from 0.04 --to 0.02: the window's start must come before its end" \
+    "$exe" render "$dir" --from 0.04 --to 0.02 -o never.mp4
+check "render: --to after the run" "render --to 0.5: outside the run's times [0, 0.05]" \
+    "$exe" render "$dir" --to 0.5 -o never.mp4
+check "render: --from not a number" "render --from: expected a time in tau, got: soon" \
+    "$exe" render "$dir" --from soon -o never.mp4
+check "render: --from with --frame" "--from is not taken with it" \
+    "$exe" render "$dir" --from 0.01 --frame 0.02 never.png
+[ ! -e never.mp4 ] && ok "no movie written after a bad window" || bad "never.mp4 written"
 check "render: odd width" "render.width = 161: expected an even number" \
     "$exe" render "$dir" --set render.width=161
 [ ! -e never.png ] && ok "no PNG written after bad input" || bad "never.png written"

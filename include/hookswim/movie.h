@@ -86,6 +86,9 @@ typedef struct hs_movie_opts {
                               * spanning less than one frame interval (t_end - t_start <
                               * time_per_second / fps: at most one frame, often none) */
     double t_start;          /* the stream's first time (0 for a run from the start) */
+    double frames_from;      /* > t_start: the movie's frames and the stills begin at this
+                              * time (a window of a long run), the path and drop-lines still
+                              * gathered from the stream's start; else from t_start */
     const volatile sig_atomic_t *cancel; /* non-NULL: when *cancel becomes non-zero (a signal
                               * handler's flag), hs_movie_feed stops before its next frame or
                               * still and returns HS_OK with hs_movie_cancelled(m) = 1 */

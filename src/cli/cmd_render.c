@@ -7,7 +7,9 @@
  * follows from (n, m, phi) by hs_dynamics_pose, so the trajectory holds all a frame needs.
  * Output: DIR/movie.mp4, or the FILE.mp4 of -o FILE.mp4 (through its .part beside it,
  * renamed when complete or interrupted), or with --frame T OUT.png the still at time T
- * (-o is refused there: the still's path is given).  Everything about the
+ * (-o is refused there: the still's path is given).  --from T0 / --to T1: the movie's frames
+ * (and stills) only from T0 to T1, the path and drop-lines gathered from the run's start
+ * (hs_movie_opts.frames_from, t_end).  Everything about the
  * input is checked before anything is written: also a movie of more frames than movie.h's
  * bound, or spanning less than one frame interval (hs_movie_create).  SIGINT and SIGTERM
  * stop it between two frames (hs_movie_opts.cancel). */
@@ -102,9 +104,13 @@ int hs_cmd_render(int argc, char **argv)
     /* --frame T OUT takes two values: pulled out before the shared parser */
     char *args[HS_MAX_SETS * 2 + 8];
     int n = 0;
-    const char *frame_t = NULL, *frame_out = NULL, *movie_out = NULL;
+    const char *frame_t = NULL, *frame_out = NULL, *movie_out = NULL, *win[2] = {NULL, NULL};
     for (int i = 0; i < argc; i++) {
-        if (!strcmp(argv[i], "--frame")) {
+        int w = !strcmp(argv[i], "--from") ? 0 : !strcmp(argv[i], "--to") ? 1 : -1;
+        if (w >= 0) {
+            if (i + 1 >= argc) return hs_cli_bad(w ? "--to needs a time T (tau)" : "--from needs a time T (tau)", NULL);
+            win[w] = argv[++i];
+        } else if (!strcmp(argv[i], "--frame")) {
             if (i + 2 >= argc) return hs_cli_bad("--frame needs a time T (tau) and an output PNG", NULL);
             frame_t = argv[++i];
             frame_out = argv[++i];
@@ -159,6 +165,27 @@ int hs_cmd_render(int argc, char **argv)
         if (l < 5 || strcmp(frame_out + l - 4, ".png"))
             return hs_cli_bad("--frame: the output must be a .png file, got", frame_out);
     }
+    double win_t[2] = {-INFINITY, INFINITY}; /* --from, --to: the movie's window of the run */
+    for (int w = 0; w < 2; w++) {
+        if (!win[w]) continue;
+        const char *opt = w ? "--to" : "--from";
+        if (frame_t) {
+            fprintf(stderr, "hookswim: render %s: a window of the movie; --frame T OUT.png draws one still, "
+                            "%s is not taken with it\n", opt, opt);
+            return HS_EXIT_INPUT;
+        }
+        char *end;
+        win_t[w] = strtod(win[w], &end);
+        if (end == win[w] || *end || !isfinite(win_t[w])) {
+            fprintf(stderr, "hookswim: render %s: expected a time in tau, got: %s\n", opt, win[w]);
+            return HS_EXIT_INPUT;
+        }
+    }
+    if (!(win_t[0] < win_t[1])) {
+        fprintf(stderr, "hookswim: render --from %s --to %s: the window's start must come before its end\n", win[0],
+                win[1]);
+        return HS_EXIT_INPUT;
+    }
     if (movie_out) { /* the movie's file instead of DIR/movie.mp4 */
         size_t l = strlen(movie_out);
         if (frame_t)
@@ -207,6 +234,14 @@ int hs_cmd_render(int argc, char **argv)
         rc = HS_EXIT_INPUT;
         goto end;
     }
+    for (int w = 0; w < 2; w++) /* inside the run; the window's end may be the run's last time */
+        if (win[w] && (win_t[w] < t_first - 1e-12 || win_t[w] > t_last + 1e-12 ||
+                       (w == 0 && win_t[0] >= t_last) || (w == 1 && win_t[1] <= t_first))) {
+            fprintf(stderr, "hookswim: render %s %s: outside the run's times [%g, %g] tau (%s)\n", w ? "--to" : "--from",
+                    win[w], t_first, t_last, csv_path);
+            rc = HS_EXIT_INPUT;
+            goto end;
+        }
     if (hs_cli_dry_run) goto end; /* rc = 0: checked, nothing drawn or written */
     if (hs_swimmer_create(&sc.swimmer, &s, &err) || hs_dynamics_create_pose_only(s, &d, &err) ||
         hs_cli_flow_dynamics(&sc, s, &dflow, &err)) {
@@ -225,7 +260,8 @@ int hs_cmd_render(int argc, char **argv)
     } else {
         mo.movie_path = mp4;
         mo.t_start = t_first;
-        mo.t_end = t_last;
+        mo.t_end = win[1] ? win_t[1] : t_last;
+        if (win[0]) mo.frames_from = win_t[0]; /* the path and drop-lines from the run's start */
         if (sc.render.png_every > 0) {
             snprintf(frames, sizeof frames, "%s/frames", dir);
             mo.still_dir = frames; /* created below, once the options have passed */
@@ -264,6 +300,7 @@ int hs_cmd_render(int argc, char **argv)
         hs_movie_sample_from_row(tr.v + (size_t)NEED * i, &smp);
         st = hs_movie_feed(m, &smp, &err);
         if (frame_t && hs_movie_stills(m) > 0) break; /* the still is written: no need to read on */
+        if (tr.v[(size_t)NEED * i] >= mo.t_end && !frame_t) break; /* --to: the window's frames are drawn */
         double now = wall_now();
         if (show && now - last > 0.25) {
             progress(hs_movie_frames(m), total, t0, 0);
@@ -305,10 +342,11 @@ int hs_cmd_render(int argc, char **argv)
                 stop_signal == SIGINT ? "SIGINT" : "SIGTERM", done, total);
         rc = 128 + stop_signal;
     } else {
-        fprintf(stderr, "hookswim: %s: %ld frames, %dx%d at %d fps (%s), %.2f s of movie for %g tau, "
+        double w0 = win[0] ? win_t[0] : t_first;
+        fprintf(stderr, "hookswim: %s: %ld frames, %dx%d at %d fps (%s), %.2f s of movie for %g tau (t = %g to %g), "
                         "rendered in %.1f s (%.1f fps; drawing %.1f s, encoding %.1f s)\n",
-                mp4, done, mo.width, mo.height, mo.fps, codec, (double)done / mo.fps, t_last - t_first, wall,
-                wall > 0 ? done / wall : 0, mt.draw, mt.encode);
+                mp4, done, mo.width, mo.height, mo.fps, codec, (double)done / mo.fps, mo.t_end - w0, w0, mo.t_end,
+                wall, wall > 0 ? done / wall : 0, mt.draw, mt.encode);
     }
 end:
     hs_movie_close(m, 0, NULL);

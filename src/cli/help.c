@@ -31,11 +31,13 @@ static const struct {
         "        uninterrupted run); --set, or an edit of DIR/scene.ini, may change\n",
         1},
     {"render",
-        "  render DIR [--set render.KEY=VALUE]... [-o FILE.mp4 | --frame T OUT.png] [--progress]\n"
+        "  render DIR [--set render.KEY=VALUE]... [-o FILE.mp4] [--from T0] [--to T1] [--progress]\n"
+        "  render DIR [--set render.KEY=VALUE]... --frame T OUT.png\n"
         "        re-renders a saved run (DIR/scene.ini, DIR/trajectory.csv) without\n"
         "        simulating: DIR/movie.mp4 (-o, --out: FILE.mp4 instead, its folder must\n"
         "        exist; written as FILE.mp4.part and renamed), or with --frame the still\n"
-        "        at time T (tau; -o not taken);\n"
+        "        at time T (tau; -o not taken); --from, --to: the movie shows only the\n"
+        "        run's times T0 to T1 (tau), the path and drop-lines drawn from t = 0;\n"
         "        --set takes render.* keys only (another physics is another run);\n"
         "        interrupted (SIGINT/SIGTERM) it keeps the frames so far, exit 130/143\n", 0},
     {"export",

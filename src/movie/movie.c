@@ -189,12 +189,15 @@ static long to_index(double x)
 /* The first index k with k step at or after t (eps: the tolerance in steps). */
 static double first_index(double t, double step, double eps) { return ceil(t / step - eps); }
 
+/* The time of the first frame and still: the stream's start, or frames_from after it. */
+static double frames_t0(const hs_movie_opts *o) { return o->frames_from > o->t_start ? o->frames_from : o->t_start; }
+
 long hs_movie_frame_total(const hs_movie_opts *o, double t)
 {
     if (!(o->time_per_second > 0)) return 0;
     double dtf = o->time_per_second / (o->fps > 0 ? o->fps : 30);
     double end = o->t_end > 0 ? ceil(o->t_end / dtf - 1e-6) : floor(t / dtf + 1e-6) + 1;
-    double n = end - first_index(o->t_start, dtf, 1e-6);
+    double n = end - first_index(frames_t0(o), dtf, 1e-6);
     if (!(n > 0)) return 0;
     return n < (double)LONG_MAX ? (long)n : LONG_MAX;
 }
@@ -202,10 +205,10 @@ long hs_movie_frame_total(const hs_movie_opts *o, double t)
 /* With t_end: the counts the options imply against the bounds, and at least one frame. */
 static hs_status check_counts(const hs_movie_opts *o, hs_error *err)
 {
-    double t0 = o->t_start, t1 = o->t_end, span = t1 - t0;
+    double t1 = o->t_end, t0 = frames_t0(o), span = t1 - t0, all = t1 - o->t_start;
     if (!(t1 > 0)) return HS_OK; /* an open stream: hs_movie_feed counts */
     if (!(span >= 0))
-        return hs_error_set(err, HS_EINPUT, "movie: t_start = %g after t_end = %g", t0, t1);
+        return hs_error_set(err, HS_EINPUT, "movie: the frames' start t = %g after t_end = %g", t0, t1);
     if (o->movie_path) {
         int fps = o->fps > 0 ? o->fps : 30;
         double dtf = o->time_per_second / fps, n = span / dtf;
@@ -231,12 +234,12 @@ static hs_status check_counts(const hs_movie_opts *o, hs_error *err)
                             "most %ld stills; a larger render.png_every (at least %.3g)",
                             span / o->png_every + 1, t0, t1, o->png_every, HS_MOVIE_MAX_STILLS,
                             span / (HS_MOVIE_MAX_STILLS - 1));
-    if (o->wall && o->drop_every > 0 && !(span / o->drop_every + 1 <= HS_MOVIE_MAX_DROPS))
+    if (o->wall && o->drop_every > 0 && !(all / o->drop_every + 1 <= HS_MOVIE_MAX_DROPS))
         return hs_error_set(err, HS_EINPUT,
                             "movie: %.3g drop-lines (t = %g to %g every render.drop_every = %g tau): a movie "
                             "draws at most %ld drop-lines; a larger render.drop_every (at least %.3g)",
-                            span / o->drop_every + 1, t0, t1, o->drop_every, HS_MOVIE_MAX_DROPS,
-                            span / (HS_MOVIE_MAX_DROPS - 1));
+                            all / o->drop_every + 1, o->t_start, t1, o->drop_every, HS_MOVIE_MAX_DROPS,
+                            all / (HS_MOVIE_MAX_DROPS - 1));
     return HS_OK;
 }
 
@@ -251,9 +254,9 @@ hs_status hs_movie_create(const hs_movie_opts *o, const hs_dynamics *d, hs_movie
         return hs_error_set(err, HS_EINPUT, "movie: time_per_second = %g: expected > 0", o->time_per_second);
     if (o->still_dir && !(o->png_every > 0))
         return hs_error_set(err, HS_EINPUT, "movie: png_every = %g: expected > 0", o->png_every);
-    if (!(o->drop_every >= 0) || !isfinite(o->t_start) || !isfinite(o->t_end))
-        return hs_error_set(err, HS_EINPUT, "movie: drop_every = %g, t_start = %g, t_end = %g: expected finite, "
-                            "drop_every >= 0", o->drop_every, o->t_start, o->t_end);
+    if (!(o->drop_every >= 0) || !isfinite(o->t_start) || !isfinite(o->t_end) || !isfinite(o->frames_from))
+        return hs_error_set(err, HS_EINPUT, "movie: drop_every = %g, t_start = %g, t_end = %g, frames_from = %g: "
+                            "expected finite, drop_every >= 0", o->drop_every, o->t_start, o->t_end, o->frames_from);
     hs_status st = check_counts(o, err);
     if (st) return st;
     hs_movie *m = calloc(1, sizeof *m);
@@ -591,8 +594,9 @@ hs_status hs_movie_feed(hs_movie *m, const hs_movie_sample *s, hs_error *err)
     m->cancelled = 0;
     if (!m->started) { /* a stream starting after t = 0 starts with the frames due then */
         double eps = 1e-6;
-        if (m->v) m->next_frame = to_index(first_index(s->t, m->dt_frame, eps));
-        if (m->o.still_dir) m->next_still = to_index(first_index(s->t, m->o.png_every, eps));
+        double tf = fmax(s->t, m->o.frames_from); /* a window of the stream: frames from frames_from */
+        if (m->v) m->next_frame = to_index(first_index(tf, m->dt_frame, eps));
+        if (m->o.still_dir) m->next_still = to_index(first_index(tf, m->o.png_every, eps));
         if (m->o.drop_every > 0) m->next_drop = to_index(first_index(s->t, m->o.drop_every, 1e-9));
         m->started = 1;
     }
@@ -619,6 +623,7 @@ hs_status hs_movie_feed(hs_movie *m, const hs_movie_sample *s, hs_error *err)
         for (;;) {
             double ts = m->next_still * m->o.png_every;
             if (ts > s->t + 1e-6 * m->o.png_every) break;
+            if (m->o.t_end > 0 && ts > m->o.t_end + 1e-6 * m->o.png_every) break; /* the window's end */
             if (cancel_now(m)) return HS_OK;
             if (m->dir_stills >= HS_MOVIE_MAX_STILLS)
                 return hs_error_set(err, HS_EINPUT, "movie: more than %ld stills (t = %g every %g tau): a larger "
