@@ -176,10 +176,9 @@ int hs_cmd_render(int argc, char **argv)
         }
         char *end;
         win_t[w] = strtod(win[w], &end);
-        if (end == win[w] || *end || !isfinite(win_t[w])) {
-            fprintf(stderr, "hookswim: render %s: expected a time in tau, got: %s\n", opt, win[w]);
-            return HS_EXIT_INPUT;
-        }
+        if (end == win[w] || *end || !isfinite(win_t[w]))
+            return hs_cli_bad(w ? "render --to: expected a time in tau, got" : "render --from: expected a time in tau, got",
+                              win[w]);
     }
     if (!(win_t[0] < win_t[1])) {
         fprintf(stderr, "hookswim: render --from %s --to %s: the window's start must come before its end\n", win[0],
