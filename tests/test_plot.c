@@ -240,6 +240,31 @@ static void map_checks(void)
             lum[1], lum[3], lum[4]);
     hs_test(rgb[5][0] == 255 && rgb[5][1] == 255 && rgb[5][2] == 255, "an empty cell stays white (%d, %d, %d)",
             rgb[5][0], rgb[5][1], rgb[5][2]);
+    /* a marked cell with a value shows it after the mark ("C 12.8"): more text drawn there */
+    int text_px[2] = {0, 0};
+    double val2[6] = {12.8, 0.9, NAN, 1.0, 1.1, NAN};
+    for (int pass = 0; pass < 2 && !st; pass++) {
+        hs_plot_cells m2 = m;
+        m2.value = pass ? val2 : val;
+        uint8_t *q = px;
+        if (pass) {
+            st = hs_plot_cells_write("plot_cells_value.png", &m2, 1, &o, &err);
+            if (!st) st = hs_png_read("plot_cells_value.png", &q, &w, &h, &c, &err);
+            if (st) break;
+        }
+        /* cell (0, 0): its inner box, the pixels far from its fill colour (the text) */
+        const double x0 = 0.17 + 0.63 * 0.05 / 3, x1 = 0.17 + 0.63 * 0.95 / 3, y0 = 0.27 + (top - 0.27) * 0.05 / 2,
+                     y1 = 0.27 + (top - 0.27) * 0.95 / 2;
+        for (int y = (int)((1 - y1) * h); y < (int)((1 - y0) * h); y++)
+            for (int x = (int)(x0 * w); x < (int)(x1 * w); x++) {
+                const uint8_t *e = q + ((size_t)y * w + x) * c;
+                text_px[pass] += abs(e[0] - rgb[0][0]) + abs(e[1] - rgb[0][1]) + abs(e[2] - rgb[0][2]) > 120;
+            }
+        if (pass) free(q);
+    }
+    hs_test(!st && text_px[0] > 20 && text_px[1] > 2 * text_px[0],
+            "a marked cell's value drawn after its mark: %d text pixels against %d for the mark alone", text_px[1],
+            text_px[0]);
     free(px);
     hs_plot_cells bad = m;
     const double kb[3] = {0.6, 0.6, 2};

@@ -115,7 +115,10 @@ static hs_status shape_rows(fig_ctx *c, char shape, const double *k, int nk, con
             m->value[cell] = NAN;
             if (ps.state == HS_POINT_DONE) {
                 m->cat[cell] = category(ps.outcome);
-                m->value[cell] = m->cat[cell] == CAT_ACCUMULATING ? ps.h_mean : NAN;
+                /* written in the cell: an orbit's mean height; when a run collided or
+                 * escaped; and for one undecided at the end, its last 100 turns' mean height */
+                m->value[cell] = m->cat[cell] == CAT_ACCUMULATING || m->cat[cell] == CAT_UNDECIDED ? ps.h_mean
+                                                                                                   : ps.t_end;
                 m->counts[m->cat[cell]]++;
             }
             int from = -1;
@@ -158,9 +161,9 @@ hs_status hs_fig_outcome_map(fig_ctx *c, hs_error *err)
     for (int r = 0; r < nh; r++) snprintf(yt[r], sizeof yt[r], "%g", h0[r]), ytick[r] = yt[r];
     snprintf(yt[nh], sizeof yt[nh], "cont.");
     ytick[nh] = yt[nh];
-    const hs_plot_category cats[N_CATS] = {{"collided", 1, "C"},
-                                           {"escaped", 0, "E"},
-                                           {"undecided at the end", 7, "?"},
+    const hs_plot_category cats[N_CATS] = {{"collided (C t: at t in τ̄)", 1, "C"},
+                                           {"escaped (E t: at t in τ̄)", 0, "E"},
+                                           {"undecided at the end (? h̄ of its last turns, ā)", 7, "?"},
                                            {"accumulating (h̄ in ā)", -1, NULL}};
     const hs_plot_span span_a[1] = {{0.65, 2, "paper: accumulates, 0.65 ≲ k#uH#d ≲ 2"}};
     const hs_plot_span span_b[3] = {{1, 2.5, "paper: accumulates, 1 < k#uH#d < 2.5"},

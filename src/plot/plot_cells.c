@@ -98,7 +98,8 @@ static void one_map(const hs_plot_cells *m, double scale)
             plcol0(COL_SHADE_MID + 1);
             box(c - 0.47, c + 0.47, r - 0.47, r + 0.47);
             char txt[32] = "";
-            if (cat->mark) snprintf(txt, sizeof txt, "%s", cat->mark);
+            if (cat->mark && isfinite(v)) snprintf(txt, sizeof txt, "%s %.3g", cat->mark, v);
+            else if (cat->mark) snprintf(txt, sizeof txt, "%s", cat->mark);
             else if (cat->colour < 0 && isfinite(v)) snprintf(txt, sizeof txt, "%.2f", v);
             if (*txt) {
                 plcol0(dark(rgb) ? COL_BG : COL_FG);
