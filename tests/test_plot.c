@@ -240,7 +240,7 @@ static void map_checks(void)
             lum[1], lum[3], lum[4]);
     hs_test(rgb[5][0] == 255 && rgb[5][1] == 255 && rgb[5][2] == 255, "an empty cell stays white (%d, %d, %d)",
             rgb[5][0], rgb[5][1], rgb[5][2]);
-    /* a marked cell with a value shows it after the mark ("C 12.8"): more text drawn there */
+    /* a marked cell with a value shows it below the mark ("C" over "12.8"): more text drawn there */
     int text_px[2] = {0, 0};
     double val2[6] = {12.8, 0.9, NAN, 1.0, 1.1, NAN};
     for (int pass = 0; pass < 2 && !st; pass++) {
@@ -263,7 +263,7 @@ static void map_checks(void)
         if (pass) free(q);
     }
     hs_test(!st && text_px[0] > 20 && text_px[1] > 2 * text_px[0],
-            "a marked cell's value drawn after its mark: %d text pixels against %d for the mark alone", text_px[1],
+            "a marked cell's value drawn below its mark: %d text pixels against %d for the mark alone", text_px[1],
             text_px[0]);
     free(px);
     hs_plot_cells bad = m;

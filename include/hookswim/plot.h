@@ -125,8 +125,8 @@ hs_status hs_plot_write(const char *png_path, const hs_plot_panel *panels, int n
 typedef struct hs_plot_category {
     const char *name;  /* legend entry */
     int colour;        /* palette index 0..7; -1: shaded by the cell's value (the colour bar) */
-    const char *mark;  /* text in each cell of the category ("C", "?"), followed by the cell's
-                        * value (3 digits) where it is finite; NULL: none (a shaded cell shows
+    const char *mark;  /* text in each cell of the category ("C", "?"), with the cell's value
+                        * (3 digits) below it where it is finite; NULL: none (a shaded cell shows
                         * its value, two decimals) */
 } hs_plot_category;
 

@@ -161,10 +161,10 @@ hs_status hs_fig_outcome_map(fig_ctx *c, hs_error *err)
     for (int r = 0; r < nh; r++) snprintf(yt[r], sizeof yt[r], "%g", h0[r]), ytick[r] = yt[r];
     snprintf(yt[nh], sizeof yt[nh], "cont.");
     ytick[nh] = yt[nh];
-    const hs_plot_category cats[N_CATS] = {{"collided (C t: at t in τ̄)", 1, "C"},
-                                           {"escaped (E t: at t in τ̄)", 0, "E"},
-                                           {"undecided at the end (? h̄ of its last turns, ā)", 7, "?"},
-                                           {"accumulating (h̄ in ā)", -1, NULL}};
+    const hs_plot_category cats[N_CATS] = {{"collided at t (τ̄)", 1, "C"},
+                                           {"escaped at t (τ̄)", 0, "E"},
+                                           {"undecided: last h̄ (ā)", 7, "?"},
+                                           {"accumulating: h̄ (ā)", -1, NULL}};
     const hs_plot_span span_a[1] = {{0.65, 2, "paper: accumulates, 0.65 ≲ k#uH#d ≲ 2"}};
     const hs_plot_span span_b[3] = {{1, 2.5, "paper: accumulates, 1 < k#uH#d < 2.5"},
                                     {0.5, 0.975, "paper: escapes"},

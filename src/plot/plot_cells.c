@@ -97,16 +97,16 @@ static void one_map(const hs_plot_cells *m, double scale)
             plscol0(COL_SHADE_MID + 1, (PLINT)rgb[0], (PLINT)rgb[1], (PLINT)rgb[2]);
             plcol0(COL_SHADE_MID + 1);
             box(c - 0.47, c + 0.47, r - 0.47, r + 0.47);
-            char txt[32] = "";
-            if (cat->mark && isfinite(v)) snprintf(txt, sizeof txt, "%s %.3g", cat->mark, v);
-            else if (cat->mark) snprintf(txt, sizeof txt, "%s", cat->mark);
+            char txt[32] = "", below[32] = ""; /* a mark's value goes on a line below it */
+            if (cat->mark) snprintf(txt, sizeof txt, "%s", cat->mark);
             else if (cat->colour < 0 && isfinite(v)) snprintf(txt, sizeof txt, "%.2f", v);
-            if (*txt) {
-                plcol0(dark(rgb) ? COL_BG : COL_FG);
-                plschr(0, 0.8 * scale);
-                plptex(c, r - 0.12, 1, 0, 0.5, txt);
-                plschr(0, scale);
-            }
+            if (cat->mark && isfinite(v)) snprintf(below, sizeof below, "%.3g", v);
+            plcol0(dark(rgb) ? COL_BG : COL_FG);
+            plschr(0, 0.8 * scale);
+            if (*txt) plptex(c, *below ? r + 0.06 : r - 0.12, 1, 0, 0.5, txt);
+            plschr(0, 0.65 * scale);
+            if (*below) plptex(c, r - 0.32, 1, 0, 0.5, below);
+            plschr(0, scale);
         }
     plcol0(COL_FG);
     plwidth(1.0);
