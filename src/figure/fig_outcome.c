@@ -1,10 +1,11 @@
 /* fig_outcome.c - the map of near-wall outcomes (issue 19): for shapes A and B, each k^H
  * of the paper's range against the start (the free steady hook at h0 = 1, 1.25, 1.5, 2 abar,
  * body level, and a continuation: each k^H from the settled state of its neighbour,
- * outward from k^H = 1), every run to its verdict or to 120 tau-bar.  One study a row
- * (OUT/outcome-map_S_ROW.study), the map drawn as categorical cells (plot.h:
- * hs_plot_cells), the accumulating ones coloured by their mean height, the paper's ranges
- * marked above; OUT/outcome-map.csv has every point's verdict and statistics. */
+ * outward from k^H = 1 for shape A and 2 for B), every run to its verdict or to 120
+ * tau-bar.  One study a row (OUT/outcome-map_S_ROW.study), the map drawn as categorical
+ * cells (plot.h: hs_plot_cells), the accumulating ones coloured by their mean height, the
+ * paper's ranges marked above; OUT/outcome-map.csv has every point's verdict and
+ * statistics. */
 #include "figure_impl.h"
 
 #include "hookswim/study.h"
@@ -25,13 +26,19 @@ static const double H_FULL[] = {1, 1.25, 1.5, 2}, H_QUICK[] = {1};
  * the wall where 548 and 800 nodes agree on 0.069 (scenes/README.md). */
 static double map_duration(int quick) { return quick ? 0.05 : 120; }
 
-/* values in the order a continuation outward from the one nearest 1 takes them: each
+/* Where a continued row starts.  Shape A: k^H = 1, as the paper's wording has it.  Shape B:
+ * k^H = 2, because from the level start at 1 abar every stiffness of B up to 1.5 collides
+ * within 2-4 tau-bar, leaving no orbit to continue, and 2 is the first that passes its
+ * first approach (scenes/README.md); its row runs outward from there. */
+static double continued_head(int quick, char shape) { return !quick && shape == 'B' ? 2 : 1; }
+
+/* values in the order a continuation outward from the one nearest head takes them: each
  * then continues from its nearest earlier neighbour (study.h, continue = nearest). */
-static void outward(const double *k, int n, double *out)
+static void outward(const double *k, int n, double head, double *out)
 {
     int c = 0;
     for (int i = 1; i < n; i++)
-        if (fabs(k[i] - 1) < fabs(k[c] - 1)) c = i;
+        if (fabs(k[i] - head) < fabs(k[c] - head)) c = i;
     int lo = c - 1, hi = c + 1, m = 0;
     out[m++] = k[c];
     while (lo >= 0 || hi < n) { /* alternately down and up, each side in its order */
@@ -42,10 +49,12 @@ static void outward(const double *k, int n, double *out)
 
 static void row_ini(int quick, char shape, double h0, int continued, const double *k, int nk, char *buf, size_t n)
 {
-    char values[512] = "", sets[256];
+    char values[512] = "", sets[256], how[96];
     double order[MAX_COLS];
     fig_wall_sets(quick, shape, sets, sizeof sets);
-    if (continued) outward(k, nk, order);
+    if (continued) outward(k, nk, continued_head(quick, shape), order);
+    snprintf(how, sizeof how, "each k^H from its neighbour's final state, outward from k^H = %g",
+             continued_head(quick, shape));
     for (int i = 0; i < nk; i++)
         snprintf(values + strlen(values), sizeof values - strlen(values), "%s%g", i ? ", " : "",
                  continued ? order[i] : k[i]);
@@ -54,8 +63,7 @@ static void row_ini(int quick, char shape, double h0, int continued, const doubl
              "vary = hook.stiffness\nvalues = %s\n%s"
              "set = swimmer.shape=%c\nset = wall.enabled=1\nset = initial.hook=steady\nset = initial.height=%g\n"
              "%sset = time.duration=%g\nset = run.checkpoint_every=120\n",
-             shape, continued ? "each k^H from its neighbour's final state, outward from k^H = 1" : "from the free "
-             "steady hook, body level", map_duration(quick), values, continued ? "continue = nearest\n" : "", shape, h0,
+             shape, continued ? how : "from the free steady hook, body level", map_duration(quick), values, continued ? "continue = nearest\n" : "", shape, h0,
              sets, map_duration(quick));
 }
 
