@@ -8,7 +8,8 @@
 # before time.geometry and solver.method goes on implicit and direct.  Both hook
 # models, the elastic one with adaptive steps and the GMRES solver (time.adaptive,
 # solver.method), and with the third-order scheme and the start's ramp (time.scheme =
-# bdf3, time.ramp), stopped within the ramp.  Usage: run_resume.sh HOOKSWIM
+# bdf3, time.ramp), stopped within the ramp; a run kept without its trajectory goes on
+# with --new-trajectory.  Usage: run_resume.sh HOOKSWIM
 set -u
 exe=$1
 export OPENBLAS_NUM_THREADS=1
@@ -94,6 +95,43 @@ print('%.1e' % max(abs(float(x)-float(y)) for i,(x,y) in enumerate(zip(a[-1],b[-
         ok "$model: a finished run (to $half) extended by --resume = the longer run, byte for byte" ||
         bad "$model: a finished run extended by --resume differs from the longer run"
     }
+
+    # a run kept without its trajectory (a study's point in a repository: scene, summary,
+    # checkpoint) goes on with --new-trajectory: its rows are the longer run's after the
+    # checkpoint, its verdict and near-wall numbers the longer run's (last_tau aside)
+    if [ $model = bdf3 ]; then
+        rm -rf rr_nt
+        "$exe" run "${base[@]}" --set time.duration=$half --out rr_nt 2>/dev/null
+        n_half=$(($(wc -l < rr_nt/trajectory.csv) - 1))
+        rm rr_nt/trajectory.csv
+        out=$("$exe" run --resume rr_nt --set time.duration=$dur 2>&1); rc=$?
+        [ $rc = 2 ] && echo "$out" | grep -q -- "--new-trajectory" && [ ! -e rr_nt/trajectory.csv ] &&
+            ok "$model: --resume without the trajectory: exit 2, --new-trajectory named, nothing written" ||
+            bad "$model: --resume without the trajectory: exit $rc: $out"
+        "$exe" run --resume rr_nt --set time.duration=$dur --new-trajectory 2>/dev/null; rc=$?
+        same=$(python3 -c "
+import json,sys
+a,b=(json.load(open(f)) for f in sys.argv[1:3])
+na,nb=a['near_wall'],b['near_wall']
+na.pop('last_tau',None); nb.pop('last_tau',None)
+print(int(a['outcome']==b['outcome'] and na==nb and abs(b.get('trajectory_from',-1)-float(sys.argv[3]))<1e-9))" \
+            rr_full_$model/summary.json rr_nt/summary.json $half 2>/dev/null)
+        if [ $rc = 0 ] && cmp -s <(head -1 rr_full_$model/trajectory.csv; tail -n +$((n_half + 2)) rr_full_$model/trajectory.csv) \
+               rr_nt/trajectory.csv && [ "$same" = 1 ] &&
+           grep -q "^; resumed at t = $half with a new trajectory.csv" rr_nt/scene.ini; then
+            ok "$model: --resume --new-trajectory: the rows after t = $half the longer run's byte for byte, the same verdict and near-wall numbers, noted in scene and summary"
+        else
+            bad "$model: --resume --new-trajectory: exit $rc, summaries alike '$same', $(grep '^; resumed' rr_nt/scene.ini)"
+        fi
+        cp rr_nt/trajectory.csv rr_nt/before.csv
+        out=$("$exe" run --resume rr_nt --set time.duration=1 --new-trajectory 2>&1); rc=$?
+        [ $rc = 2 ] && echo "$out" | grep -q "exists" && cmp -s rr_nt/trajectory.csv rr_nt/before.csv &&
+            ok "$model: --new-trajectory where the trajectory is there: exit 2, it stays ($out)" ||
+            bad "$model: --new-trajectory over a trajectory: exit $rc: $out"
+        out=$("$exe" run --new-trajectory --set time.duration=0.01 --out rr_nt2 2>&1); rc=$?
+        [ $rc = 2 ] && [ ! -e rr_nt2 ] && ok "--new-trajectory without --resume: exit 2, nothing made" ||
+            bad "--new-trajectory without --resume: exit $rc: $out"
+    fi
 
     # kill -9 with a checkpoint every second
     "$exe" run "${base[@]}" --set run.checkpoint_every=1 --out rr_kill_$model 2>/dev/null &

@@ -17,7 +17,12 @@
  * scene (every key but those hs_run_resume_may_change names as the checkpoint's run had
  * it, its time within that run's duration, hs_state_check), cuts the trajectory back to
  * the checkpoint's length and goes on: the rows are then byte for byte the uninterrupted
- * run's.  Signals are the caller's: opts.stop, when it becomes non-zero, ends the run
+ * run's.  A run kept without its trajectory (a study's point in a repository: scene,
+ * summary and checkpoint) goes on with opts.resume_new_trajectory: DIR/trajectory.csv
+ * must then be absent, and a new one is begun, its rows those of the uninterrupted run
+ * after the checkpoint (the outcome detector's state is the checkpoint's, so the verdict
+ * and the summary's near-wall numbers are the uninterrupted run's too; only last_tau and
+ * what is drawn from the trajectory see the new part alone).  Signals are the caller's: opts.stop, when it becomes non-zero, ends the run
  * after the state in hand, with a checkpoint, as "interrupted".
  *
  * Nothing is printed; the caller reports from the hs_run_report.
@@ -67,6 +72,9 @@ typedef struct hs_run_opts {
     void *started_user;
     const char *geometry_before; /* a continuation that changes time.geometry: the old one
                            * (noted in DIR/scene.ini); NULL: unchanged */
+    int resume_new_trajectory; /* with resume: DIR/trajectory.csv is not there; begin a new
+                           * one after the checkpoint (noted in DIR/scene.ini and
+                           * summary.json's trajectory_from) */
     /* Called before summary.json is written, with its cJSON object (cJSON *): the caller's
      * fields (a movie's).  A status other than HS_OK (err filled) makes the run "failed". */
     hs_status (*finish)(void *summary, void *user, hs_error *err);
@@ -86,6 +94,8 @@ typedef struct hs_run_report {
                            * (set before opts.finish is called) */
     int resume_unchecked; /* the checkpoint was written before checkpoints kept the scene:
                            * DIR/scene.ini was taken as the run's without a check */
+    int trajectory_missing; /* a continuation refused: DIR/trajectory.csv is gone (one
+                           * with resume_new_trajectory would begin a new one) */
     double last_row_t;    /* the time of the last whole row of the trajectory */
     int checkpoints;      /* written by this part */
     double checkpoint_t;  /* the time of the last whole checkpoint in DIR; NAN: none */

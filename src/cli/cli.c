@@ -61,6 +61,8 @@ int hs_cli_parse(int argc, char **argv, int allowed, hs_args *a)
         } else if ((allowed & HS_OPT_RESUME) && is_opt(s, "--resume")) {
             if (!(a->resume = option_value(argc, argv, &i, "--resume")) || !*a->resume)
                 return hs_cli_bad("--resume needs the directory of a run", NULL);
+        } else if ((allowed & HS_OPT_RESUME) && !strcmp(s, "--new-trajectory")) {
+            a->new_trajectory = 1;
         } else if ((allowed & HS_OPT_PROGRESS) && !strcmp(s, "--progress")) {
             a->progress = 1;
         } else if ((allowed & HS_OPT_FORCE) && !strcmp(s, "--force")) {

@@ -29,6 +29,7 @@ typedef struct hs_args {
     int progress;                     /* --progress: progress line even when not a tty */
     const char *resume;               /* --resume DIR */
     int force;                        /* --force: a new run replaces the one in --out DIR */
+    int new_trajectory;               /* --new-trajectory (with --resume) */
 } hs_args;
 
 /* hookswim --dry-run COMMAND ...: set by main.c before the command runs.  Each command

@@ -291,6 +291,9 @@ static int report(const hs_scene *sc, const char *dir, int resume, hs_status st,
         if (!rep->summary_written && rep->summary_error[0]) fprintf(stderr, "hookswim: %s\n", rep->summary_error);
         if (st == HS_EINPUT && resume) {
             fprintf(stderr, "hookswim: --resume: %s\n", err->msg);
+            if (rep->trajectory_missing)
+                fprintf(stderr, "hookswim: --resume: a run kept without its trajectory goes on with "
+                                "--new-trajectory: run --resume %s --new-trajectory\n", dir);
             return HS_EXIT_INPUT;
         }
         return hs_cli_fail(sc, err);
@@ -325,6 +328,8 @@ int hs_cmd_run(int argc, char **argv)
     if (rc) return rc;
     char scene_path[4096], old_geometry[32] = "implicit";
     const char *new_geometry = NULL;
+    if (a.new_trajectory && !a.resume)
+        return hs_cli_bad("--new-trajectory goes with --resume DIR (a new run always begins its trajectory)", NULL);
     if (a.resume) {
         if (a.scene) return hs_cli_bad("run --resume DIR continues DIR/scene.ini; no scene file is taken, got", a.scene);
         if (a.out) return hs_cli_bad("run --resume DIR writes into DIR; --out is not taken", NULL);
@@ -394,7 +399,7 @@ int hs_cmd_run(int argc, char **argv)
     hs_run_opts ro = {.dir = dir, .resume = a.resume != NULL, .have_lock = 1, .lock_fd = lock_fd,
                       .stop = &stop_requested, .geometry_before = new_geometry ? old_geometry : NULL,
                       .started = catch_signals, .started_user = &cli, .finish = finish_movie, .finish_user = &cli,
-                      .progress_user = &cli};
+                      .progress_user = &cli, .resume_new_trajectory = a.new_trajectory};
     int progress = a.progress || isatty(STDERR_FILENO);
     if (progress) ro.progress = show_progress;
 #ifdef HS_HAVE_RENDER

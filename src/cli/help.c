@@ -26,9 +26,11 @@ static const struct {
         "        one writer per DIR (a second run into it exits 2 with the holder's pid);\n"
         "        a DIR that holds a run already is refused (exit 2) unless --force, which\n"
         "        first removes that run's outputs (those files only, other files stay)\n"
-        "  run --resume DIR [--set K=V]... [--progress]\n"
+        "  run --resume DIR [--set K=V]... [--new-trajectory] [--progress]\n"
         "        continues a stopped run from DIR/checkpoint (the same numbers as an\n"
-        "        uninterrupted run); --set, or an edit of DIR/scene.ini, may change\n",
+        "        uninterrupted run; --new-trajectory: for a run kept without its\n"
+        "        DIR/trajectory.csv, a new one begins after the checkpoint); --set, or\n"
+        "        an edit of DIR/scene.ini, may change\n",
         1},
     {"render",
         "  render DIR [--set render.KEY=VALUE]... [-o FILE.mp4] [--from T0] [--to T1] [--progress]\n"

@@ -354,9 +354,9 @@ static char *resume_history(const char *path)
 }
 
 /* DIR/scene.ini: the resolved scene, then what continuations changed (history, and this
- * one's change of time.geometry at t). */
+ * one's change of time.geometry or new trajectory at t). */
 static hs_status write_scene(const hs_scene *sc, const char *dir, const char *history, const char *geometry_before,
-                             double t, hs_error *err)
+                             int new_trajectory, double t, hs_error *err)
 {
     char *buf = NULL, path[4200];
     size_t len = 0;
@@ -369,6 +369,8 @@ static hs_status write_scene(const hs_scene *sc, const char *dir, const char *hi
         hs_scene_value(sc, "time.geometry", now, sizeof now);
         fprintf(f, RESUMED_MARK "%.10g with time.geometry = %s (it was %s before)\n", t, now, geometry_before);
     }
+    if (new_trajectory)
+        fprintf(f, RESUMED_MARK "%.10g with a new trajectory.csv: the rows before it were not kept\n", t);
     fclose(f);
     snprintf(path, sizeof path, "%s/scene.ini", dir);
     hs_status st = buf ? hs_file_write_atomic(path, buf, len, err) : hs_error_set(err, HS_ENOMEM, "out of memory");
@@ -545,14 +547,31 @@ hs_status hs_run_dir(const hs_scene *sc, const hs_run_opts *o, hs_run_report *re
         goto end;
     }
     /* a continuation's trajectory, cut back to the checkpoint (no row the checkpoint
-     * vouches for is lost): the last of the input's checks */
-    if (o->resume && !(c.csv = reopen_trajectory(path, ck.csv_bytes, err))) {
+     * vouches for is lost), or, a new one asked for, none there: the last of the input's
+     * checks */
+    const int new_csv = o->resume && o->resume_new_trajectory;
+    struct stat tb;
+    if (new_csv && !stat(path, &tb)) {
+        st = hs_error_set(err, HS_EINPUT, "%s exists: a new trajectory is begun only where the old one is gone "
+                          "(a continuation without it goes on with this one)", path);
+        goto end;
+    }
+    if (o->resume && !new_csv && !(c.csv = reopen_trajectory(path, ck.csv_bytes, err))) {
+        rep->trajectory_missing = stat(path, &tb) && errno == ENOENT;
         st = err->status;
         goto end;
     }
     /* the input holds: from here on the directory changes */
     if (o->started) o->started(o->started_user);
-    if ((st = write_scene(sc, dir, history, o->resume ? o->geometry_before : NULL, ck.state.t, err))) goto end;
+    if ((st = write_scene(sc, dir, history, o->resume ? o->geometry_before : NULL, new_csv, ck.state.t, err)))
+        goto end;
+    if (new_csv) {
+        if (!(c.csv = fopen(path, "w")) || fprintf(c.csv, "%s\n", hs_run_columns) < 0 || fflush(c.csv) ||
+            (ck.csv_bytes = ftell(c.csv)) < 0) {
+            st = hs_error_set(err, HS_EIO, "cannot write %s: %s", path, strerror(errno));
+            goto end;
+        }
+    }
     if (o->resume) {
         c.csv_bytes = ck.csv_bytes;
         c.wall_before = ck.wall_seconds;
@@ -666,6 +685,7 @@ hs_status hs_run_dir(const hs_scene *sc, const hs_run_opts *o, hs_run_report *re
     cJSON_AddNumberToObject(root, "checkpoints", c.checkpoints);
     if (c.ckpt_st) cJSON_AddStringToObject(root, "checkpoint_error", c.ckpt_err.msg);
     if (o->resume) cJSON_AddNumberToObject(root, "resumed_at", ck.state.t);
+    if (new_csv) cJSON_AddNumberToObject(root, "trajectory_from", ck.state.t);
     if (unchecked)
         cJSON_AddStringToObject(root, "resume_note", "the checkpoint was written before checkpoints kept the scene: "
                                                      "scene.ini was taken as the run's without a check");
