@@ -33,8 +33,11 @@ refuses() { # name expected-text CSV [options]: exit 2, the text on stderr, no P
 }
 
 # the figures' committed data: text columns (outcome), nan cells, a '#' comment line
-for f in fig8:2 fig9:1; do # fig8: collided and undecided points; fig9: all collided
-    n=${f#*:} f=${f%:*}
+for f in fig8 fig9; do # a series per outcome among the points with a height (the committed data grow)
+    n=$(python3 -c "
+import csv,math,sys
+print(len({r['outcome'] for r in csv.DictReader(open(sys.argv[1])) if r['h_mean'] not in ('','nan') and math.isfinite(float(r['h_mean']))}))" \
+        "$src/media/figures/$f.csv")
     cp "$src/media/figures/$f.csv" "$src/media/figures/${f}_free.csv" "$dir/"
     plots "$f.csv (text column outcome, nan cells)" "h_mean against k_H, $n series drawn" "$dir/$f.csv"
     plots "${f}_free.csv (a comment line first)" "psi_star against k_H, 1 series drawn" "$dir/${f}_free.csv"
