@@ -22,8 +22,9 @@
  * must then be absent, and a new one is begun, its rows those of the uninterrupted run
  * after the checkpoint (the outcome detector's state is the checkpoint's, so the verdict
  * and the summary's near-wall numbers are the uninterrupted run's too; only last_tau and
- * what is drawn from the trajectory see the new part alone).  Signals are the caller's: opts.stop, when it becomes non-zero, ends the run
- * after the state in hand, with a checkpoint, as "interrupted".
+ * what is drawn from the trajectory see the new part alone).  Signals are the caller's:
+ * opts.stop, when it becomes non-zero, ends the run after the state in hand, with a
+ * checkpoint, as "interrupted".
  *
  * Nothing is printed; the caller reports from the hs_run_report.
  */

@@ -63,8 +63,8 @@ static void row_ini(int quick, char shape, double h0, int continued, const doubl
              "vary = hook.stiffness\nvalues = %s\n%s"
              "set = swimmer.shape=%c\nset = wall.enabled=1\nset = initial.hook=steady\nset = initial.height=%g\n"
              "%sset = time.duration=%g\nset = run.checkpoint_every=120\n",
-             shape, continued ? how : "from the free steady hook, body level", map_duration(quick), values, continued ? "continue = nearest\n" : "", shape, h0,
-             sets, map_duration(quick));
+             shape, continued ? how : "from the free steady hook, body level", map_duration(quick), values,
+             continued ? "continue = nearest\n" : "", shape, h0, sets, map_duration(quick));
 }
 
 void fig_map_continued_study(int quick, char shape, char *stem, size_t ns, char *ini, size_t n)

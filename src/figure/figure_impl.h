@@ -77,8 +77,8 @@ static inline const char *fig_wall_scheme(int quick) { return quick ? "" : "set 
 static inline double fig_wall_dt(int quick, char shape) { return quick ? 0.01 : shape == 'B' ? 0.00125 : 0.0025; }
 extern const double fig8_k_full[10], fig8_k_quick[1];
 /* The outcome map's continued row of shape A or B (each k^H from its neighbour's final
- * state, outward from k^H = 1 for A, 2 for B): its study's stem (outcome-map_S_continued) and study.ini;
- * the figures fig8-continued and fig9-continued draw the same study. */
+ * state, outward from k^H = 1 for A, 2 for B): its study's stem (outcome-map_S_continued)
+ * and study.ini; the figures fig8-continued and fig9-continued draw the same study. */
 void fig_map_continued_study(int quick, char shape, char *stem, size_t ns, char *ini, size_t n);
 
 hs_status hs_fig1(fig_ctx *c, hs_error *err);

@@ -226,6 +226,20 @@ static hs_status initial_state(const hs_scene *sc, const hs_swimmer *s, const hs
     return hs_state_init(d, x0, Q0, &h, state, err);
 }
 
+/* Begins DIR/trajectory.csv afresh, its header written; *bytes (if not NULL) its length. */
+static FILE *begin_trajectory(const char *path, long *bytes, hs_error *err)
+{
+    FILE *f = fopen(path, "w");
+    long n = 0;
+    if (!f || fprintf(f, "%s\n", hs_run_columns) < 0 || fflush(f) || (n = ftell(f)) < 0) {
+        hs_error_set(err, HS_EIO, "cannot write %s: %s", path, strerror(errno));
+        if (f) fclose(f);
+        return NULL;
+    }
+    if (bytes) *bytes = n;
+    return f;
+}
+
 /* Cuts DIR/trajectory.csv back to the checkpoint's length and opens it for appending. */
 static FILE *reopen_trajectory(const char *path, long bytes, hs_error *err)
 {
@@ -565,12 +579,9 @@ hs_status hs_run_dir(const hs_scene *sc, const hs_run_opts *o, hs_run_report *re
     if (o->started) o->started(o->started_user);
     if ((st = write_scene(sc, dir, history, o->resume ? o->geometry_before : NULL, new_csv, ck.state.t, err)))
         goto end;
-    if (new_csv) {
-        if (!(c.csv = fopen(path, "w")) || fprintf(c.csv, "%s\n", hs_run_columns) < 0 || fflush(c.csv) ||
-            (ck.csv_bytes = ftell(c.csv)) < 0) {
-            st = hs_error_set(err, HS_EIO, "cannot write %s: %s", path, strerror(errno));
-            goto end;
-        }
+    if (new_csv && !(c.csv = begin_trajectory(path, &ck.csv_bytes, err))) {
+        st = err->status;
+        goto end;
     }
     if (o->resume) {
         c.csv_bytes = ck.csv_bytes;
@@ -596,11 +607,10 @@ hs_status hs_run_dir(const hs_scene *sc, const hs_run_opts *o, hs_run_report *re
         if ((st = remove_stale(dir, "checkpoint", err)) || (st = remove_stale(dir, "summary.json", err)) ||
             (st = remove_stale(dir, "movie.mp4", err)))
             goto end;
-        if (!(c.csv = fopen(path, "w"))) {
-            st = hs_error_set(err, HS_EIO, "cannot write %s: %s", path, strerror(errno));
+        if (!(c.csv = begin_trajectory(path, NULL, err))) {
+            st = err->status;
             goto end;
         }
-        fprintf(c.csv, "%s\n", hs_run_columns);
         root = cJSON_CreateObject();
     }
     if (!root) {
