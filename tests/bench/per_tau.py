@@ -3,7 +3,10 @@
 gap between swimmer and wall, the mean height h of x^B and the mean e^B_z, then each run's
 verdict (summary.json).  Used to compare time steps, schemes and meshes of one point
 (scenes/README.md, "The time step near the wall").
-Usage: per_tau.py [--every T] RUN [RUN ...]   (RUN: a run's folder)"""
+Usage: per_tau.py [--every T] [--csv] RUN [RUN ...]
+  RUN: a run's folder, or LABEL=FOLDER to name it; --csv: one row per interval and run
+  (t at the interval's middle, gap_min, h_mean, eB_z_mean, run) for `hookswim plot FILE
+  --x t --y h_mean --by run`"""
 import csv
 import json
 import os
@@ -42,15 +45,26 @@ def verdict(path):
 
 
 def main(argv):
-    every = 1.0
-    if len(argv) > 2 and argv[1] == "--every":
-        every = float(argv[2])
-        argv = argv[:1] + argv[3:]
-    runs = argv[1:]
-    if not runs:
+    every, as_csv, args = 1.0, False, argv[1:]
+    while args and args[0] in ("--every", "--csv"):
+        if args[0] == "--csv":
+            as_csv, args = True, args[1:]
+        elif len(args) > 1:
+            every, args = float(args[1]), args[2:]
+        else:
+            sys.exit(__doc__)
+    if not args or not every > 0:
         sys.exit(__doc__)
+    labels = [a.split("=", 1)[0] if "=" in a else os.path.basename(os.path.normpath(a)) for a in args]
+    runs = [a.split("=", 1)[1] if "=" in a else a for a in args]
     cols = [per_interval(r, every) for r in runs]
-    print("interval | " + " | ".join(os.path.basename(os.path.normpath(r)) + ": gap, h, eB_z" for r in runs))
+    if as_csv:
+        print("t,gap_min,h_mean,eB_z_mean,run")
+        for label, c in zip(labels, cols):
+            for t0, g, h, e in c:
+                print("%.6g,%.5f,%.5f,%.5f,%s" % (t0 + 0.5 * every, g, h, e, label))
+        return
+    print("interval | " + " | ".join(label + ": gap, h, eB_z" for label in labels))
     for i in range(max(len(c) for c in cols)):
         cells = []
         for c in cols:
