@@ -7,6 +7,7 @@ Usage: per_tau.py [--every T] [--csv] RUN [RUN ...]
   RUN: a run's folder, or LABEL=FOLDER to name it; --csv: one row per interval and run
   (t at the interval's middle, gap_min, h_mean, eB_z_mean, run) for `hookswim plot FILE
   --x t --y h_mean --by run`"""
+import argparse
 import csv
 import json
 import os
@@ -45,24 +46,22 @@ def verdict(path):
 
 
 def main(argv):
-    every, as_csv, args = 1.0, False, argv[1:]
-    while args and args[0] in ("--every", "--csv"):
-        if args[0] == "--csv":
-            as_csv, args = True, args[1:]
-        elif len(args) > 1:
-            every, args = float(args[1]), args[2:]
-        else:
-            sys.exit(__doc__)
-    if not args or not every > 0:
-        sys.exit(__doc__)
-    labels = [a.split("=", 1)[0] if "=" in a else os.path.basename(os.path.normpath(a)) for a in args]
-    runs = [a.split("=", 1)[1] if "=" in a else a for a in args]
+    ap = argparse.ArgumentParser(usage=__doc__)
+    ap.add_argument("--every", type=float, default=1.0)
+    ap.add_argument("--csv", action="store_true")
+    ap.add_argument("runs", nargs="+")
+    o = ap.parse_args(argv[1:])
+    if not o.every > 0:
+        ap.error("--every must be > 0")
+    named = [a.partition("=") if "=" in a else (os.path.basename(os.path.normpath(a)), "", a) for a in o.runs]
+    labels, runs, every = [n[0] for n in named], [n[2] for n in named], o.every
     cols = [per_interval(r, every) for r in runs]
-    if as_csv:
-        print("t,gap_min,h_mean,eB_z_mean,run")
+    if o.csv:
+        w = csv.writer(sys.stdout, lineterminator="\n")
+        w.writerow(["t", "gap_min", "h_mean", "eB_z_mean", "run"])
         for label, c in zip(labels, cols):
             for t0, g, h, e in c:
-                print("%.6g,%.5f,%.5f,%.5f,%s" % (t0 + 0.5 * every, g, h, e, label))
+                w.writerow(["%.6g" % (t0 + 0.5 * every), "%.5f" % g, "%.5f" % h, "%.5f" % e, label])
         return
     print("interval | " + " | ".join(label + ": gap, h, eB_z" for label in labels))
     for i in range(max(len(c) for c in cols)):
