@@ -3,7 +3,8 @@
  * rates vanish, so the flagellum turns rigidly with the motor); the rates do not depend
  * on the hook's phase; Gamma leaves the steady state unchanged; hs_steady_find (the
  * command's solve) at k^H = 3 lands on the old continuation's steady state and on plain
- * Newton's from another start. */
+ * Newton's from another start; shape B's continuation passes the steep rise of psi* near
+ * k^H = 2.2 (along the arclength). */
 #include "hookswim/steady.h"
 #include "hookswim/vec3.h"
 #include "test_util.h"
@@ -56,6 +57,51 @@ static void rigid_check(const hs_swimmer *s, const hs_steady *st)
     free(x);
     hs_mesh_clear(&m);
     hs_mesh_clear(&flag);
+}
+
+/* Shape B from k^H = 2 to 2.5, where psi* rises steeply (0.28 to 0.62) near k^H = 2.2:
+ * Newton's method at fixed k^H needs ever shorter steps there (at 550 nodes they were cut
+ * below 0.004 at 2.21 and the continuation failed), so hs_steady_continue goes on along the
+ * arclength.  200 nodes, so that it takes seconds: the result is the steady state that the
+ * earlier continuation in k^H alone reached from k^H = 1 in 270 iterations (psi* =
+ * 0.62044), stable, and plain Newton from 1 % off returns to it. */
+static void shape_b_steep(void)
+{
+    hs_swimmer_params p;
+    hs_swimmer_params_preset(&p, 'B');
+    p.hook_model = HS_HOOK_KIRCHHOFF;
+    p.hook_stiffness = 2;
+    p.mesh_nodes = 200;
+    hs_swimmer *s = NULL;
+    hs_dynamics *d = NULL;
+    hs_error err;
+    hs_bem_opts o = hs_bem_opts_default();
+    if (hs_swimmer_create(&p, &s, &err) || hs_dynamics_create(s, &o, &d, &err)) {
+        hs_test(0, "shape B at 200 nodes: %s", err.msg);
+        return;
+    }
+    double k2;
+    hs_hook_state near, g = hs_steady_guess(&p, 2, &k2, &near);
+    hs_steady st, pn;
+    int newton = 0;
+    hs_status rc = hs_steady_continue(d, p.hook_gamma, p.hook_length, 2.5, 2, &near, &st, &newton, &err);
+    printf("shape B k^H = 2 -> 2.5: psi* = %.8f, Lambda = %.4f, %d iterations, %d solves, %d points along the "
+           "arclength, residual %.1e\n", st.psi_star, st.Lambda, newton, st.evaluations, st.arclength, st.residual);
+    hs_test(rc == HS_OK && st.converged, "shape B: the continuation reaches k^H = 2.5 (%s)", rc ? err.msg : "ok");
+    hs_test(st.arclength > 0, "shape B: it went along the arclength (%d points)", st.arclength);
+    hs_test(fabs(st.psi_star - 0.62044) < 2e-5, "shape B k^H = 2.5: psi* %.6f against the continuation in k^H "
+            "alone (0.62044)", st.psi_star);
+    hs_test(st.Lambda < 0, "shape B k^H = 2.5 is stable: Lambda = %.3f < 0", st.Lambda);
+    g = st.h;
+    for (int a = 0; a < 3; a++) g.n[a] *= 1.01;
+    g.m[0] *= 0.99;
+    g.m[1] *= 1.01;
+    hs_steady_opts so = hs_steady_opts_default();
+    rc = hs_steady_solve(d, &g, &so, &pn, &err);
+    hs_test(rc == HS_OK && pn.converged, "shape B k^H = 2.5: plain Newton from 1 %% off converges");
+    hs_test_rel(pn.psi_star, st.psi_star, 1e-6, "shape B k^H = 2.5: psi* against plain Newton");
+    hs_dynamics_free(d);
+    hs_swimmer_free(s);
 }
 
 int main(void)
@@ -153,5 +199,6 @@ int main(void)
     hs_test_rel(f3.U_star, n3.U_star, 1e-6, "find k^H = 3: U* against plain Newton");
     hs_dynamics_free(d);
     hs_swimmer_free(s);
+    shape_b_steep();
     return hs_test_summary();
 }

@@ -34,6 +34,8 @@ typedef struct hs_steady {
     int iterations;
     int converged;
     int evaluations;    /* BEM solves used (of the whole continuation: hs_steady_continue) */
+    int arclength;      /* hs_steady_continue: points of the branch traced along its arclength
+                         * (0: the steps in k^H did not stall) */
 } hs_steady;
 
 /* Newton from guess (m[2] is forced to -tau^M).  Returns HS_EMAXITER when it does not
@@ -48,10 +50,14 @@ hs_hook_state hs_steady_default_guess(void);
  * k^H from guess (a steady state at stiffness k_from; k_from = k_to: Newton from guess):
  * the first step at most 0.25, a step that converged in at most 4 iterations doubles the
  * next (to at most 1), one that did not converge in 8 is halved and retried (down to
- * 0.004); the points before k_to are converged to 1e-4 only and start the next through
+ * 0.07); the points before k_to are converged to 1e-4 only and start the next through
  * the secant of the last two; Newton's Jacobian is kept along the way and corrected by
- * Broyden updates, differenced afresh when a step makes too little progress.  *newton adds
- * up the iterations; out->iterations and out->evaluations count the whole continuation. */
+ * Broyden updates, differenced afresh when a step makes too little progress.  Where the
+ * steps stall (a step would be cut below 0.07), the branch is followed on by
+ * pseudo-arclength continuation from the last point reached (at most 400 points, each by
+ * Newton's method with a fresh Jacobian) until it passes k_to, and Newton's method at k_to
+ * ends it (out->arclength counts those points).  *newton adds up the iterations;
+ * out->iterations and out->evaluations count the whole continuation. */
 hs_status hs_steady_continue(hs_dynamics *d, double gamma, double length, double k_to,
                              double k_from, const hs_hook_state *guess, hs_steady *out,
                              int *newton, hs_error *err);

@@ -230,11 +230,141 @@ hs_hook_state hs_steady_default_guess(void)
 
 /* Continuation in k^H (steady.h): the first step is at most CONT_FIRST; a step that
  * converged in at most CONT_EASY iterations doubles the next (up to CONT_MAX); a step that
- * does not converge in CONT_ITER iterations is halved and tried again, down to CONT_MIN.
+ * does not converge in CONT_ITER iterations is halved and tried again, down to CONT_MIN,
+ * below which the branch is followed along its arclength instead (arclength() above: where
+ * Newton's method at fixed k^H needs ever shorter steps, as for shape B from k^H = 2, the
+ * bordered system of the arclength takes steps of 0.03-0.05 in k^H in 2-5 iterations).
  * The points between converge to CONT_TOL only (they only start the next), the last to
  * the default tol. */
 enum { CONT_ITER = 8, CONT_EASY = 4, FIND_ITER = 10 };
-static const double CONT_FIRST = 0.25, CONT_MAX = 1.0, CONT_MIN = 0.004, CONT_TOL = 1e-4;
+static const double CONT_FIRST = 0.25, CONT_MAX = 1.0, CONT_MIN = 0.07, CONT_TOL = 1e-4;
+
+/* Pseudo-arclength continuation (Keller's), where the continuation in k^H stalls although
+ * the branch goes on: at 550 nodes shape B's steps were cut below 0.004 at k^H = 2.21,
+ * where psi* rises steeply (0.28 at 2, 0.62 at 2.5; the branch has no fold there, dk^H/ds
+ * >= 0.48, and every eigenvalue is negative).  The branch is a curve y(s) = (z/sc, k^H) in
+ * the unknowns scaled once, at its start; each point is found by Newton's method on the
+ * five load rates (over the scales, per motor radian) and the condition t.(y - y_pred) = 0,
+ * with a fresh central-difference Jacobian and full steps, until the curve passes k_to;
+ * then Newton's method with k^H held at k_to, from the point interpolated there.  At most
+ * ARC_STEPS points: a branch that turns away from k_to ends in a failure, not a loop. */
+enum { ARC_STEPS = 400, ARC_ITER = 8, ARC_EASY = 3, ARC_FINAL_ITER = 20 };
+static const double ARC_DS = 0.05, ARC_DS_MAX = 0.4, ARC_DS_MIN = 1e-4, ARC_TOL = 1e-9;
+
+typedef struct arc {
+    hs_dynamics *d;
+    double gamma, length, m3, L, sc[5], fd;
+    int evaluations, iterations, points;
+} arc;
+
+static hs_status arc_eval(arc *a, const double y[6], double f[5], hs_rates *r, hs_error *err)
+{
+    double z[5], F[5];
+    for (int c = 0; c < 5; c++) z[c] = y[c] * a->sc[c];
+    hs_status st = hs_dynamics_set_hook(a->d, a->length, y[5], a->gamma, err);
+    if (!st) st = eval(a->d, z, a->m3, F, r, &a->evaluations, err);
+    if (st) return st;
+    for (int c = 0; c < 5; c++) f[c] = F[c] / a->sc[c] / fabs(r->omega_M);
+    return HS_OK;
+}
+
+/* J (5 x 6, row-major) = df/dy by central differences. */
+static hs_status arc_jacobian(arc *a, const double y[6], double J[30], hs_error *err)
+{
+    for (int c = 0; c < 6; c++) {
+        double yp[6], ym[6], fp[5], fm[5];
+        hs_rates r;
+        memcpy(yp, y, sizeof yp);
+        memcpy(ym, y, sizeof ym);
+        yp[c] += a->fd;
+        ym[c] -= a->fd;
+        hs_status st = arc_eval(a, yp, fp, &r, err);
+        if (!st) st = arc_eval(a, ym, fm, &r, err);
+        if (st) return st;
+        for (int k = 0; k < 5; k++) J[6 * k + c] = (fp[k] - fm[k]) / (2 * a->fd);
+    }
+    return HS_OK;
+}
+
+/* Solves [J; c^T] x = b in place (6 x 6); nonzero when singular. */
+static int bordered_solve(const double J[30], const double c[6], double b[6])
+{
+    double M[36];
+    lapack_int ipiv[6];
+    memcpy(M, J, 30 * sizeof *M);
+    memcpy(M + 30, c, 6 * sizeof *M);
+    return LAPACKE_dgesv(LAPACK_ROW_MAJOR, 6, 1, M, 6, ipiv, b, 1) != 0;
+}
+
+/* Newton's method on f(y) = 0, c.(y - y0) = 0 from y (in place), at most max_iter
+ * iterations: *ok when |f| < ARC_TOL and, with shape_tol > 0, the shape rate is below it;
+ * *r the rates at y.  A point reaching into the body (HS_EINPUT) is not converged. */
+static hs_status arc_correct(arc *a, double y[6], const double c[6], const double y0[6], int max_iter,
+                             double shape_tol, int *ok, hs_rates *r, hs_error *err)
+{
+    *ok = 0;
+    for (int it = 0;; it++) {
+        double f[5], J[30], b[6], g = 0, n2 = 0;
+        hs_status st = arc_eval(a, y, f, r, err);
+        if (st == HS_EINPUT) return HS_OK;
+        if (st) return st;
+        for (int k = 0; k < 5; k++) n2 += f[k] * f[k];
+        if (sqrt(n2) < ARC_TOL && (shape_tol <= 0 || shape_rate(r, a->L) < shape_tol)) {
+            *ok = 1;
+            return HS_OK;
+        }
+        if (it == max_iter || !isfinite(n2)) return HS_OK;
+        if ((st = arc_jacobian(a, y, J, err)) == HS_EINPUT) return HS_OK;
+        if (st) return st;
+        for (int k = 0; k < 6; k++) g += c[k] * (y[k] - y0[k]);
+        for (int k = 0; k < 5; k++) b[k] = -f[k];
+        b[5] = -g;
+        if (bordered_solve(J, c, b)) return HS_OK;
+        for (int k = 0; k < 6; k++) y[k] += b[k];
+        a->iterations++;
+    }
+}
+
+/* From the state z at stiffness *k (in place) along the branch to k_to; *ok when the state
+ * at k_to converged to the shape rate tol; *r its rates. */
+static hs_status arclength(arc *a, double z[5], double *k, double k_to, double tol, int *ok, hs_rates *r,
+                           hs_error *err)
+{
+    double y[6], t[6] = {0, 0, 0, 0, 0, k_to > *k ? 1 : -1}, ds = ARC_DS;
+    hs_dynamics_scales(a->d, z, a->sc);
+    for (int c = 0; c < 5; c++) y[c] = z[c] / a->sc[c];
+    y[5] = *k;
+    hs_status st = HS_OK;
+    *ok = 0;
+    for (int n = 0; n < ARC_STEPS && !st; n++) {
+        double J[30], b[6] = {0, 0, 0, 0, 0, 1}, nb = 0, yp[6], yn[6];
+        if ((st = arc_jacobian(a, y, J, err))) break;
+        if (bordered_solve(J, t, b)) break; /* the tangent: J t = 0, t_prev.t > 0 */
+        for (int c = 0; c < 6; c++) nb += b[c] * b[c];
+        for (int c = 0; c < 6; c++) t[c] = b[c] / sqrt(nb);
+        int conv = 0, it0 = a->iterations;
+        while (!conv && ds >= ARC_DS_MIN) {
+            for (int c = 0; c < 6; c++) yn[c] = yp[c] = y[c] + ds * t[c];
+            if ((st = arc_correct(a, yn, t, yp, ARC_ITER, 0, &conv, r, err))) break;
+            if (!conv) ds *= 0.5;
+        }
+        if (st || !conv) break;
+        if ((yn[5] - k_to) * (y[5] - k_to) <= 0) { /* passed k_to: hold k^H there */
+            const double w = (k_to - y[5]) / (yn[5] - y[5]), e6[6] = {0, 0, 0, 0, 0, 1};
+            for (int c = 0; c < 6; c++) y[c] += w * (yn[c] - y[c]);
+            y[5] = k_to;
+            memcpy(yp, y, sizeof yp);
+            st = arc_correct(a, y, e6, yp, ARC_FINAL_ITER, tol, ok, r, err);
+            break;
+        }
+        memcpy(y, yn, sizeof y);
+        a->points++;
+        if (a->iterations - it0 <= ARC_EASY) ds = fmin(2 * ds, ARC_DS_MAX);
+    }
+    for (int c = 0; c < 5; c++) z[c] = y[c] * a->sc[c];
+    *k = y[5];
+    return st;
+}
 
 hs_status hs_steady_continue(hs_dynamics *d, double gamma, double length, double k_to,
                              double k_from, const hs_hook_state *guess, hs_steady *out,
@@ -274,10 +404,22 @@ hs_status hs_steady_continue(hs_dynamics *d, double gamma, double length, double
             if (nr.iterations - it0 <= CONT_EASY && fabs(2 * step) <= CONT_MAX) step *= 2;
             continue;
         }
-        if (fabs(step) * 0.5 < CONT_MIN) break; /* give up, reporting this attempt */
+        if (fabs(step) * 0.5 < CONT_MIN) break; /* stalled: along the arclength instead */
         step *= 0.5;
         memcpy(nr.J, J_ok, sizeof J_ok);
         nr.have_J = have_J_ok;
+    }
+    double k_stall = k;
+    if (!done) {
+        arc a = {.d = d, .gamma = gamma, .length = length, .m3 = m3, .L = hs_dynamics_hook_length(d),
+                 .fd = so.fd_rel};
+        memcpy(zn, z, sizeof zn);
+        st = arclength(&a, zn, &k, k_to, so.tol, &done, &nr.r, err);
+        nr.iterations += a.iterations;
+        nr.evaluations += a.evaluations;
+        nr.res = shape_rate(&nr.r, a.L);
+        out->arclength = a.points + 1;
+        if (!st) st = hs_dynamics_set_hook(d, length, k, gamma, err); /* k_to when done */
     }
     *newton_total += nr.iterations;
     out->iterations = nr.iterations;
@@ -287,8 +429,8 @@ hs_status hs_steady_continue(hs_dynamics *d, double gamma, double length, double
     if (st) return st;
     if ((st = finish(d, zn, m3, &nr.r, so.fd_rel, out, err))) return st;
     if (!done)
-        return hs_error_set(err, HS_EMAXITER, "steady: continuation from k^H = %g stopped at %g (residual %.2e)",
-                            k_from, k, nr.res);
+        return hs_error_set(err, HS_EMAXITER, "steady: continuation from k^H = %g stopped at %g, and along "
+                            "the arclength at %g (residual %.2e)", k_from, k_stall, k, nr.res);
     return HS_OK;
 }
 
