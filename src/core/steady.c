@@ -231,9 +231,9 @@ hs_hook_state hs_steady_default_guess(void)
 /* Continuation in k^H (steady.h): the first step is at most CONT_FIRST; a step that
  * converged in at most CONT_EASY iterations doubles the next (up to CONT_MAX); a step that
  * does not converge in CONT_ITER iterations is halved and tried again, down to CONT_MIN,
- * below which the branch is followed along its arclength instead (arclength() above: where
+ * below which the branch is followed along its arclength instead (arclength() below: where
  * Newton's method at fixed k^H needs ever shorter steps, as for shape B from k^H = 2, the
- * bordered system of the arclength takes steps of 0.03-0.05 in k^H in 2-5 iterations).
+ * bordered system of the arclength takes steps of 0.01-0.05 in k^H in 4-6 iterations).
  * The points between converge to CONT_TOL only (they only start the next), the last to
  * the default tol. */
 enum { CONT_ITER = 8, CONT_EASY = 4, FIND_ITER = 10 };
@@ -355,6 +355,7 @@ static hs_status arclength(arc *a, double z[5], double *k, double k_to, double t
             y[5] = k_to;
             memcpy(yp, y, sizeof yp);
             st = arc_correct(a, y, e6, yp, ARC_FINAL_ITER, tol, ok, r, err);
+            a->points += *ok;
             break;
         }
         memcpy(y, yn, sizeof y);
@@ -418,7 +419,7 @@ hs_status hs_steady_continue(hs_dynamics *d, double gamma, double length, double
         nr.iterations += a.iterations;
         nr.evaluations += a.evaluations;
         nr.res = shape_rate(&nr.r, a.L);
-        out->arclength = a.points + 1;
+        out->arclength = a.points;
         if (!st) st = hs_dynamics_set_hook(d, length, k, gamma, err); /* k_to when done */
     }
     *newton_total += nr.iterations;
